@@ -1,0 +1,12 @@
+# dpslam::slam: the DP-SLAM library. Depends on Eigen, zlib, TBB and the standard library only
+# (DESIGN.md section 1): no Box2D, OpenCV, YAML or CLI headers, and it never prints.
+add_library(dpslam_slam
+  src/atomic_file.cpp
+  src/error.cpp
+)
+add_library(dpslam::slam ALIAS dpslam_slam)
+target_include_directories(dpslam_slam
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(dpslam_slam PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB TBB::tbb)
+dpslam_set_warnings(dpslam_slam)

@@ -1,0 +1,30 @@
+include(GoogleTest)
+
+# Shared helpers for tests: scene set-up, fixtures' paths, the reference filter.
+add_library(dpslam_testing INTERFACE)
+target_include_directories(dpslam_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(dpslam_testing INTERFACE
+  DPSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DPSLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  DPSLAM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# dpslam_add_test(NAME SOURCES a.cpp ... [LIBS ...] [LABELS ...]): one GoogleTest binary whose
+# tests are registered with ctest one by one.
+function(dpslam_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE dpslam_testing ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  dpslam_set_warnings(${name})
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS "${labels}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+dpslam_add_test(slam_core_test
+  SOURCES slam/pose_test.cpp slam/atomic_file_test.cpp
+  LIBS dpslam::slam)

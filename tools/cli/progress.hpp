@@ -1,0 +1,30 @@
+#pragma once
+// A one-line progress display on stderr for long work: done/total, ms per item, ETA.
+// It draws only when stderr is a terminal and quiet is false, so logs and CI stay clean.
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+
+namespace dpslam::cli {
+
+class ProgressLine {
+ public:
+  // `label` names the work ("map", "simulate"); `total` is 0 when unknown.
+  ProgressLine(std::string label, std::size_t total, bool quiet);
+  ~ProgressLine();
+  // Reports that `done` items are complete; redraws at most every 100 ms.
+  void Update(std::size_t done);
+  // Clears the line.
+  void Finish();
+
+ private:
+  std::string label_;
+  std::size_t total_;
+  bool enabled_;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_draw_;
+};
+
+}  // namespace dpslam::cli
