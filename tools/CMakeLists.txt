@@ -1,3 +1,14 @@
+# dpslam_report: pictures and reports for the tools (OpenCV lives here, not in the libraries).
+add_library(dpslam_report
+  report/map_image.cpp
+  report/plots.cpp
+)
+target_include_directories(dpslam_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dpslam_report
+  PUBLIC dpslam::slam dpslam::eval
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt)
+dpslam_set_warnings(dpslam_report)
+
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
   cli/main.cpp
@@ -8,8 +19,7 @@ add_executable(dpslam
   cli/verb_run.cpp
   cli/verb_simulate.cpp
 )
-target_include_directories(dpslam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval CLI11::CLI11 fmt::fmt
+target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json)
 dpslam_set_warnings(dpslam)

@@ -1,0 +1,1 @@
+#include "report/map_image.hpp"
