@@ -2,7 +2,14 @@
 # (DESIGN.md section 1): no Box2D, OpenCV, YAML or CLI headers, and it never prints.
 add_library(dpslam_slam
   src/atomic_file.cpp
+  src/carmen_reader.cpp
+  src/carmen_writer.cpp
   src/error.cpp
+  src/line_reader.cpp
+  src/log_open.cpp
+  src/native_reader.cpp
+  src/occupancy_image.cpp
+  src/trajectory_io.cpp
 )
 add_library(dpslam::slam ALIAS dpslam_slam)
 target_include_directories(dpslam_slam

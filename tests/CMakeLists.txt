@@ -28,3 +28,10 @@ endfunction()
 dpslam_add_test(slam_core_test
   SOURCES slam/pose_test.cpp slam/atomic_file_test.cpp
   LIBS dpslam::slam)
+
+dpslam_add_test(slam_log_io_test
+  SOURCES slam/log_io_test.cpp slam/log_invalid_input_test.cpp
+  LIBS dpslam::slam ZLIB::ZLIB)
+dpslam_add_test(slam_trajectory_io_test
+  SOURCES slam/trajectory_io_test.cpp slam/occupancy_image_io_test.cpp
+  LIBS dpslam::slam)

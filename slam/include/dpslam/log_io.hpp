@@ -3,6 +3,40 @@
 //
 // A reader holds one line at a time, so a multi-gigabyte log never sits in memory whole.
 // Malformed input throws dpslam::InputError naming the file, the 1-based line and the field.
+//
+// Conventions (DESIGN.md section 3, and what this reader chose where the format is silent):
+// - Files may be gzipped (recognised by the magic bytes 1f 8b, not the name). Lines starting
+//   with `#` are comments; blank lines are allowed. Numbers are read locale-independently;
+//   "nan", "inf", "-inf" are numbers.
+// - CARMEN: PARAM, ODOM, FLASER, ROBOTLASER1 and TRUEPOS are read; every other message type
+//   (NEFF, SYNC, RLASER, ...) is skipped and counted in LogReadStats::skipped_counts.
+//   A PARAM line may lack its ipc timestamp (`PARAM name value host logger_ts`, as in old logs):
+//   then both stamps take the logger timestamp.
+// - FLASER lines do not hold the beam geometry: beams are centred on the heading over 180 deg,
+//   start_angle = -pi/2, increment = pi/n for even n (180 beams: -90..+89 deg, as CARMEN) and
+//   pi/(n-1) for odd n (181 beams: -90..+90 deg); n = 1 is one beam straight ahead, n = 0 an
+//   empty scan. max_range_m is the value of the last `PARAM robot_front_laser_max` before the
+//   scan, else kDefaultFlaserMaxRange_m (81.91 m, the SICK's "no return" value). The first pose
+//   triple goes to LaserScan::logged_laser_pose, the odometry triple to odom_T_robot
+//   (has_odometry = true). robot_T_laser = (robot_frontlaser_offset, 0, 0) from the last
+//   `PARAM robot_frontlaser_offset` (metres ahead of the robot's pivot along x; default 0);
+//   ROBOTLASER1 scans take the same offset.
+// - ROBOTLASER1: every field of the line is kept in LaserScan (laser triple -> logged_laser_pose,
+//   robot triple -> odom_T_robot), so that CarmenWriter reproduces it exactly.
+// - Timestamps are kept as read (epoch or relative). Within one stream (laser: FLASER and
+//   ROBOTLASER1; ODOM; TRUEPOS) an ipc timestamp earlier than the previous one by more than
+//   kLogTimeTolerance_s (1 s) is an error (field ipc_timestamp); smaller jitter is accepted.
+//   An ipc timestamp of exactly 0 means "not stamped" and is exempt from that check (the aces
+//   log follows every FLASER with an ODOM stamped 0).
+// - DP-SLAM native: `Odometry x y theta` sets the odometry of the `Laser n r1..rn` lines that
+//   follow (a Laser before any Odometry has has_odometry = false); beams as FLASER (181 beams:
+//   -90..+90 deg, increment pi/180); max_range_m = kNativeMaxRange_m (8.18 m), so that the
+//   log's "no return" readings of 8.183..8.191 m count as no return. There are no timestamps:
+//   scans have has_timestamp = false and stamp.ipc_timestamp_s = logger_timestamp_s = scan
+//   index (0, 1, ...); an Odometry record carries the index of the scan that follows it.
+//   Any other keyword is an error.
+// - No-return readings (NaN, inf, <= 0, >= max range; LaserScan::IsNoReturn) are kept as read
+//   and counted, never dropped and never an error. The beam count may change within a log.
 
 #include <cstddef>
 #include <filesystem>
@@ -15,6 +49,16 @@
 #include "dpslam/sensor_data.hpp"
 
 namespace dpslam {
+
+// Default FLASER max range when no `PARAM robot_front_laser_max` precedes a scan, metres.
+inline constexpr double kDefaultFlaserMaxRange_m = 81.91;
+// Max range given to DP-SLAM native scans, metres (readings at or beyond are no return).
+inline constexpr double kNativeMaxRange_m = 8.18;
+// How far an ipc timestamp may go back within one message stream before it is an error, seconds.
+inline constexpr double kLogTimeTolerance_s = 1.0;
+// PARAM names the CARMEN reader interprets (the simulator writes both).
+inline constexpr const char* kParamFrontLaserMaxRange = "robot_front_laser_max";  // metres
+inline constexpr const char* kParamFrontLaserOffset = "robot_frontlaser_offset";  // metres, +x
 
 enum class LogFormat {
   kAuto,    // decide from the content (see DetectLogFormat)
@@ -44,6 +88,9 @@ class LogReader {
   virtual const std::filesystem::path& path() const = 0;
 };
 
+// "auto", "carmen" or "dpslam-native".
+const char* LogFormatName(LogFormat format);
+
 // Looks at the first lines of `path` (gunzipped if needed) and says which format it holds.
 // Throws InputError for a missing, empty or unrecognisable file.
 LogFormat DetectLogFormat(const std::filesystem::path& path);
@@ -58,7 +105,11 @@ std::optional<LaserScan> NextScan(LogReader& reader);
 
 // Writes CARMEN lines in the C locale with enough digits that the reader gets the same doubles
 // back. Scans are written as FLASER or ROBOTLASER1 according to their `kind` (native scans as
-// FLASER).
+// FLASER). A FLASER line holds neither beam angles, max range nor robot_T_laser: the reader
+// derives them (see above), so write the PARAMs robot_front_laser_max / robot_frontlaser_offset
+// first where they differ from the defaults. A scan without odometry is written with its
+// odom_T_robot (read back with has_odometry = true). Throws std::invalid_argument for a hostname
+// or PARAM name that is empty or holds white space, or an empty PARAM value.
 class CarmenWriter {
  public:
   explicit CarmenWriter(std::ostream& out);

@@ -71,6 +71,7 @@ struct LaserScan {
 
   // ROBOTLASER1 fields, kept for an exact round trip; unused for FLASER and native scans.
   int laser_type = 0;
+  double fov_rad = 0.0;  // the field of view the line states
   double accuracy_m = 0.0;
   int remission_mode = 0;
   std::vector<double> remissions;
