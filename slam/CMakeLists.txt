@@ -7,6 +7,7 @@ add_library(dpslam_slam
   src/error.cpp
   src/line_reader.cpp
   src/log_open.cpp
+  src/log_summary.cpp
   src/native_reader.cpp
   src/occupancy_image.cpp
   src/trajectory_io.cpp

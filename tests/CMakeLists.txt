@@ -30,8 +30,13 @@ dpslam_add_test(slam_core_test
   LIBS dpslam::slam)
 
 dpslam_add_test(slam_log_io_test
-  SOURCES slam/log_io_test.cpp slam/log_invalid_input_test.cpp
+  SOURCES slam/log_io_test.cpp slam/log_invalid_input_test.cpp slam/log_summary_test.cpp
   LIBS dpslam::slam ZLIB::ZLIB)
 dpslam_add_test(slam_trajectory_io_test
   SOURCES slam/trajectory_io_test.cpp slam/occupancy_image_io_test.cpp
   LIBS dpslam::slam)
+dpslam_add_test(slam_log_info_cli_test
+  SOURCES slam/log_info_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(slam_log_info_cli_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(slam_log_info_cli_test dpslam)

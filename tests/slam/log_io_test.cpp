@@ -452,6 +452,114 @@ TEST_F(TempDir, FormatIsForcedWhenAsked) {
   EXPECT_EQ(reader->stats().skipped_counts.at("Laser"), 1u);
 }
 
+TEST_F(TempDir, ReadsARobotLaser1Line) {
+  // The layout of ROBOTLASER1 in Freiburg's CARMEN logs (5 beams, no remissions).
+  const fs::path path = Write("robotlaser.clf",
+                              "ROBOTLASER1 0 -1.570796 3.141593 0.785398 81.9 0.01 0 5 1.1 2.2 "
+                              "81.9 nan 0.5 0 10.1 20.2 0.3 10.0 20.0 0.3 0.2 -0.1 0.5 0.6 1e6 "
+                              "1121257035.418 nohost 0.123\n");
+  const auto scan = NextScan(*OpenLog(path));
+  ASSERT_TRUE(scan.has_value());
+  EXPECT_EQ(scan->kind, LaserMessageKind::kRobotLaser1);
+  EXPECT_EQ(scan->size(), 5u);
+  EXPECT_EQ(scan->start_angle_rad, -1.570796);
+  EXPECT_EQ(scan->fov_rad, 3.141593);
+  EXPECT_EQ(scan->angle_increment_rad, 0.785398);
+  EXPECT_EQ(scan->max_range_m, 81.9);
+  EXPECT_EQ(scan->accuracy_m, 0.01);
+  EXPECT_EQ(scan->CountNoReturn(), 2u);  // 81.9 at max range, nan
+  EXPECT_TRUE(scan->remissions.empty());
+  EXPECT_EQ(scan->logged_laser_pose, (Pose2{10.1, 20.2, 0.3}));
+  EXPECT_EQ(scan->odom_T_robot, (Pose2{10.0, 20.0, 0.3}));
+  EXPECT_EQ(scan->translational_velocity_mps, 0.2);
+  EXPECT_EQ(scan->rotational_velocity_radps, -0.1);
+  EXPECT_EQ(scan->forward_safety_dist_m, 0.5);
+  EXPECT_EQ(scan->side_safety_dist_m, 0.6);
+  EXPECT_EQ(scan->turn_axis, 1e6);
+  EXPECT_EQ(scan->stamp.ipc_timestamp_s, 1121257035.418);  // epoch seconds kept as read
+  EXPECT_EQ(scan->stamp.hostname, "nohost");
+  EXPECT_EQ(scan->stamp.logger_timestamp_s, 0.123);
+  std::ostringstream text;
+  CarmenWriter(text).Write(*scan);
+  const auto again = NextScan(*OpenLog(Write("again.clf", text.str())));
+  ASSERT_TRUE(again.has_value());
+  EXPECT_TRUE(SameScan(*scan, *again));
+}
+
+TEST_F(TempDir, RobotLaser1RemissionCountMustAgree) {
+  const fs::path path = Write("remissions.clf",
+                              "ROBOTLASER1 0 -1.5 3.1 0.7 81.9 0.01 0 2 1.0 2.0 3 0.5 0.5 "
+                              "0 0 0 0 0 0 0 0 0 0 0 1.0 h 1.0\n");
+  try {
+    NextScan(*OpenLog(path));
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.field(), "num_remissions");
+  }
+}
+
+TEST_F(TempDir, StreamsHaveTheirOwnClocks) {
+  // ODOM time earlier than the laser's is fine: each stream is checked on its own.
+  const fs::path path = Write("clocks.clf",
+                              "FLASER 1 1.0 0 0 0 0 0 0 100.0 h 100.0\n"
+                              "ODOM 0 0 0 0 0 0 50.0 h 50.0\n"
+                              "TRUEPOS 0 0 0 0 0 0 10.0 h 10.0\n"
+                              "FLASER 1 1.0 0 0 0 0 0 0 101.0 h 101.0\n"
+                              "ODOM 0 0 0 0 0 0 0 h 0\n"
+                              "ODOM 0 0 0 0 0 0 51.0 h 51.0\n"
+                              "FLASER 1 1.0 0 0 0 0 0 0 98.5 h 98.5");  // no final newline
+  auto reader = OpenLog(path);
+  std::size_t records = 0;
+  try {
+    while (reader->Next()) ++records;
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(records, 6u);
+    EXPECT_EQ(e.line(), 7);
+    EXPECT_EQ(e.field(), "ipc_timestamp");
+  }
+}
+
+TEST_F(TempDir, LinesLongerThanTheBufferAreRead) {
+  std::string line = "FLASER 100000";
+  for (int i = 0; i < 100000; ++i) line += " 12.345";
+  line += " 0 0 0 0 0 0 1 h 1\nODOM 1 2 3 0 0 0 2 h 2\n";
+  const fs::path path = Write("long.clf", line);
+  auto reader = OpenLog(path);
+  const auto scan = NextScan(*reader);
+  ASSERT_TRUE(scan.has_value());
+  EXPECT_EQ(scan->size(), 100000u);
+  EXPECT_EQ(scan->ranges_m.back(), 12.345);
+  const auto odom = reader->Next();
+  ASSERT_TRUE(odom.has_value());
+  EXPECT_EQ(std::get<OdometryReading>(*odom).odom_T_robot, (Pose2{1.0, 2.0, 3.0}));
+}
+
+TEST_F(TempDir, BadParamValuesAndNonFinitePosesAreErrors) {
+  struct Case {
+    const char* text;
+    const char* field;
+  };
+  for (const Case c : {Case{"PARAM robot_front_laser_max -3 0 h 0\n", "robot_front_laser_max"},
+                       Case{"PARAM robot_frontlaser_offset abc 0 h 0\n", "robot_frontlaser_offset"},
+                       Case{"ODOM nan 0 0 0 0 0 1 h 1\n", "x"},
+                       Case{"ODOM 0 0 0 0 0 0 1 h 1 extra\n", "ODOM"},
+                       Case{"FLASER -1 0 0 0 0 0 0 1 h 1\n", "num_readings"},
+                       Case{"TRUEPOS 0 0 0 0 0 0 inf h 1\n", "ipc_timestamp"},
+                       Case{"1.0 2.0 3.0\n", "keyword"}}) {
+    try {
+      auto reader = OpenLog(Write("bad.clf", c.text), LogFormat::kCarmen);
+      while (reader->Next()) {
+      }
+      ADD_FAILURE() << "no InputError for " << c.text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << c.text;
+      EXPECT_EQ(e.line(), 1) << c.text;
+    }
+  }
+}
+
 TEST(RealLogs, Loop5NativeLog) {
   const fs::path path = fs::path(DPSLAM_SHARED_DATA_DIR) / "dpslam/loop5.log";
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;

@@ -1,11 +1,160 @@
+// `dpslam info LOG [--json]`: what a log holds (DESIGN.md sections 2 and 3).
+
+#include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/exit_codes.hpp"
+#include "cli/progress.hpp"
 #include "cli/verbs.hpp"
+#include "dpslam/log_summary.hpp"
 
 namespace dpslam::cli {
+namespace {
+
+struct InfoOptions {
+  std::string log;
+  std::string format = "auto";
+  bool json = false;
+  bool quiet = false;
+};
+
+LogFormat ParseFormat(const std::string& name) {
+  if (name == "carmen") return LogFormat::kCarmen;
+  if (name == "native") return LogFormat::kNative;
+  return LogFormat::kAuto;
+}
+
+std::string Counts(const std::map<std::string, std::size_t>& counts) {
+  if (counts.empty()) return "none";
+  std::string text;
+  for (const auto& [name, count] : counts) {
+    if (!text.empty()) text += ", ";
+    text += fmt::format("{} {}", name, count);
+  }
+  return text;
+}
+
+nlohmann::json ToJson(const LogSummary& s) {
+  nlohmann::json beams = nlohmann::json::object();
+  for (const auto& [n, count] : s.scans_by_beam_count) beams[std::to_string(n)] = count;
+  nlohmann::json j = {
+      {"path", s.path.string()},
+      {"format", LogFormatName(s.format)},
+      {"gzipped", s.gzipped},
+      {"lines", s.stats.lines},
+      {"comment_lines", s.stats.comment_lines},
+      {"blank_lines", s.stats.blank_lines},
+      {"message_counts", s.stats.message_counts},
+      {"skipped_counts", s.stats.skipped_counts},
+      {"scans", s.stats.scans},
+      {"scans_by_beam_count", beams},
+      {"scans_with_odometry", s.scans_with_odometry},
+      {"true_poses", s.true_poses},
+      {"readings", s.stats.readings},
+      {"no_return_readings", s.stats.no_return_readings},
+      {"no_return_share", s.no_return_share()},
+      {"has_timestamps", s.has_timestamps},
+      {"odometry_source", OdometrySourceName(s.odometry_source)},
+      {"odometry_poses", s.odometry_poses},
+  };
+  if (s.stats.scans > 0) {
+    j["fov_deg"] = {{"min", s.min_fov_deg}, {"max", s.max_fov_deg}};
+    j["max_range_m"] = {{"min", s.min_max_range_m}, {"max", s.max_max_range_m}};
+  }
+  if (s.has_timestamps) {
+    j["first_timestamp_s"] = s.first_timestamp_s;
+    j["last_timestamp_s"] = s.last_timestamp_s;
+    j["duration_s"] = s.duration_s();
+  }
+  if (s.odometry_poses > 0) {
+    j["odometry_path_m"] = s.odometry_path_m;
+    j["odometry_bounding_box_m"] = {{"min_x", s.odometry_min_x_m},
+                                    {"max_x", s.odometry_max_x_m},
+                                    {"min_y", s.odometry_min_y_m},
+                                    {"max_y", s.odometry_max_y_m}};
+  }
+  return j;
+}
+
+std::string Range(double lo, double hi, const char* format) {
+  const std::string a = fmt::format(fmt::runtime(format), lo);
+  const std::string b = fmt::format(fmt::runtime(format), hi);
+  return a == b ? a : a + " to " + b;
+}
+
+void PrintText(const LogSummary& s) {
+  fmt::print("log:             {}\n", s.path.string());
+  fmt::print("format:          {}{}\n", LogFormatName(s.format), s.gzipped ? " (gzipped)" : "");
+  fmt::print("lines:           {} ({} comment, {} blank)\n", s.stats.lines, s.stats.comment_lines,
+             s.stats.blank_lines);
+  fmt::print("messages:        {}\n", Counts(s.stats.message_counts));
+  fmt::print("skipped:         {}\n", Counts(s.stats.skipped_counts));
+  fmt::print("scans:           {} ({} with odometry)\n", s.stats.scans, s.scans_with_odometry);
+  if (s.stats.scans > 0) {
+    std::string beams;
+    if (s.scans_by_beam_count.size() == 1) {
+      beams = std::to_string(s.scans_by_beam_count.begin()->first);
+    } else {
+      for (const auto& [n, count] : s.scans_by_beam_count) {
+        if (!beams.empty()) beams += ", ";
+        beams += fmt::format("{} ({} scans)", n, count);
+      }
+    }
+    fmt::print("beams per scan:  {}\n", beams);
+    fmt::print("field of view:   {} deg (first to last beam)\n",
+               Range(s.min_fov_deg, s.max_fov_deg, "{:.2f}"));
+    fmt::print("max range:       {} m\n", Range(s.min_max_range_m, s.max_max_range_m, "{:g}"));
+    fmt::print("readings:        {}, no return {} ({:.2f} %: NaN, inf, <= 0 or >= max range)\n",
+               s.stats.readings, s.stats.no_return_readings, 100.0 * s.no_return_share());
+  }
+  if (s.has_timestamps) {
+    fmt::print("duration:        {:.3f} s (ipc timestamps {:.6f} to {:.6f})\n", s.duration_s(),
+               s.first_timestamp_s, s.last_timestamp_s);
+  } else {
+    fmt::print("duration:        no timestamps\n");
+  }
+  if (s.true_poses > 0) fmt::print("true poses:      {}\n", s.true_poses);
+  if (s.odometry_poses > 0) {
+    fmt::print("odometry path:   {:.2f} m (from the {}, {} poses)\n", s.odometry_path_m,
+               OdometrySourceName(s.odometry_source), s.odometry_poses);
+    fmt::print("odometry box:    x {:.2f} to {:.2f} m, y {:.2f} to {:.2f} m ({:.2f} m x {:.2f} m)\n",
+               s.odometry_min_x_m, s.odometry_max_x_m, s.odometry_min_y_m, s.odometry_max_y_m,
+               s.odometry_max_x_m - s.odometry_min_x_m, s.odometry_max_y_m - s.odometry_min_y_m);
+  } else {
+    fmt::print("odometry:        none\n");
+  }
+}
+
+}  // namespace
 
 VerbMain AddInfoVerb(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("info", "(not built yet)");
-  command->allow_extras();
-  return [] { return NotBuiltYet("info"); };
+  auto options = std::make_shared<InfoOptions>();
+  CLI::App* command = app.add_subcommand(
+      "info", "Summarise a log: message counts, scans, beams, range, duration, odometry path");
+  command->add_option("LOG", options->log, "CARMEN (.clf/.log, maybe gzipped) or DP-SLAM log")
+      ->required();
+  command->add_option("--format", options->format, "Log format (default: detect from content)")
+      ->check(CLI::IsMember({"auto", "carmen", "native"}));
+  command->add_flag("--json", options->json, "Print the summary as JSON");
+  command->add_flag("--quiet", options->quiet, "No progress line");
+  return [options] {
+    ProgressLine progress("info", 0, options->quiet);
+    const LogSummary summary =
+        SummarizeLog(options->log, ParseFormat(options->format),
+                     [&progress](std::size_t scans) { progress.Update(scans); });
+    progress.Finish();
+    if (options->json) {
+      fmt::print("{}\n", ToJson(summary).dump(2));
+    } else {
+      PrintText(summary);
+    }
+    return kExitOk;
+  };
 }
 
 }  // namespace dpslam::cli

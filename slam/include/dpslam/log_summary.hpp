@@ -1,0 +1,62 @@
+#pragma once
+// A one-pass summary of a log for `dpslam info` and run reports (DESIGN.md sections 2 and 3).
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "dpslam/log_io.hpp"
+
+namespace dpslam {
+
+struct LogSummary {
+  std::filesystem::path path;
+  LogFormat format = LogFormat::kAuto;
+  bool gzipped = false;
+  LogReadStats stats;  // message counts, skipped types, comments, readings, no-return readings
+
+  std::map<std::size_t, std::size_t> scans_by_beam_count;  // beams per scan -> scans
+  // Angular span from the first to the last beam, degrees (179 for 180-beam FLASER).
+  double min_fov_deg = 0.0;
+  double max_fov_deg = 0.0;
+  double min_max_range_m = 0.0;  // the scans' max_range_m, smallest and largest
+  double max_max_range_m = 0.0;
+  std::size_t scans_with_odometry = 0;
+  std::size_t true_poses = 0;  // TRUEPOS records
+
+  // Earliest and latest ipc timestamps of ODOM, TRUEPOS and laser records (PARAM and stamps of
+  // exactly 0, "not stamped", left out). has_timestamps is false for native logs.
+  bool has_timestamps = false;
+  double first_timestamp_s = 0.0;
+  double last_timestamp_s = 0.0;
+  double duration_s() const { return last_timestamp_s - first_timestamp_s; }
+
+  // Odometry: the scans' own odometry poses when every scan has one, else the ODOM records.
+  enum class OdometrySource { kNone, kScans, kOdomMessages };
+  OdometrySource odometry_source = OdometrySource::kNone;
+  std::size_t odometry_poses = 0;
+  double odometry_path_m = 0.0;  // sum of the distances between consecutive poses
+  double odometry_min_x_m = 0.0;  // bounding box of the odometry positions
+  double odometry_max_x_m = 0.0;
+  double odometry_min_y_m = 0.0;
+  double odometry_max_y_m = 0.0;
+
+  double no_return_share() const {
+    return stats.readings == 0 ? 0.0
+                               : static_cast<double>(stats.no_return_readings) /
+                                     static_cast<double>(stats.readings);
+  }
+};
+
+// "none", "scans" or "ODOM messages".
+const char* OdometrySourceName(LogSummary::OdometrySource source);
+
+// Reads the whole log at `path` once (streaming) and summarises it. `on_progress`, if set, is
+// called every few hundred records with the number of scans read so far. Throws InputError as
+// the readers do.
+LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format = LogFormat::kAuto,
+                        const std::function<void(std::size_t scans)>& on_progress = {});
+
+}  // namespace dpslam
