@@ -130,7 +130,7 @@ class Random {
   std::mt19937_64 engine_;
 };
 
-class TempDir : public ::testing::Test {
+class LogIo : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
@@ -257,7 +257,7 @@ std::string WriteCarmen(const std::vector<LogRecord>& records) {
   return text.str();
 }
 
-TEST_F(TempDir, CarmenRoundTripIsBitExact) {
+TEST_F(LogIo, CarmenRoundTripIsBitExact) {
   for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     const std::vector<LogRecord> records = RandomRecords(seed, 300);
     const fs::path path = Write("round_trip.clf", WriteCarmen(records));
@@ -269,7 +269,7 @@ TEST_F(TempDir, CarmenRoundTripIsBitExact) {
   }
 }
 
-TEST_F(TempDir, CarmenRoundTripCountsNoReturnReadings) {
+TEST_F(LogIo, CarmenRoundTripCountsNoReturnReadings) {
   const std::vector<LogRecord> records = RandomRecords(11, 200);
   std::size_t scans = 0, readings = 0, no_return = 0;
   for (const LogRecord& record : records) {
@@ -290,7 +290,7 @@ TEST_F(TempDir, CarmenRoundTripCountsNoReturnReadings) {
   EXPECT_EQ(reader->format(), LogFormat::kCarmen);
 }
 
-TEST_F(TempDir, WriterFormatsSpecialValues) {
+TEST_F(LogIo, WriterFormatsSpecialValues) {
   std::ostringstream text;
   CarmenWriter writer(text);
   LaserScan scan;
@@ -307,7 +307,7 @@ TEST_F(TempDir, WriterFormatsSpecialValues) {
   EXPECT_THROW(writer.Write(odom), std::invalid_argument);
 }
 
-TEST_F(TempDir, FlaserBeamGeometry) {
+TEST_F(LogIo, FlaserBeamGeometry) {
   struct Case {
     std::size_t n;
     double start_deg;
@@ -328,7 +328,7 @@ TEST_F(TempDir, FlaserBeamGeometry) {
   }
 }
 
-TEST_F(TempDir, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
+TEST_F(LogIo, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   const fs::path path = Write("params.clf",
                               "PARAM robot_frontlaser_offset 0.25 nohost 0\n"
                               "FLASER 3 1.0 8.0 9.0 1 2 0.5 1.5 2.5 0.25 1.0 sim 1.0\n"
@@ -352,7 +352,7 @@ TEST_F(TempDir, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   EXPECT_EQ(std::get<ParamRecord>(records[2]).stamp.ipc_timestamp_s, 2.0);
 }
 
-TEST_F(TempDir, SkipsAndCountsOtherMessagesCommentsAndBlankLines) {
+TEST_F(LogIo, SkipsAndCountsOtherMessagesCommentsAndBlankLines) {
   const fs::path path = Write("skips.log",
                               "# comment\n"
                               "\n"
@@ -378,7 +378,7 @@ TEST_F(TempDir, SkipsAndCountsOtherMessagesCommentsAndBlankLines) {
   EXPECT_EQ(stats.skipped_counts.count("ODOM"), 0u);
 }
 
-TEST_F(TempDir, BeamCountMayChangeAndSmallTimeJitterIsAccepted) {
+TEST_F(LogIo, BeamCountMayChangeAndSmallTimeJitterIsAccepted) {
   const fs::path path = Write("changes.clf",
                               "FLASER 2 1 2 0 0 0 0 0 0 1000.5 h 1000.5\n"
                               "FLASER 3 1 2 3 0 0 0 0 0 0 1000.0 h 1000.0\n"
@@ -390,7 +390,7 @@ TEST_F(TempDir, BeamCountMayChangeAndSmallTimeJitterIsAccepted) {
   EXPECT_EQ(reader->stats().no_return_readings, 1u);
 }
 
-TEST_F(TempDir, ReadsGzippedLogsByContentNotName) {
+TEST_F(LogIo, ReadsGzippedLogsByContentNotName) {
   const std::vector<LogRecord> records = RandomRecords(21, 100);
   const std::string text = WriteCarmen(records);
   const fs::path path = dir_ / "log_without_gz_suffix.txt";
@@ -405,7 +405,7 @@ TEST_F(TempDir, ReadsGzippedLogsByContentNotName) {
   for (std::size_t i = 0; i < records.size(); ++i) EXPECT_TRUE(SameRecord(records[i], read[i]));
 }
 
-TEST_F(TempDir, NativeLogPairsOdometryWithLaser) {
+TEST_F(LogIo, NativeLogPairsOdometryWithLaser) {
   const fs::path path = Write("native.dat",
                               "Laser 3 1 2 3\n"
                               "Odometry 1.5 -2 0.25 \n"
@@ -445,14 +445,14 @@ TEST_F(TempDir, NativeLogPairsOdometryWithLaser) {
   EXPECT_EQ(again->stamp.ipc_timestamp_s, 1.0);
 }
 
-TEST_F(TempDir, FormatIsForcedWhenAsked) {
+TEST_F(LogIo, FormatIsForcedWhenAsked) {
   const fs::path path = Write("native.clf", "Odometry 0 0 0\nLaser 1 1.0\n");
   auto reader = OpenLog(path, LogFormat::kCarmen);  // a CARMEN reader skips what it does not know
   EXPECT_FALSE(NextScan(*reader).has_value());
   EXPECT_EQ(reader->stats().skipped_counts.at("Laser"), 1u);
 }
 
-TEST_F(TempDir, ReadsARobotLaser1Line) {
+TEST_F(LogIo, ReadsARobotLaser1Line) {
   // The layout of ROBOTLASER1 in Freiburg's CARMEN logs (5 beams, no remissions).
   const fs::path path = Write("robotlaser.clf",
                               "ROBOTLASER1 0 -1.570796 3.141593 0.785398 81.9 0.01 0 5 1.1 2.2 "
@@ -486,7 +486,7 @@ TEST_F(TempDir, ReadsARobotLaser1Line) {
   EXPECT_TRUE(SameScan(*scan, *again));
 }
 
-TEST_F(TempDir, RobotLaser1RemissionCountMustAgree) {
+TEST_F(LogIo, RobotLaser1RemissionCountMustAgree) {
   const fs::path path = Write("remissions.clf",
                               "ROBOTLASER1 0 -1.5 3.1 0.7 81.9 0.01 0 2 1.0 2.0 3 0.5 0.5 "
                               "0 0 0 0 0 0 0 0 0 0 0 1.0 h 1.0\n");
@@ -499,7 +499,7 @@ TEST_F(TempDir, RobotLaser1RemissionCountMustAgree) {
   }
 }
 
-TEST_F(TempDir, StreamsHaveTheirOwnClocks) {
+TEST_F(LogIo, StreamsHaveTheirOwnClocks) {
   // ODOM time earlier than the laser's is fine: each stream is checked on its own.
   const fs::path path = Write("clocks.clf",
                               "FLASER 1 1.0 0 0 0 0 0 0 100.0 h 100.0\n"
@@ -521,7 +521,7 @@ TEST_F(TempDir, StreamsHaveTheirOwnClocks) {
   }
 }
 
-TEST_F(TempDir, LinesLongerThanTheBufferAreRead) {
+TEST_F(LogIo, LinesLongerThanTheBufferAreRead) {
   std::string line = "FLASER 100000";
   for (int i = 0; i < 100000; ++i) line += " 12.345";
   line += " 0 0 0 0 0 0 1 h 1\nODOM 1 2 3 0 0 0 2 h 2\n";
@@ -536,7 +536,7 @@ TEST_F(TempDir, LinesLongerThanTheBufferAreRead) {
   EXPECT_EQ(std::get<OdometryReading>(*odom).odom_T_robot, (Pose2{1.0, 2.0, 3.0}));
 }
 
-TEST_F(TempDir, BadParamValuesAndNonFinitePosesAreErrors) {
+TEST_F(LogIo, BadParamValuesAndNonFinitePosesAreErrors) {
   struct Case {
     const char* text;
     const char* field;
@@ -560,7 +560,7 @@ TEST_F(TempDir, BadParamValuesAndNonFinitePosesAreErrors) {
   }
 }
 
-TEST(RealLogs, Loop5NativeLog) {
+TEST(LogIoRealLogs, Loop5NativeLog) {
   const fs::path path = fs::path(DPSLAM_SHARED_DATA_DIR) / "dpslam/loop5.log";
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
   EXPECT_EQ(DetectLogFormat(path), LogFormat::kNative);
@@ -584,7 +584,7 @@ TEST(RealLogs, Loop5NativeLog) {
   EXPECT_EQ(stats.no_return_readings, 6726u);
 }
 
-TEST(RealLogs, AcesGzippedCarmenLog) {
+TEST(LogIoRealLogs, AcesGzippedCarmenLog) {
   const fs::path path = fs::path(DPSLAM_SHARED_DATA_DIR) / "carmen/aces-corrected.log.gz";
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
   EXPECT_EQ(DetectLogFormat(path), LogFormat::kCarmen);
