@@ -198,6 +198,12 @@ class CarmenReader final : public LogReader {
         Fail(kParamFrontLaserMaxRange, Quote(param.value) + " is not a positive range in metres");
       }
       front_laser_max_range_m_ = value;
+    } else if (param.name == kParamFrontLaserResolution) {
+      double value = 0.0;
+      if (!ParseDouble(param.value, value) || !(value > 0.0) || !std::isfinite(value)) {
+        Fail(kParamFrontLaserResolution, Quote(param.value) + " is not a positive angle in degrees");
+      }
+      front_laser_resolution_rad_ = value * std::numbers::pi / 180.0;
     } else if (param.name == kParamFrontLaserOffset) {
       double value = 0.0;
       if (!ParseDouble(param.value, value) || !std::isfinite(value)) {
@@ -245,6 +251,13 @@ class CarmenReader final : public LogReader {
     scan.kind = LaserMessageKind::kFlaser;
     RangesAt(2, n, scan.ranges_m, "range");
     SetHalfCircleBeams(scan);
+    // A stated resolution that disagrees with the 180-degree rule wins; the beams are then
+    // centred on the heading.
+    if (front_laser_resolution_rad_ && n > 1 &&
+        std::abs(*front_laser_resolution_rad_ - scan.angle_increment_rad) > 1e-6) {
+      scan.angle_increment_rad = *front_laser_resolution_rad_;
+      scan.start_angle_rad = -0.5 * static_cast<double>(n - 1) * scan.angle_increment_rad;
+    }
     scan.max_range_m = front_laser_max_range_m_;
     scan.robot_T_laser = Pose2{front_laser_offset_m_, 0.0, 0.0};
     scan.logged_laser_pose = PoseAt(n + 2, "x", "y", "theta");
@@ -321,6 +334,7 @@ class CarmenReader final : public LogReader {
   LogReadStats stats_;
   double front_laser_max_range_m_ = kDefaultFlaserMaxRange_m;
   double front_laser_offset_m_ = 0.0;
+  std::optional<double> front_laser_resolution_rad_;
   StreamClock laser_clock_;
   StreamClock odom_clock_;
   StreamClock truth_clock_;

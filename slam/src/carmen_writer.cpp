@@ -83,7 +83,11 @@ void CarmenWriter::Write(const LogRecord& record) {
         using T = std::decay_t<decltype(r)>;
         if constexpr (std::is_same_v<T, ParamRecord>) {
           CheckToken(r.name, "PARAM name");
-          if (r.value.empty()) throw std::invalid_argument("CarmenWriter: empty PARAM value");
+          if (r.value.empty() || r.value.find_first_of("\n\r") != std::string::npos ||
+              detail::IsSpace(r.value.front()) || detail::IsSpace(r.value.back())) {
+            throw std::invalid_argument("CarmenWriter: PARAM value '" + r.value +
+                                        "' is empty, holds a line break or starts/ends with space");
+          }
           line += "PARAM ";
           line += r.name;
           line += ' ';

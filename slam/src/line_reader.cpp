@@ -60,15 +60,18 @@ void LineSource::Fill() {
     }
     buffer_.resize(buffer_.size() * 2);
   }
+  // A read error is raised only once the lines read before it are used up, so that the message
+  // names the line where the damage starts.
+  if (!pending_error_.empty()) throw InputError(file_, line_number_ + 1, "", pending_error_);
   const unsigned room = static_cast<unsigned>(buffer_.size() - end_);
   const int got = gzread(Gz(gz_), buffer_.data() + end_, room);
   int error_number = Z_OK;
   const char* message = gzerror(Gz(gz_), &error_number);
   if (got < 0 || (error_number != Z_OK && error_number != Z_STREAM_END)) {
-    const std::string what = error_number == Z_BUF_ERROR
-                                 ? "gzip data ends early (truncated file)"
-                                 : std::string("read error: ") + (message ? message : "");
-    throw InputError(file_, line_number_ + 1, "", what);
+    pending_error_ = error_number == Z_BUF_ERROR
+                         ? "gzip data ends early (truncated file)"
+                         : std::string("read error: ") + (message ? message : "");
+    if (got <= 0) throw InputError(file_, line_number_ + 1, "", pending_error_);
   }
   if (got == 0) eof_ = true;
   end_ += static_cast<std::size_t>(got);

@@ -40,6 +40,7 @@ class LineSource {
   std::size_t begin_ = 0;
   std::size_t end_ = 0;
   int line_number_ = 0;
+  std::string pending_error_;
 };
 
 }  // namespace dpslam::detail

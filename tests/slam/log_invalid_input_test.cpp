@@ -62,7 +62,7 @@ const std::vector<InvalidCase>& Cases() {
       {"not_a_log.txt", Reader::kLog, 1,
        {"not_a_log.txt:1: keyword: ", "not a CARMEN or DP-SLAM log", "'hello'"}},
       {"binary_garbage.clf", Reader::kLog, 1, {"binary_garbage.clf:1: ", "binary data (byte 0x00"}},
-      {"truncated_gzip.clf.gz", Reader::kLog, -1, {"truncated_gzip.clf.gz:", "truncated"}},
+      {"truncated_gzip.clf.gz", Reader::kLog, -1, {"truncated_gzip.clf.gz:", "truncated"}},  // line: below
       {"no_such_file.clf", Reader::kLog, 0, {"no_such_file.clf: ", "no such file"}},
       {"tum_wrong_field_count.tum", Reader::kTum, 3,
        {"tum_wrong_field_count.tum:3: qw: ", "expected 8 fields, found 7"}},
@@ -104,6 +104,20 @@ TEST(InvalidInput, EveryFixtureGivesItsMessage) {
         EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
       }
     }
+  }
+}
+
+TEST(InvalidInput, TruncatedGzipIsReportedAfterTheLinesBeforeTheDamage) {
+  auto log = OpenLog(fs::path(DPSLAM_TEST_DATA_DIR) / "invalid/truncated_gzip.clf.gz");
+  std::size_t records = 0;
+  try {
+    while (log->Next()) ++records;
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    // The fixture is the first half of a gzipped 400-line ODOM log.
+    EXPECT_GT(records, 100u);
+    EXPECT_LT(records, 400u);
+    EXPECT_EQ(e.line(), static_cast<int>(records) + 1);
   }
 }
 

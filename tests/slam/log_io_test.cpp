@@ -352,6 +352,25 @@ TEST_F(LogIo, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   EXPECT_EQ(std::get<ParamRecord>(records[2]).stamp.ipc_timestamp_s, 2.0);
 }
 
+TEST_F(LogIo, StatedLaserResolutionOverridesTheHalfCircleRule) {
+  std::string ranges;
+  for (int i = 0; i < 180; ++i) ranges += " 2";
+  const fs::path path = Write("resolution.clf",
+                              "PARAM laser_front_laser_resolution 1.0 0 h 0\n"
+                              "FLASER 180" + ranges + " 0 0 0 0 0 0 1 h 1\n"
+                              "PARAM laser_front_laser_resolution 0.5 0 h 0\n"
+                              "FLASER 3 1 1 1 0 0 0 0 0 0 2 h 2\n");
+  auto reader = OpenLog(path);
+  const auto standard = NextScan(*reader);
+  ASSERT_TRUE(standard.has_value());  // 1 deg agrees with the rule for 180 beams: unchanged
+  EXPECT_EQ(standard->start_angle_rad, -std::numbers::pi / 2.0);
+  EXPECT_EQ(standard->angle_increment_rad, std::numbers::pi / 180.0);
+  const auto narrow = NextScan(*reader);
+  ASSERT_TRUE(narrow.has_value());  // 3 beams at 0.5 deg, centred
+  EXPECT_NEAR(narrow->BeamAngle(0), -0.5 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_NEAR(narrow->BeamAngle(2), 0.5 * std::numbers::pi / 180.0, 1e-15);
+}
+
 TEST_F(LogIo, SkipsAndCountsOtherMessagesCommentsAndBlankLines) {
   const fs::path path = Write("skips.log",
                               "# comment\n"
@@ -558,6 +577,43 @@ TEST_F(LogIo, BadParamValuesAndNonFinitePosesAreErrors) {
       EXPECT_EQ(e.line(), 1) << c.text;
     }
   }
+}
+
+TEST_F(LogIo, DamagedLogsGiveInputErrorsNeverCrashes) {
+  // Random byte edits of a valid log: every outcome is a clean read or an InputError.
+  const std::string text = WriteCarmen(RandomRecords(31, 12));
+  const std::string native = "Odometry 1 2 0.5\nLaser 5 1 2 3 4 5\nOdometry 1.5 2 0.5\nLaser 3 1 2 3\n";
+  Random random(99);
+  const std::string alphabet = " \n\t#-+.e0123456789nainfFLASERODOMPARAM\x01";
+  std::size_t errors = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    std::string damaged = trial % 3 == 0 ? native : text;
+    const std::size_t edits = 1 + random.Index(4);
+    for (std::size_t k = 0; k < edits; ++k) {
+      const std::size_t at = random.Index(damaged.size());
+      switch (random.Index(3)) {
+        case 0:
+          damaged[at] = alphabet[random.Index(alphabet.size())];
+          break;
+        case 1:
+          damaged.erase(at, 1 + random.Index(20));
+          break;
+        default:
+          damaged.insert(at, 1, alphabet[random.Index(alphabet.size())]);
+      }
+      if (damaged.empty()) damaged = "#";
+    }
+    const fs::path path = Write("damaged.clf", damaged);
+    try {
+      auto reader = OpenLog(path);
+      while (reader->Next()) {
+      }
+    } catch (const InputError& e) {
+      ++errors;
+      EXPECT_EQ(e.file(), path.string());
+    }
+  }
+  EXPECT_GT(errors, 100u);  // the edits do break most logs
 }
 
 TEST(LogIoRealLogs, Loop5NativeLog) {

@@ -15,7 +15,8 @@
 // - FLASER lines do not hold the beam geometry: beams are centred on the heading over 180 deg,
 //   start_angle = -pi/2, increment = pi/n for even n (180 beams: -90..+89 deg, as CARMEN) and
 //   pi/(n-1) for odd n (181 beams: -90..+90 deg); n = 1 is one beam straight ahead, n = 0 an
-//   empty scan. max_range_m is the value of the last `PARAM robot_front_laser_max` before the
+//   empty scan. If a `PARAM laser_front_laser_resolution` (degrees) states another increment,
+//   that increment is used and the beams are centred on the heading instead. max_range_m is the value of the last `PARAM robot_front_laser_max` before the
 //   scan, else kDefaultFlaserMaxRange_m (81.91 m, the SICK's "no return" value). The first pose
 //   triple goes to LaserScan::logged_laser_pose, the odometry triple to odom_T_robot
 //   (has_odometry = true). robot_T_laser = (robot_frontlaser_offset, 0, 0) from the last
@@ -56,9 +57,10 @@ inline constexpr double kDefaultFlaserMaxRange_m = 81.91;
 inline constexpr double kNativeMaxRange_m = 8.18;
 // How far an ipc timestamp may go back within one message stream before it is an error, seconds.
 inline constexpr double kLogTimeTolerance_s = 1.0;
-// PARAM names the CARMEN reader interprets (the simulator writes both).
+// PARAM names the CARMEN reader interprets (the simulator writes the first two).
 inline constexpr const char* kParamFrontLaserMaxRange = "robot_front_laser_max";  // metres
 inline constexpr const char* kParamFrontLaserOffset = "robot_frontlaser_offset";  // metres, +x
+inline constexpr const char* kParamFrontLaserResolution = "laser_front_laser_resolution";  // deg
 
 enum class LogFormat {
   kAuto,    // decide from the content (see DetectLogFormat)
