@@ -1,6 +1,8 @@
 # dpslam::eval: metrics against ground truth (DESIGN.md section 6). Depends on dpslam::slam.
 add_library(dpslam_eval
-  src/placeholder.cpp
+  src/distance_transform.cpp
+  src/map_metrics.cpp
+  src/trajectory_metrics.cpp
 )
 add_library(dpslam::eval ALIAS dpslam_eval)
 target_include_directories(dpslam_eval

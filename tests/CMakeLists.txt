@@ -28,3 +28,7 @@ endfunction()
 dpslam_add_test(slam_core_test
   SOURCES slam/pose_test.cpp slam/atomic_file_test.cpp
   LIBS dpslam::slam)
+
+dpslam_add_test(eval_metrics_test
+  SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
+  LIBS dpslam::eval)
