@@ -32,3 +32,7 @@ dpslam_add_test(slam_core_test
 dpslam_add_test(eval_metrics_test
   SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
   LIBS dpslam::eval)
+
+dpslam_add_test(eval_report_test
+  SOURCES eval/report_test.cpp
+  LIBS dpslam_report)

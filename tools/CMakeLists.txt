@@ -1,5 +1,6 @@
 # dpslam_report: pictures and reports for the tools (OpenCV lives here, not in the libraries).
 add_library(dpslam_report
+  report/html_report.cpp
   report/map_image.cpp
   report/plots.cpp
 )
