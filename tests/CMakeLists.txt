@@ -43,3 +43,10 @@ dpslam_add_test(eval_metrics_test
 dpslam_add_test(eval_report_test
   SOURCES eval/report_test.cpp
   LIBS dpslam_report)
+
+# Runs the built dpslam binary on tests/data/eval/.
+dpslam_add_test(eval_cli_test
+  SOURCES eval/eval_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(eval_cli_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(eval_cli_test dpslam)

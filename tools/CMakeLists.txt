@@ -12,7 +12,9 @@ dpslam_set_warnings(dpslam_report)
 
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
+  cli/eval_job.cpp
   cli/main.cpp
+  cli/map_yaml.cpp
   cli/progress.cpp
   cli/verb_eval.cpp
   cli/verb_info.cpp
@@ -22,5 +24,5 @@ add_executable(dpslam
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json)
+                                     nlohmann_json::nlohmann_json yaml-cpp)
 dpslam_set_warnings(dpslam)

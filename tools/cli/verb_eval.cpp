@@ -1,11 +1,60 @@
+// `dpslam eval`: scores a trajectory (and a map) against ground truth or relations
+// (DESIGN.md sections 2 and 6), prints a table and writes the metrics as JSON.
+
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "cli/eval_job.hpp"
+#include "cli/exit_codes.hpp"
 #include "cli/verbs.hpp"
+#include "dpslam/atomic_file.hpp"
 
 namespace dpslam::cli {
 
 VerbMain AddEvalVerb(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("eval", "(not built yet)");
-  command->allow_extras();
-  return [] { return NotBuiltYet("eval"); };
+  CLI::App* command = app.add_subcommand(
+      "eval",
+      "Score a trajectory against ground truth (--truth) or relations (--relations), and a map "
+      "against a truth map (--map --truth-map) or its own scans (--map --log: crispness)");
+  auto options = std::make_shared<EvalJobOptions>();
+  auto json_path = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
+  command->add_option("--estimate", options->estimate_path, "estimated trajectory (TUM)")
+      ->required();
+  command->add_option("--truth", options->truth_path, "true trajectory (TUM)");
+  command->add_option("--relations", options->relations_path,
+                      "relations file (Kümmerle et al. 2009: t1 t2 x y z roll pitch yaw)");
+  command->add_option("--odometry", options->odometry_path,
+                      "raw odometry trajectory (TUM), for the odometry ATE and drift");
+  command->add_option("--map", options->map_path, "estimated map (map_server YAML)");
+  command->add_option("--truth-map", options->truth_map_path,
+                      "ground-truth raster (map_server YAML)");
+  command->add_option("--log", options->log_path,
+                      "the log the map was built from, for the crispness of --map");
+  command->add_option("--json", *json_path, "write the metrics to this JSON file");
+  command->add_option("--loop-radius", options->loop_closure.revisit_radius_m,
+                      "loop closure: revisit radius in metres")
+      ->capture_default_str();
+  command->add_option("--loop-min-travel", options->loop_closure.min_travel_m,
+                      "loop closure: metres of travel between the two visits")
+      ->capture_default_str();
+  command->add_flag("--quiet", *quiet, "print no table");
+  return [options, json_path, quiet]() {
+    if (const std::string problem = CheckEvalOptions(*options); !problem.empty()) {
+      fmt::print(stderr, "dpslam eval: {}\n", problem);
+      return kExitBadUsage;
+    }
+    const EvalResult result = RunEval(*options);
+    for (const std::string& warning : result.warnings) {
+      fmt::print(stderr, "warning: {}\n", warning);
+    }
+    if (!*quiet) fmt::print("{}", FormatMetricsTable(result));
+    if (!json_path->empty()) WriteFileAtomically(*json_path, MetricsToJson(result.metrics));
+    return kExitOk;
+  };
 }
 
 }  // namespace dpslam::cli

@@ -1,0 +1,224 @@
+#include "cli/eval_job.hpp"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <stdexcept>
+
+#include "cli/map_yaml.hpp"
+#include "dpslam/log_io.hpp"
+
+namespace dpslam::cli {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+std::optional<double> Count(std::size_t n) { return static_cast<double>(n); }
+
+// Keys whose values are counts, printed and written as integers.
+bool IsCountKey(const std::string& key) {
+  for (const char* suffix : {"_count", "_unmatched", "_skipped", "_endpoints"}) {
+    const std::string s(suffix);
+    if (key.size() >= s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Pairs every scan of the log with the estimate's pose at its timestamp (or index, for logs
+// without timestamps: the trajectory is then stamped with scan indices) and scores crispness.
+dpeval::CrispnessResult LogCrispness(const std::filesystem::path& log_path,
+                                     const Trajectory& estimate, const OccupancyImage& map,
+                                     std::size_t& scans_without_pose) {
+  std::unique_ptr<LogReader> reader = OpenLog(log_path);
+  std::vector<LaserScan> scans;
+  std::vector<Pose2> poses;
+  while (std::optional<LaserScan> scan = NextScan(*reader)) {
+    const std::optional<Pose2> pose = dpeval::PoseAt(estimate, scan->stamp.ipc_timestamp_s);
+    if (!pose) {
+      ++scans_without_pose;
+      continue;
+    }
+    scans.push_back(std::move(*scan));
+    poses.push_back(*pose);
+  }
+  return dpeval::ComputeCrispness(map, scans, poses);
+}
+
+}  // namespace
+
+std::optional<double> EvalResult::Get(const std::string& key) const {
+  for (const report::MetricEntry& m : metrics) {
+    if (m.first == key) return m.second;
+  }
+  return std::nullopt;
+}
+
+std::string CheckEvalOptions(const EvalJobOptions& o) {
+  if (o.estimate_path.empty()) return "--estimate is required";
+  if (o.truth_path.empty() && o.relations_path.empty() && o.log_path.empty()) {
+    return "give --truth or --relations (or --log with --map for crispness)";
+  }
+  if (!o.odometry_path.empty() && o.truth_path.empty()) return "--odometry needs --truth";
+  if (!o.map_path.empty() && o.truth_map_path.empty() && o.log_path.empty()) {
+    return "--map needs --truth-map (map metrics) or --log (crispness)";
+  }
+  if (!o.truth_map_path.empty() && o.map_path.empty()) return "--truth-map needs --map";
+  if (!o.log_path.empty() && o.map_path.empty()) return "--log needs --map";
+  return "";
+}
+
+EvalResult RunEval(const EvalJobOptions& options) {
+  if (const std::string problem = CheckEvalOptions(options); !problem.empty()) {
+    throw std::invalid_argument(problem);
+  }
+  EvalResult result;
+  result.estimate = ReadTum(options.estimate_path);
+  if (result.estimate.empty()) result.warnings.push_back("the estimate has no poses");
+  std::vector<Relation> relations;
+  if (!options.relations_path.empty()) relations = ReadRelations(options.relations_path);
+  if (!options.truth_path.empty()) result.truth = ReadTum(options.truth_path);
+  if (!options.odometry_path.empty()) result.odometry = ReadTum(options.odometry_path);
+  if (!options.map_path.empty()) result.estimate_map = LoadMapYaml(options.map_path);
+  if (!options.truth_map_path.empty()) result.truth_map = LoadMapYaml(options.truth_map_path);
+
+  auto& m = result.metrics;
+  const bool have_truth = !options.truth_path.empty();
+  if (have_truth) {
+    result.matching = dpeval::MatchByTimestamp(result.estimate, result.truth);
+    if (result.matching->pairs.empty()) {
+      result.warnings.push_back(
+          "no truth timestamp lies within the estimate's time range: are both stamped alike?");
+    } else if (result.matching->unmatched > 0) {
+      result.warnings.push_back(fmt::format("{} truth poses lie outside the estimate's time range",
+                                            result.matching->unmatched));
+    }
+    result.ate = dpeval::ComputeAte(*result.matching);
+    result.map_alignment = result.ate->alignment;
+    result.estimate_errors = dpeval::ErrorsOverTime(*result.matching);
+    result.loop_closure = dpeval::ComputeLoopClosureError(*result.matching, options.loop_closure);
+    result.drift = dpeval::ComputeDrift(*result.matching);
+    if (!options.odometry_path.empty()) {
+      result.odometry_matching = dpeval::MatchByTimestamp(result.odometry, result.truth);
+      result.odometry_ate = dpeval::ComputeAte(*result.odometry_matching);
+      result.odometry_drift = dpeval::ComputeDrift(*result.odometry_matching);
+      result.odometry_errors = dpeval::ErrorsOverTime(*result.odometry_matching);
+    }
+    const dpeval::AteResult& ate = *result.ate;
+    m.emplace_back("ate_rmse_m", ate.rmse_m);
+    m.emplace_back("ate_max_m", ate.max_m);
+    m.emplace_back("ate_mean_m", ate.mean_m);
+    m.emplace_back("ate_aligned_rmse_m", ate.aligned_rmse_m);
+    m.emplace_back("ate_aligned_max_m", ate.aligned_max_m);
+    m.emplace_back("ate_heading_rmse_deg", ate.heading_rmse_deg);
+    m.emplace_back("ate_count", Count(ate.count));
+    m.emplace_back("ate_unmatched", Count(result.matching->unmatched));
+    m.emplace_back("odometry_ate_rmse_m",
+                   result.odometry_ate ? result.odometry_ate->rmse_m : std::nullopt);
+    m.emplace_back("odometry_ate_max_m",
+                   result.odometry_ate ? result.odometry_ate->max_m : std::nullopt);
+    m.emplace_back("odometry_ate_aligned_rmse_m",
+                   result.odometry_ate ? result.odometry_ate->aligned_rmse_m : std::nullopt);
+  }
+  if (!options.relations_path.empty()) {
+    result.relations = dpeval::ComputeRelationsError(result.estimate, relations);
+    if (result.relations->count == 0) {
+      result.warnings.push_back("no relation lies within the estimate's time range");
+    }
+    const dpeval::RelationsResult& r = *result.relations;
+    m.emplace_back("relations_trans_mean_m", r.trans_mean_m);
+    m.emplace_back("relations_trans_std_m", r.trans_std_m);
+    m.emplace_back("relations_rot_mean_deg", r.rot_mean_deg);
+    m.emplace_back("relations_rot_std_deg", r.rot_std_deg);
+    m.emplace_back("relations_count", Count(r.count));
+    m.emplace_back("relations_skipped", Count(r.skipped));
+  }
+  if (have_truth) {
+    const dpeval::LoopClosureResult& lc = *result.loop_closure;
+    m.emplace_back("loop_closure_error_mean_m", lc.trans_mean_m);
+    m.emplace_back("loop_closure_error_max_m", lc.trans_max_m);
+    m.emplace_back("loop_closure_rot_error_mean_deg", lc.rot_mean_deg);
+    m.emplace_back("loop_closure_rot_error_max_deg", lc.rot_max_deg);
+    m.emplace_back("loop_closure_count", Count(lc.events.size()));
+    m.emplace_back("drift_per_100m_odometry",
+                   result.odometry_drift ? result.odometry_drift->per_100m : std::nullopt);
+    m.emplace_back("drift_per_100m_slam", result.drift->per_100m);
+    m.emplace_back("final_error_m", result.drift->final_error_m);
+    m.emplace_back("distance_travelled_m", result.drift->distance_travelled_m);
+    m.emplace_back("alignment_x_m", result.map_alignment.x);
+    m.emplace_back("alignment_y_m", result.map_alignment.y);
+    m.emplace_back("alignment_yaw_deg", result.map_alignment.theta * kRadToDeg);
+  }
+  if (have_truth || result.truth_map) {
+    if (result.estimate_map && result.truth_map) {
+      result.map = dpeval::ComputeMapMetrics(*result.estimate_map, *result.truth_map,
+                                             result.map_alignment, options.map_metrics);
+    }
+    const bool map = result.map.has_value();
+    m.emplace_back("map_precision", map ? result.map->precision : std::nullopt);
+    m.emplace_back("map_recall", map ? result.map->recall : std::nullopt);
+    m.emplace_back("map_f1", map ? result.map->f1 : std::nullopt);
+    m.emplace_back("map_ghost_share", map ? result.map->ghost_share : std::nullopt);
+  }
+  if (!options.log_path.empty()) {
+    std::size_t scans_without_pose = 0;
+    result.crispness =
+        LogCrispness(options.log_path, result.estimate, *result.estimate_map, scans_without_pose);
+    if (scans_without_pose > 0) {
+      result.warnings.push_back(
+          fmt::format("{} scans of the log have no estimate pose at their time (skipped)",
+                      scans_without_pose));
+    }
+    m.emplace_back("crispness_m", result.crispness->mean_m);
+    m.emplace_back("crispness_median_m", result.crispness->median_m);
+    m.emplace_back("crispness_endpoints", Count(result.crispness->endpoints));
+  }
+  return result;
+}
+
+std::string FormatMetricsTable(const EvalResult& result) {
+  std::string out;
+  if (result.matching) {
+    out += fmt::format("matched {} truth poses ({} exact, {} interpolated), {} outside the estimate\n",
+                       result.matching->pairs.size(), result.matching->exact,
+                       result.matching->interpolated, result.matching->unmatched);
+  }
+  if (result.relations) {
+    out += fmt::format("scored {} relations, {} outside the estimate\n", result.relations->count,
+                       result.relations->skipped);
+  }
+  std::size_t width = 6;
+  for (const report::MetricEntry& e : result.metrics) width = std::max(width, e.first.size());
+  out += fmt::format("{:<{}}  {:>12}\n", "metric", width, "value");
+  out += fmt::format("{:-<{}}  {:->12}\n", "", width, "");
+  for (const report::MetricEntry& e : result.metrics) {
+    std::string value = "n/a";
+    if (e.second) {
+      const double v = *e.second;
+      value = IsCountKey(e.first) ? fmt::format("{:.0f}", v) : fmt::format("{:.4f}", v);
+    }
+    out += fmt::format("{:<{}}  {:>12}\n", e.first, width, value);
+  }
+  return out;
+}
+
+std::string MetricsToJson(const std::vector<report::MetricEntry>& metrics) {
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  for (const report::MetricEntry& e : metrics) {
+    if (e.second && std::isfinite(*e.second)) {
+      if (IsCountKey(e.first)) {
+        json[e.first] = static_cast<long long>(std::llround(*e.second));
+      } else {
+        json[e.first] = *e.second;
+      }
+    } else {
+      json[e.first] = nullptr;
+    }
+  }
+  return json.dump(2) + "\n";
+}
+
+}  // namespace dpslam::cli
