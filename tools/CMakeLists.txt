@@ -13,6 +13,7 @@ dpslam_set_warnings(dpslam_report)
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
   cli/eval_job.cpp
+  cli/eval_report.cpp
   cli/main.cpp
   cli/map_yaml.cpp
   cli/progress.cpp

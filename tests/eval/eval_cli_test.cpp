@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <sys/wait.h>
@@ -109,6 +110,36 @@ TEST(EvalCliTest, KeysFollowTheInputsGiven) {
   EXPECT_TRUE(t["odometry_ate_rmse_m"].is_null());
   EXPECT_TRUE(t["map_f1"].is_null());
   std::filesystem::remove(truth_json);
+}
+
+TEST(EvalCliTest, ReportWritesTheHtmlAndPictures) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "dpslam_eval_cli_report";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string common = "eval --quiet --estimate " + kData + "estimate.tum --truth " + kData +
+                             "truth.tum --odometry " + kData + "odometry.tum --map " + kData +
+                             "map.yaml --truth-map " + kData + "world.yaml --report " + dir.string();
+  const CommandRun run = RunDpslam(common + " --events " + kData + "events.csv");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* name : {"report.html", "trajectories.png", "errors.png", "map_over_truth.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  }
+  std::ifstream in(dir / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<tr><td>map_f1</td><td class=\"num\">1</td>"), std::string::npos);
+  std::size_t images = 0;
+  for (std::size_t at = html.find("data:image/png;base64,"); at != std::string::npos;
+       at = html.find("data:image/png;base64,", at + 1)) {
+    ++images;
+  }
+  EXPECT_EQ(images, 3u);
+  // An events file with a time that is not a number: exit 1 naming file, line and column.
+  const std::filesystem::path bad_events = dir / "bad_events.csv";
+  std::ofstream(bad_events) << "time_s,kind,magnitude\n1.0,slip,0.2\nsoon,bump,0.1\n";
+  const CommandRun bad = RunDpslam(common + " --events " + bad_events.string());
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("bad_events.csv:3: time_s"), std::string::npos) << bad.output;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(EvalCliTest, BadFilesExitOneAndBadUsageTwo) {

@@ -124,8 +124,8 @@ TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
   EXPECT_TRUE(IsPng(errors));
   EXPECT_TRUE(IsPng(overlay));
 
-  // Kept for looking at: build/<preset>/report_test_out/.
-  const std::filesystem::path out = std::filesystem::current_path() / "build" / "report_test_out";
+  // Kept for looking at: $TMPDIR/dpslam_report_test/.
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "dpslam_report_test";
   std::filesystem::create_directories(out);
   WritePngFile(out / "trajectories.png", trajectories);
   WritePngFile(out / "errors.png", errors);
@@ -136,11 +136,14 @@ TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
   inputs.facts = {{"seed", "7"}};
   inputs.metrics = {{"ate_rmse_m", 0.0412}, {"map_f1", 0.93}, {"map_recall", std::nullopt}};
   inputs.expect = {{"ate_rmse_m", 0.05}, {"map_f1", 0.95}, {"drift_per_100m_slam", 2.0}};
-  inputs.figures = {{"Trajectories", "truth, estimate, odometry", trajectories},
-                    {"Error over time", "rare events dashed", errors},
-                    {"Map over truth", "", overlay}};
+  inputs.figures = {{"Trajectories", "truth, estimate, odometry", trajectories,
+                     {"ate_rmse_m"}, "trajectories.png"},
+                    {"Error over time", "rare events dashed", errors, {}, "errors.png"},
+                    {"Map over truth", "", overlay, {"map_f1", "map_recall"}, ""}};
   const std::string html = RenderReportHtml(inputs);
-  WriteReportHtml(out / "report.html", inputs);
+  WriteReportFiles(out, inputs);
+  EXPECT_TRUE(std::filesystem::exists(out / "trajectories.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "errors.png"));
   EXPECT_NE(html.find("<!DOCTYPE html>"), std::string::npos);
   EXPECT_NE(html.find("loop &lt;small&gt; &amp; quick"), std::string::npos);
   EXPECT_EQ(html.find("<small>"), std::string::npos);
@@ -154,6 +157,11 @@ TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
   EXPECT_NE(html.find("<tr><td>drift_per_100m_slam</td><td class=\"num\">missing</td>"),
             std::string::npos);
   EXPECT_NE(html.find("2 of 3 expectations failed"), std::string::npos);
+  // The figures' own tables repeat their metrics with the bounds: ate_rmse_m twice in all.
+  const std::string ate_row = "<tr><td>ate_rmse_m</td><td class=\"num\">0.0412</td>";
+  const std::size_t first = html.find(ate_row);
+  ASSERT_NE(first, std::string::npos);
+  EXPECT_NE(html.find(ate_row, first + 1), std::string::npos);
   for (const auto* png : {&trajectories, &errors, &overlay}) {
     EXPECT_NE(html.find("src=\"data:image/png;base64," + Base64Encode(*png) + "\""),
               std::string::npos);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/eval_job.hpp"
+#include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/atomic_file.hpp"
@@ -22,6 +23,8 @@ VerbMain AddEvalVerb(CLI::App& app) {
   auto options = std::make_shared<EvalJobOptions>();
   auto json_path = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
+  auto report_dir = std::make_shared<std::string>();
+  auto events_path = std::make_shared<std::string>();
   command->add_option("--estimate", options->estimate_path, "estimated trajectory (TUM)")
       ->required();
   command->add_option("--truth", options->truth_path, "true trajectory (TUM)");
@@ -41,8 +44,16 @@ VerbMain AddEvalVerb(CLI::App& app) {
   command->add_option("--loop-min-travel", options->loop_closure.min_travel_m,
                       "loop closure: metres of travel between the two visits")
       ->capture_default_str();
+  command->add_option("--report", *report_dir,
+                      "also write DIR/report.html and its pictures (DIR must exist)");
+  command->add_option("--events", *events_path,
+                      "the simulator's events.csv, marked on the error plot of --report");
   command->add_flag("--quiet", *quiet, "print no table");
-  return [options, json_path, quiet]() {
+  return [options, json_path, quiet, report_dir, events_path]() {
+    if (!events_path->empty() && report_dir->empty()) {
+      fmt::print(stderr, "dpslam eval: --events needs --report\n");
+      return kExitBadUsage;
+    }
     if (const std::string problem = CheckEvalOptions(*options); !problem.empty()) {
       fmt::print(stderr, "dpslam eval: {}\n", problem);
       return kExitBadUsage;
@@ -53,6 +64,23 @@ VerbMain AddEvalVerb(CLI::App& app) {
     }
     if (!*quiet) fmt::print("{}", FormatMetricsTable(result));
     if (!json_path->empty()) WriteFileAtomically(*json_path, MetricsToJson(result.metrics));
+    if (!report_dir->empty()) {
+      RunReportOptions report;
+      report.facts.emplace_back("estimate", options->estimate_path.string());
+      for (const auto& [name, path] :
+           {std::pair<const char*, const std::filesystem::path*>{"truth", &options->truth_path},
+            {"relations", &options->relations_path},
+            {"odometry", &options->odometry_path},
+            {"map", &options->map_path},
+            {"truth map", &options->truth_map_path},
+            {"log", &options->log_path}}) {
+        if (!path->empty()) report.facts.emplace_back(name, path->string());
+      }
+      if (!events_path->empty()) report.events = ReadEventsCsv(*events_path);
+      report::ReportInputs inputs = MakeRunReport(result, report);
+      inputs.title = "dpslam eval report";
+      report::WriteReportFiles(*report_dir, inputs);
+    }
     return kExitOk;
   };
 }

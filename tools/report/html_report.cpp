@@ -48,6 +48,21 @@ std::string FormatValue(const std::optional<double>& value) {
   return fmt::format("{:.4g}", v);
 }
 
+// One table row: metric, value ("missing" when `value` is null), its bounds and verdicts.
+std::string MetricRow(const std::string& metric, const std::optional<double>* value,
+                      const std::vector<BoundCheck>& checks) {
+  std::string bounds, results;
+  for (const BoundCheck& c : checks) {
+    if (c.metric != metric) continue;
+    if (!bounds.empty()) bounds += "<br>", results += "<br>";
+    bounds += fmt::format("{} {}", c.lower ? "&ge;" : "&le;", FormatValue(c.bound));
+    results += c.pass ? "<span class=\"pass\">pass</span>" : "<span class=\"fail\">FAIL</span>";
+  }
+  return fmt::format(
+      "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
+      Escape(metric), value != nullptr ? FormatValue(*value) : "missing", bounds, results);
+}
+
 constexpr const char* kStyle = R"(
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
        max-width: 1000px; color: #222; line-height: 1.4; }
@@ -61,9 +76,10 @@ table.metrics td.num { text-align: right; font-variant-numeric: tabular-nums; }
 .pass { color: #1a7f37; font-weight: bold; }
 .fail { color: #cf222e; font-weight: bold; }
 .verdict { font-size: 1.1em; margin: 0.8em 0; }
-figure { margin: 1em 0; }
-figure img { max-width: 100%; border: 1px solid #ddd; }
-figcaption { color: #555; font-size: 0.9em; }
+figure { margin: 1em 0; display: flex; flex-wrap: wrap; gap: 1em; align-items: flex-start; }
+figure img { max-width: 760px; width: 100%; border: 1px solid #ddd; }
+figure table.metrics { font-size: 0.9em; }
+figcaption { color: #555; font-size: 0.9em; flex-basis: 100%; }
 )";
 
 }  // namespace
@@ -169,29 +185,13 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   html += "<h2>Metrics</h2>\n<table class=\"metrics\">\n";
   html += "<tr><th>metric</th><th>value</th><th>bound</th><th>result</th></tr>\n";
   std::set<std::string> shown;
-  auto bound_cells = [&](const std::string& metric) {
-    std::string cells, results;
-    for (const BoundCheck& c : checks) {
-      if (c.metric != metric) continue;
-      if (!cells.empty()) cells += "<br>", results += "<br>";
-      cells += fmt::format("{} {}", c.lower ? "&ge;" : "&le;", FormatValue(c.bound));
-      results += c.pass ? "<span class=\"pass\">pass</span>" : "<span class=\"fail\">FAIL</span>";
-    }
-    return std::make_pair(cells, results);
-  };
   for (const MetricEntry& m : inputs.metrics) {
-    const auto [cells, results] = bound_cells(m.first);
-    html += fmt::format(
-        "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
-        Escape(m.first), FormatValue(m.second), cells, results);
+    html += MetricRow(m.first, &m.second, checks);
     shown.insert(m.first);
   }
   for (const BoundCheck& c : checks) {  // bounds on metrics that were not computed
     if (shown.count(c.metric) != 0) continue;
-    const auto [cells, results] = bound_cells(c.metric);
-    html += fmt::format(
-        "<tr><td>{}</td><td class=\"num\">missing</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
-        Escape(c.metric), cells, results);
+    html += MetricRow(c.metric, nullptr, checks);
     shown.insert(c.metric);
   }
   html += "</table>\n";
@@ -201,6 +201,14 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
                         Escape(figure.heading), Escape(figure.heading));
     html += Base64Encode(figure.png);
     html += "\">\n";
+    if (!figure.metric_keys.empty()) {
+      html += "<table class=\"metrics\">\n";
+      html += "<tr><th>metric</th><th>value</th><th>bound</th><th>result</th></tr>\n";
+      for (const std::string& key : figure.metric_keys) {
+        html += MetricRow(key, FindMetric(inputs.metrics, key), checks);
+      }
+      html += "</table>\n";
+    }
     if (!figure.caption.empty()) {
       html += fmt::format("<figcaption>{}</figcaption>\n", Escape(figure.caption));
     }
@@ -212,6 +220,17 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
 
 void WriteReportHtml(const std::filesystem::path& path, const ReportInputs& inputs) {
   WriteFileAtomically(path, RenderReportHtml(inputs));
+}
+
+void WriteReportFiles(const std::filesystem::path& dir, const ReportInputs& inputs) {
+  for (const ReportFigure& figure : inputs.figures) {
+    if (figure.file_name.empty()) continue;
+    WriteFileAtomically(
+        dir / figure.file_name,
+        std::string_view(reinterpret_cast<const char*>(figure.png.data()), figure.png.size()),
+        true);
+  }
+  WriteReportHtml(dir / "report.html", inputs);
 }
 
 }  // namespace dpslam::report

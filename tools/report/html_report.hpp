@@ -46,11 +46,14 @@ std::vector<BoundCheck> CheckBounds(const std::vector<MetricEntry>& metrics,
 // True when every check passes (also when there are none).
 bool AllPass(const std::vector<BoundCheck>& checks);
 
-// A picture for the report: PNG bytes with a heading and a caption.
+// A picture for the report: PNG bytes with a heading, a caption, and the metrics it shows
+// (listed beside it with their bounds and verdicts).
 struct ReportFigure {
   std::string heading;
   std::string caption;
   std::vector<std::uint8_t> png;
+  std::vector<std::string> metric_keys;  // shown beside the picture, in this order
+  std::string file_name;                 // e.g. "trajectories.png", for WriteReportFiles
 };
 
 struct ReportInputs {
@@ -64,10 +67,15 @@ struct ReportInputs {
 
 // The whole report as one HTML5 document: title, scenario name, facts, a verdict line, the
 // metrics table (metric / value / bound / pass-fail; bounds whose metric is absent get their
-// own rows), then the figures as <img src="data:image/png;base64,...">. Text is HTML-escaped.
+// own rows), then the figures as <img src="data:image/png;base64,..."> each with a small table
+// of its metrics and their bounds beside it. Text is HTML-escaped.
 std::string RenderReportHtml(const ReportInputs& inputs);
 
 // Renders and writes the report to `path` atomically.
 void WriteReportHtml(const std::filesystem::path& path, const ReportInputs& inputs);
+
+// Writes `dir`/report.html and every figure that has a file_name as `dir`/file_name (PNG),
+// each atomically.
+void WriteReportFiles(const std::filesystem::path& dir, const ReportInputs& inputs);
 
 }  // namespace dpslam::report
