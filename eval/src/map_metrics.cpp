@@ -196,6 +196,9 @@ CrispnessResult ComputeCrispness(const OccupancyImage& map, std::span<const Lase
   const auto middle = distances_m.begin() + static_cast<std::ptrdiff_t>(distances_m.size() / 2);
   std::nth_element(distances_m.begin(), middle, distances_m.end());
   result.median_m = *middle;
+  if (distances_m.size() % 2 == 0) {  // the mean of the two middle values
+    result.median_m = 0.5 * (*middle + *std::max_element(distances_m.begin(), middle));
+  }
   return result;
 }
 

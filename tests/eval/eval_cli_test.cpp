@@ -142,6 +142,20 @@ TEST(EvalCliTest, ReportWritesTheHtmlAndPictures) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(EvalCliTest, CrispnessFromANativeLog) {
+  // Two scans with one return each: one ends in the wall, one 0.5 m short of it.
+  const std::filesystem::path json_path = TempJson("crisp");
+  const CommandRun run = RunDpslam("eval --quiet --estimate " + kData +
+                                   "crisp_estimate.tum --map " + kData + "crisp_map.yaml --log " +
+                                   kData + "crisp.log --json " + json_path.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json m = ReadJson(json_path);
+  EXPECT_NEAR(m["crispness_m"].get<double>(), 0.25, 1e-9);
+  EXPECT_EQ(m["crispness_endpoints"].get<int>(), 2);
+  EXPECT_FALSE(m.contains("ate_rmse_m"));
+  std::filesystem::remove(json_path);
+}
+
 TEST(EvalCliTest, BadFilesExitOneAndBadUsageTwo) {
   const CommandRun bad = RunDpslam("eval --estimate " + kData + "bad.tum --truth " + kData + "truth.tum");
   EXPECT_EQ(bad.exit_code, 1) << bad.output;

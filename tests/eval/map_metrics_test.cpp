@@ -229,6 +229,7 @@ TEST(CrispnessTest, EndpointDistancesToTheNearestWall) {
   EXPECT_EQ(c.no_return, 1u);
   EXPECT_EQ(c.outside_map, 1u);
   EXPECT_NEAR(*c.mean_m, 0.25, 1e-12);
+  EXPECT_NEAR(*c.median_m, 0.25, 1e-12);
   // The laser mounted 0.5 m ahead: the first beam now ends 0.5 m past the wall.
   std::vector<LaserScan> mounted = scans;
   mounted[0].robot_T_laser = Pose2{0.5, 0.0, 0.0};

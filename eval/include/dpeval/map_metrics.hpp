@@ -76,7 +76,7 @@ struct CrispnessResult {
   std::size_t no_return = 0;        // beams skipped as no return
   std::size_t outside_map = 0;      // endpoints outside the map raster (skipped)
   std::optional<double> mean_m;     // mean distance to the nearest occupied cell centre
-  std::optional<double> median_m;
+  std::optional<double> median_m;   // of the same distances
 };
 
 // Crispness (DESIGN.md section 6): the mean distance, in metres, of the scan endpoints placed
