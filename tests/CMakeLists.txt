@@ -40,3 +40,18 @@ dpslam_add_test(slam_log_info_cli_test
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(slam_log_info_cli_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(slam_log_info_cli_test dpslam)
+
+dpslam_add_test(eval_metrics_test
+  SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
+  LIBS dpslam::eval)
+
+dpslam_add_test(eval_report_test
+  SOURCES eval/report_test.cpp
+  LIBS dpslam_report)
+
+# Runs the built dpslam binary on tests/data/eval/.
+dpslam_add_test(eval_cli_test
+  SOURCES eval/eval_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(eval_cli_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(eval_cli_test dpslam)

@@ -1,5 +1,6 @@
 # dpslam_report: pictures and reports for the tools (OpenCV lives here, not in the libraries).
 add_library(dpslam_report
+  report/html_report.cpp
   report/map_image.cpp
   report/plots.cpp
 )
@@ -11,7 +12,10 @@ dpslam_set_warnings(dpslam_report)
 
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
+  cli/eval_job.cpp
+  cli/eval_report.cpp
   cli/main.cpp
+  cli/map_yaml.cpp
   cli/progress.cpp
   cli/verb_eval.cpp
   cli/verb_info.cpp
@@ -21,5 +25,5 @@ add_executable(dpslam
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json)
+                                     nlohmann_json::nlohmann_json yaml-cpp)
 dpslam_set_warnings(dpslam)
