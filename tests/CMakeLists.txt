@@ -28,3 +28,8 @@ endfunction()
 dpslam_add_test(slam_core_test
   SOURCES slam/pose_test.cpp slam/atomic_file_test.cpp
   LIBS dpslam::slam)
+
+dpslam_add_test(sim_test
+  SOURCES sim/kinematics_test.cpp sim/laser_test.cpp sim/odometry_test.cpp sim/events_test.cpp
+          sim/determinism_test.cpp sim/world_scenario_test.cpp
+  LIBS dpslam::sim)

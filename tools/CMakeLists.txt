@@ -18,8 +18,18 @@ add_executable(dpslam
   cli/verb_map.cpp
   cli/verb_run.cpp
   cli/verb_simulate.cpp
+  cli/simulate_job.cpp
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
                                      nlohmann_json::nlohmann_json)
 dpslam_set_warnings(dpslam)
+
+# Benchmarks (Google Benchmark); numbers go to BENCHMARKS.md, never into tests (DESIGN.md 7).
+if(DPSLAM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(dpslam_sim_bench bench/sim_bench.cpp)
+  target_compile_definitions(dpslam_sim_bench PRIVATE DPSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(dpslam_sim_bench PRIVATE dpslam::sim benchmark::benchmark)
+  dpslam_set_warnings(dpslam_sim_bench)
+endif()

@@ -1,0 +1,17 @@
+# 25 lap(s) of the 16 m x 14 m corridor loop (about 52 m a lap at 0.5 m/s), with wheel-level
+# odometry drift like a real robot's.
+name: loop_25laps
+world: ../worlds/loop_corridor.yaml
+seed: 25
+robot: {wheel_base_m: 0.5, wheel_radius_m: 0.1, radius_m: 0.3, max_speed_mps: 1.0,
+        max_accel_mps2: 1.0, max_turn_rate_radps: 1.5, laser_offset_m: 0.25}
+odometry: {rate_hz: 20, left_radius_error: 0.01, right_radius_error: -0.005,
+           wheel_base_error: 0.02, ticks_per_rev: 4096, noise: 0.01}
+laser: {beams: 181, fov_deg: 180, max_range_m: 8.0, rate_hz: 5, range_sigma_m: 0.015,
+        spurious_rate: 0.001, dropout_rate: 0.002}
+route:
+  waypoints: [[1, 1], [15, 1], [15, 13], [1, 13]]
+  laps: 25
+  speed_mps: 0.5
+slam: {particles: 30, samples: 300}
+expect: {ate_rmse_m: 0.05, loop_closure_error_max_m: 0.05, map_f1: 0.90, map_ghost_share: 0.01}

@@ -1,0 +1,178 @@
+#pragma once
+// A simulation scenario (DESIGN.md section 4): world, robot, sensors and their noise, route or
+// commands, rare events, people, seed, SLAM settings and the expected metric bounds.
+//
+// Scenario file (`scenarios/*.yaml`), all keys optional unless said, unknown keys an error:
+//
+//   name: loop_5laps
+//   world: ../worlds/loop_corridor.yaml   # required, relative to the scenario file
+//   seed: 1
+//   duration_s: 0                         # 0: until the route or the commands are done
+//   physics_step_s: 0.01
+//   map_resolution_m: 0.028571            # ground-truth raster (default 1/35 m)
+//   start: [x, y, theta_deg]              # default: first waypoint, facing the second
+//   robot: {wheel_base_m, wheel_radius_m, radius_m, max_speed_mps, max_accel_mps2,
+//           max_turn_rate_radps, max_turn_accel_radps2, laser_offset_m}
+//   odometry: {rate_hz, left_radius_error, right_radius_error, wheel_base_error,
+//              ticks_per_rev, noise}
+//   laser: {beams, fov_deg, max_range_m, rate_hz, range_sigma_m, spurious_rate, dropout_rate}
+//   route: {waypoints: [[x, y], ...], laps: 1, closed: true, speed_mps: 0.5, tolerance_m: 0.3}
+//   commands: [{v: 0.5, w: 0.0, duration_s: 2}]   # instead of route
+//   events: [{kind: wheel_slip, time_s: 12, wheel: left, duration_s: 0.5, magnitude: 0.5}]
+//   event_rates: {wheel_slip_per_m, bump_per_m, encoder_spike_per_m, corrupted_scan_per_m}
+//   people: [{path: [[x, y], ...], speed_mps: 1.0, radius_m: 0.25, loop: false,
+//             start_time_s: 0}]
+//   slam: {...}      # kept as YAML text for the tools (SlamOptions)
+//   expect: {...}    # metric name -> bound (see IsLowerBound)
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dpsim/world.hpp"
+
+namespace dpsim {
+
+// The differential-drive robot. The controller and the odometry use these nominal values; the
+// true wheels differ by the odometry errors below.
+struct RobotOptions {
+  double wheel_base_m = 0.5;
+  double wheel_radius_m = 0.1;
+  double radius_m = 0.3;  // the body is a disc; it covers the laser so rays start outside walls
+  double max_speed_mps = 1.0;        // per wheel, at the ground
+  double max_accel_mps2 = 1.0;       // of the commanded forward speed
+  double max_turn_rate_radps = 1.5;
+  double max_turn_accel_radps2 = 4.0;
+  double laser_offset_m = 0.25;      // laser ahead of the wheel axis (the pivot)
+};
+
+// Wheel encoders to odometry (DESIGN.md section 4): the odometry integrates nominal radii and
+// wheel base, the true robot rolls on radius * (1 + radius_error) and turns about
+// wheel_base * (1 + wheel_base_error).
+struct OdometryOptions {
+  double rate_hz = 20.0;
+  double left_radius_error = 0.0;   // relative, e.g. 0.01 = true wheel 1 % larger
+  double right_radius_error = 0.0;
+  double wheel_base_error = 0.0;    // relative
+  int ticks_per_rev = 4096;         // encoder quantisation
+  // Random walk of each wheel's measured travel: standard deviation in metres after 1 m of
+  // wheel travel (growing with the square root of the distance).
+  double noise = 0.0;
+};
+
+struct LaserOptions {
+  int beams = 181;
+  double fov_deg = 180.0;       // beams spread evenly from -fov/2 to +fov/2
+  double max_range_m = 8.0;     // no return and anything beyond reads exactly this
+  double rate_hz = 5.0;
+  double range_sigma_m = 0.015;
+  double spurious_rate = 0.0;   // probability per beam of a short random return
+  double dropout_rate = 0.0;    // probability per beam of a missing return (max range)
+};
+
+struct Route {
+  std::vector<Point2> waypoints;
+  int laps = 1;
+  bool closed = true;       // a lap returns to the first waypoint; open routes run once
+  double speed_mps = 0.5;
+  double tolerance_m = 0.3;  // a waypoint counts as reached within this distance
+};
+
+// One scripted command: forward speed and turn rate held for a time.
+struct Command {
+  double v_mps = 0.0;
+  double w_radps = 0.0;
+  double duration_s = 0.0;
+};
+
+enum class EventKind { kWheelSlip, kBump, kEncoderSpike, kCorruptedScan };
+enum class Wheel { kLeft, kRight };
+
+// A rare event at a given time. Parameters by kind (magnitude is what events.csv reports):
+// - wheel_slip: `wheel` loses `magnitude` (0..1) of its traction for `duration_s`; the encoder
+//   keeps counting the wheel's turns, the robot moves less.
+// - bump: the robot is shifted by `magnitude` metres towards `direction_deg` (robot frame) and
+//   turned by `turn_deg`, over 0.1 s; the encoders do not notice.
+// - encoder_spike: `wheel`'s encoder jumps by `magnitude` ticks; the robot does not move.
+// - corrupted_scan: the next scan has a share `magnitude` (0..1) of its beams replaced by
+//   uniform random ranges.
+struct EventSpec {
+  EventKind kind = EventKind::kWheelSlip;
+  double time_s = 0.0;
+  Wheel wheel = Wheel::kLeft;
+  double duration_s = 0.5;
+  double magnitude = 0.5;
+  double direction_deg = 90.0;
+  double turn_deg = 5.0;
+};
+
+// Seeded random rates per metre of travel. A random event takes its kind's default parameters
+// (EventSpec defaults; spikes 200 ticks, bumps 0.1 m) with the magnitude scaled by a uniform
+// factor in [0.5, 1.5) and a random wheel and direction.
+struct EventRates {
+  double wheel_slip_per_m = 0.0;
+  double bump_per_m = 0.0;
+  double encoder_spike_per_m = 0.0;
+  double corrupted_scan_per_m = 0.0;
+};
+
+// A person-sized body walking a path: the laser sees it, the ground-truth map does not.
+struct PersonSpec {
+  std::vector<Point2> path;  // at least 2 points
+  double speed_mps = 1.0;
+  double radius_m = 0.25;
+  bool loop = false;  // true: back to the first point; false: back and forth
+  double start_time_s = 0.0;
+};
+
+struct Scenario {
+  std::string name;
+  std::filesystem::path source;      // the scenario file (empty when built in code)
+  std::filesystem::path world_path;  // resolved world file (empty when built in code)
+  World world;
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;  // 0: until the route or commands end
+  double physics_step_s = 0.01;
+  double map_resolution_m = 1.0 / 35.0;
+  std::optional<Pose2> start;  // world pose; see StartPose
+  RobotOptions robot;
+  OdometryOptions odometry;
+  LaserOptions laser;
+  std::optional<Route> route;
+  std::vector<Command> commands;
+  std::vector<EventSpec> events;
+  EventRates event_rates;
+  std::vector<PersonSpec> people;
+  std::string slam_config_yaml;  // the `slam:` block as YAML text ("" when absent)
+  // Bounds on evaluation metrics, metric name -> bound. A name ending in `_min`, or one of
+  // map_f1, map_precision, map_recall, is a lower bound (the metric must be >= the bound); every
+  // other name is an upper bound (the metric must be <= the bound). See IsLowerBound.
+  std::map<std::string, double> expect;
+};
+
+// True when `metric` in an `expect:` block is a lower bound (see Scenario::expect).
+bool IsLowerBound(const std::string& metric);
+
+// Loads and validates a scenario and its world. Throws dpslam::InputError naming the file, line
+// and key (for example "s.yaml:7: laser.beams: must be at least 2").
+Scenario LoadScenario(const std::filesystem::path& path);
+
+// Checks a scenario built in code; throws InputError naming the field.
+void ValidateScenario(const Scenario& scenario);
+
+// The robot's start pose: `start`, else the first waypoint facing the second, else the origin.
+Pose2 StartPose(const Scenario& scenario);
+
+// The resolved scenario as YAML (every value explicit, world as an absolute path, `seed`).
+std::string ScenarioToYaml(const Scenario& scenario, std::uint64_t seed);
+
+// The simulated time the scenario should take in seconds: duration_s if set, else the command
+// durations, else an estimate from the route length and speed (for progress displays).
+double ExpectedDuration(const Scenario& scenario);
+
+const char* EventKindName(EventKind kind);
+
+}  // namespace dpsim

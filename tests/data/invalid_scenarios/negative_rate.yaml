@@ -1,0 +1,4 @@
+# expect: event_rates.bump_per_m: must not be negative
+world: ../../../worlds/tiny_room.yaml
+commands: [{v: 0.5, duration_s: 1}]
+event_rates: {bump_per_m: -0.1}

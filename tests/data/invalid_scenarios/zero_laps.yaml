@@ -1,0 +1,3 @@
+# expect: route.laps: must be at least 1
+world: ../../../worlds/tiny_room.yaml
+route: {waypoints: [[1, 1], [3, 1]], laps: 0}

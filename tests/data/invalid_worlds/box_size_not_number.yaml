@@ -1,0 +1,3 @@
+# expect: boxes[0].size: must be a list of numbers
+boxes:
+  - {center: [1, 1], size: [wide, 1]}

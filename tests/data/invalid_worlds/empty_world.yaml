@@ -1,0 +1,2 @@
+# expect: the world is empty
+name: nothing_here

@@ -1,0 +1,2 @@
+# expect: image.resolution_m: is required
+image: {file: x.pgm}

@@ -1,0 +1,23 @@
+#include "cli/simulate_job.hpp"
+
+#include <cmath>
+
+#include "cli/progress.hpp"
+
+namespace dpslam::cli {
+
+SimulateResult RunSimulateJob(const SimulateJob& job) {
+  SimulateResult result;
+  result.scenario = dpsim::LoadScenario(job.scenario_path);
+  result.seed = job.seed.value_or(result.scenario.seed);
+  const double expected_s = dpsim::ExpectedDuration(result.scenario);
+  ProgressLine progress("simulate (s)", static_cast<std::size_t>(std::ceil(expected_s)), job.quiet);
+  result.summary = dpsim::WriteSimulation(
+      result.scenario, result.seed, job.out_dir, [&](double done_s, double) {
+        progress.Update(static_cast<std::size_t>(done_s));
+      });
+  progress.Finish();
+  return result;
+}
+
+}  // namespace dpslam::cli

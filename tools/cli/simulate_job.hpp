@@ -1,0 +1,30 @@
+#pragma once
+// `dpslam simulate`: load a scenario, run the simulator, write the output folder
+// (DESIGN.md section 2). Shared with `dpslam run`.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include "dpsim/simulation_output.hpp"
+
+namespace dpslam::cli {
+
+struct SimulateJob {
+  std::filesystem::path scenario_path;
+  std::filesystem::path out_dir;
+  std::optional<std::uint64_t> seed;  // overrides the scenario's seed
+  bool quiet = false;                 // no progress line
+};
+
+struct SimulateResult {
+  dpsim::Scenario scenario;
+  std::uint64_t seed = 0;
+  dpsim::SimulationSummary summary;
+};
+
+// Runs the job, showing a progress line (simulated seconds) on a terminal unless quiet. Throws
+// dpslam::InputError for a bad scenario or world.
+SimulateResult RunSimulateJob(const SimulateJob& job);
+
+}  // namespace dpslam::cli
