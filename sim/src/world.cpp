@@ -18,7 +18,9 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Outlines of the occupied pixels of an image layer as closed chains in world metres.
 std::vector<WallChain> ImageOutlines(const ImageLayer& layer, const MapReader& reader) {
-  const cv::Mat grey = cv::imread(layer.file.string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat grey = std::filesystem::is_regular_file(layer.file)
+                           ? cv::imread(layer.file.string(), cv::IMREAD_GRAYSCALE)
+                           : cv::Mat();
   if (grey.empty()) reader.Fail("file", "cannot read image '" + layer.file.string() + "'");
   cv::Mat occupied(grey.size(), CV_8U, cv::Scalar(0));
   for (int row = 0; row < grey.rows; ++row) {

@@ -12,15 +12,15 @@
 namespace dpsim {
 namespace {
 
-struct Run {
+struct RunResult {
   Pose2 truth;
   Pose2 odometry;
   std::vector<SimEvent> events;
   std::vector<dpslam::LaserScan> scans;
 };
 
-Run Simulate(const Scenario& scenario, std::uint64_t seed = 1) {
-  Run run;
+RunResult Simulate(const Scenario& scenario, std::uint64_t seed = 1) {
+  RunResult run;
   Simulator simulator(scenario, seed);
   SimulationSink sink;
   sink.on_event = [&](const SimEvent& e) { run.events.push_back(e); };
@@ -46,13 +46,13 @@ EventSpec Event(EventKind kind, double time_s, double magnitude) {
 }
 
 TEST(Events, WheelSlipMovesTheRobotNotTheEncoders) {
-  const Run base = Simulate(Straight());
+  const RunResult base = Simulate(Straight());
   Scenario scenario = Straight();
   EventSpec slip = Event(EventKind::kWheelSlip, 2.0, 0.5);
   slip.wheel = Wheel::kLeft;
   slip.duration_s = 1.0;
   scenario.events.push_back(slip);
-  const Run run = Simulate(scenario);
+  const RunResult run = Simulate(scenario);
   ASSERT_EQ(run.events.size(), 1u);
   EXPECT_EQ(run.events[0].kind, "wheel_slip");
   EXPECT_NEAR(run.events[0].time_s, 2.0, 1e-9);
@@ -65,13 +65,13 @@ TEST(Events, WheelSlipMovesTheRobotNotTheEncoders) {
 }
 
 TEST(Events, BumpShiftsAndTurnsTheRobot) {
-  const Run base = Simulate(Straight());
+  const RunResult base = Simulate(Straight());
   Scenario scenario = Straight();
   EventSpec bump = Event(EventKind::kBump, 3.0, 0.2);
   bump.direction_deg = 90.0;
   bump.turn_deg = 10.0;
   scenario.events.push_back(bump);
-  const Run run = Simulate(scenario);
+  const RunResult run = Simulate(scenario);
   ASSERT_EQ(run.events.size(), 1u);
   EXPECT_EQ(run.events[0].kind, "bump");
   EXPECT_NEAR(run.truth.theta - base.truth.theta, 10.0 * std::numbers::pi / 180.0, 2e-3);
@@ -82,12 +82,12 @@ TEST(Events, BumpShiftsAndTurnsTheRobot) {
 }
 
 TEST(Events, EncoderSpikeMovesOnlyTheOdometry) {
-  const Run base = Simulate(Straight());
+  const RunResult base = Simulate(Straight());
   Scenario scenario = Straight();
   EventSpec spike = Event(EventKind::kEncoderSpike, 4.0, 1000.0);
   spike.wheel = Wheel::kRight;
   scenario.events.push_back(spike);
-  const Run run = Simulate(scenario);
+  const RunResult run = Simulate(scenario);
   ASSERT_EQ(run.events.size(), 1u);
   EXPECT_EQ(run.events[0].kind, "encoder_spike");
   EXPECT_EQ(run.events[0].magnitude, 1000.0);
@@ -98,10 +98,10 @@ TEST(Events, EncoderSpikeMovesOnlyTheOdometry) {
 }
 
 TEST(Events, CorruptedScanChangesOneScan) {
-  const Run base = Simulate(Straight());
+  const RunResult base = Simulate(Straight());
   Scenario scenario = Straight();
   scenario.events.push_back(Event(EventKind::kCorruptedScan, 2.0, 0.8));
-  const Run run = Simulate(scenario);
+  const RunResult run = Simulate(scenario);
   ASSERT_EQ(run.events.size(), 1u);
   EXPECT_EQ(run.events[0].kind, "corrupted_scan");
   ASSERT_EQ(run.scans.size(), base.scans.size());
@@ -126,7 +126,7 @@ TEST(Events, RandomRatesPerMetre) {
   scenario.event_rates.corrupted_scan_per_m = 0.5;
   scenario.event_rates.wheel_slip_per_m = 0.25;
   scenario.event_rates.bump_per_m = 0.25;
-  const Run run = Simulate(scenario, 9);
+  const RunResult run = Simulate(scenario, 9);
   std::map<std::string, int> counts;
   for (const SimEvent& e : run.events) {
     EXPECT_TRUE(e.random);
@@ -139,10 +139,10 @@ TEST(Events, RandomRatesPerMetre) {
   EXPECT_GE(counts["wheel_slip"], 1);
   EXPECT_GE(counts["bump"], 1);
   // The same seed gives the same events, another seed others.
-  const Run again = Simulate(scenario, 9);
+  const RunResult again = Simulate(scenario, 9);
   ASSERT_EQ(again.events.size(), run.events.size());
   for (std::size_t i = 0; i < run.events.size(); ++i) EXPECT_EQ(again.events[i].time_s, run.events[i].time_s);
-  const Run other = Simulate(scenario, 10);
+  const RunResult other = Simulate(scenario, 10);
   bool differs = other.events.size() != run.events.size();
   for (std::size_t i = 0; !differs && i < run.events.size(); ++i) differs = other.events[i].time_s != run.events[i].time_s;
   EXPECT_TRUE(differs);
@@ -156,7 +156,7 @@ TEST(People, WalkingPersonAppearsInScans) {
   person.speed_mps = 1.0;
   person.radius_m = 0.25;
   scenario.people.push_back(person);
-  const Run run = Simulate(scenario);
+  const RunResult run = Simulate(scenario);
   const double wall = 10.0 - 1.25;
   std::size_t seen = 0;
   for (const auto& scan : run.scans) {

@@ -40,7 +40,7 @@ TEST(Laser, RangesMatchBoxRoomWithinNoise) {
   Scenario scenario = CommandScenario(BoxRoomWorld(w, h), robot, {{0.0, 0.0, 2.0}});
   scenario.laser.range_sigma_m = sigma;
   const auto scans = Scans(scenario, 11);
-  ASSERT_EQ(scans.size(), 10u);  // 2 s at 5 Hz
+  ASSERT_EQ(scans.size(), 11u);  // 5 Hz from t = 0 to t = 2 s
   const Pose2 laser = robot * Pose2{scenario.robot.laser_offset_m, 0.0, 0.0};
   double sum_sq = 0.0;
   std::size_t n = 0;
@@ -104,9 +104,9 @@ TEST(Laser, DropoutAndSpuriousRatesMatch) {
     }
   }
   const double n = static_cast<double>(total);
-  EXPECT_NEAR(dropped / n, 0.05, 0.01);
+  EXPECT_NEAR(static_cast<double>(dropped) / n, 0.05, 0.01);
   // Spurious readings are drawn only for beams that were not dropped.
-  EXPECT_NEAR(short_readings / n, 0.03 * 0.95, 0.01);
+  EXPECT_NEAR(static_cast<double>(short_readings) / n, 0.03 * 0.95, 0.01);
 }
 
 TEST(Laser, MountingOffsetAndOdometryInScan) {

@@ -60,7 +60,9 @@ void CheckFixtures(const std::filesystem::path& folder, Load load, std::size_t a
       EXPECT_NE(what.find(expected), std::string::npos) << file << "\n  got: " << what
                                                         << "\n  want: " << expected;
       EXPECT_NE(what.find(file.filename().string()), std::string::npos) << what;
-      if (expected_line >= 0) EXPECT_EQ(e.line(), expected_line) << what;
+      if (expected_line >= 0) {
+        EXPECT_EQ(e.line(), expected_line) << what;
+      }
     }
   }
 }
