@@ -45,3 +45,9 @@ dpslam_add_test(sim_test
   SOURCES sim/kinematics_test.cpp sim/laser_test.cpp sim/odometry_test.cpp sim/events_test.cpp
           sim/determinism_test.cpp sim/world_scenario_test.cpp
   LIBS dpslam::sim)
+dpslam_add_test(sim_scenario_test
+  SOURCES sim/simulate_scenario_test.cpp
+  LIBS dpslam::sim
+  LABELS scenario)
+target_compile_definitions(sim_scenario_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(sim_scenario_test dpslam)

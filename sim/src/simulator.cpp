@@ -344,13 +344,31 @@ struct Simulator::Impl {
     draw(corrupt_rng, rates.corrupted_scan_per_m, EventKind::kCorruptedScan);
   }
 
-  void MovePeople() {
+  void PersonEvent(std::size_t index, const SimulationSink& sink) {
+    SimEvent event;
+    event.time_s = time_s();
+    event.kind = "person";
+    event.magnitude = people[index].spec.speed_mps;
+    const Point2 from = people[index].spec.path.front();
+    event.detail = "id=" + std::to_string(index) + " radius_m=" + FormatNumber(people[index].spec.radius_m) +
+                   " from=" + FormatNumber(from.x) + ";" + FormatNumber(from.y);
+    Emit(event, sink);
+  }
+
+  void MovePeople(const SimulationSink& sink) {
     const double t = time_s();
-    for (Person& person : people) {
+    if (step_index == 0) {
+      for (std::size_t i = 0; i < people.size(); ++i) {
+        if (people[i].active) PersonEvent(i, sink);
+      }
+    }
+    for (std::size_t i = 0; i < people.size(); ++i) {
+      Person& person = people[i];
       if (!person.active) {
         if (t + kTimeEpsilonS < person.spec.start_time_s) continue;
         person.active = true;
         person.body->SetEnabled(true);
+        PersonEvent(i, sink);
       }
       const b2Vec2 p = person.body->GetPosition();
       const auto& path = person.spec.path;
@@ -554,7 +572,7 @@ struct Simulator::Impl {
       return false;
     }
     Drive(sink);
-    MovePeople();
+    MovePeople(sink);
     const b2Vec2 before = robot->GetPosition();
     world->Step(static_cast<float>(dt), 8, 3);
     ++step_index;

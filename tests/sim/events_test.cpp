@@ -157,6 +157,9 @@ TEST(People, WalkingPersonAppearsInScans) {
   person.radius_m = 0.25;
   scenario.people.push_back(person);
   const RunResult run = Simulate(scenario);
+  ASSERT_EQ(run.events.size(), 1u);  // the person's appearance is logged
+  EXPECT_EQ(run.events[0].kind, "person");
+  EXPECT_EQ(run.events[0].time_s, 0.0);
   const double wall = 10.0 - 1.25;
   std::size_t seen = 0;
   for (const auto& scan : run.scans) {

@@ -14,11 +14,13 @@
 
 namespace dpsim {
 
-// One injected rare event, as written to events.csv.
+// One injected rare event, as written to events.csv. Besides the four event kinds of
+// EventKind, a walking person entering the world is logged as kind "person" (magnitude: its
+// speed in m/s; detail: id, radius and first path point).
 struct SimEvent {
   double time_s = 0.0;
-  std::string kind;  // wheel_slip, bump, encoder_spike, corrupted_scan
-  double magnitude = 0.0;
+  std::string kind;  // wheel_slip, bump, encoder_spike, corrupted_scan, person
+  double magnitude = 0.0;  // slip share, bump metres, spike ticks, corrupted share, person m/s
   std::string detail;  // "key=value" pairs separated by spaces, no commas
   bool random = false;  // drawn from event_rates rather than scheduled
 };

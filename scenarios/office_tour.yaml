@@ -1,0 +1,18 @@
+# A tour of the office floor: one block's loop (66 m), then the building's outer loop and the
+# middle corridor, about 274 m at 0.5 m/s (about 3000 scans).
+name: office_tour
+world: ../worlds/office_floor.yaml
+seed: 11
+robot: {wheel_base_m: 0.5, wheel_radius_m: 0.1, radius_m: 0.3, max_speed_mps: 1.0,
+        max_accel_mps2: 1.0, max_turn_rate_radps: 1.5, laser_offset_m: 0.25}
+odometry: {rate_hz: 20, left_radius_error: 0.01, right_radius_error: -0.005,
+           wheel_base_error: 0.02, ticks_per_rev: 4096, noise: 0.01}
+laser: {beams: 181, fov_deg: 180, max_range_m: 8.0, rate_hz: 5, range_sigma_m: 0.015,
+        spurious_rate: 0.001, dropout_rate: 0.002}
+route:
+  waypoints: [[1, 1], [20, 1], [20, 15], [1, 15], [1, 1], [39, 1], [39, 29], [1, 29], [1, 15],
+              [39, 15], [39, 1]]
+  laps: 1
+  speed_mps: 0.5
+slam: {particles: 30, samples: 300}
+expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}
