@@ -1,6 +1,6 @@
-# One loop lap with wheel slips: three scheduled ones and more at 0.02 per metre.
+# One loop lap with wheel slips: three scheduled ones and more at 0.05 per metre.
 name: stress_wheel_slip
-seed: 71
+seed: 3
 world: ../worlds/loop_corridor.yaml
 route:
   waypoints: [[1, 1], [15, 1], [15, 13], [1, 13]]
@@ -16,6 +16,6 @@ events:
   - {kind: wheel_slip, time_s: 15, wheel: left, duration_s: 1.0, magnitude: 0.6}
   - {kind: wheel_slip, time_s: 50, wheel: right, duration_s: 0.5, magnitude: 0.8}
   - {kind: wheel_slip, time_s: 80, wheel: left, duration_s: 2.0, magnitude: 0.3}
-event_rates: {wheel_slip_per_m: 0.02}
+event_rates: {wheel_slip_per_m: 0.05}
 slam: {particles: 30, samples: 300}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}
