@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -116,6 +117,33 @@ void EmitPoints(YAML::Emitter& out, const std::vector<Point2>& points) {
   throw dpslam::InputError(s.source.string(), 0, field, message);
 }
 
+double SegmentDistance(Point2 p, Point2 a, Point2 b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double length_sq = dx * dx + dy * dy;
+  const double t = length_sq > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / length_sq, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
+}
+
+// What the robot's disc at the start pose overlaps, or "" when it is free.
+std::string StartObstruction(const Scenario& s) {
+  const Pose2 start = StartPose(s);
+  const Point2 p{start.x, start.y};
+  const double r = s.robot.radius_m;
+  for (const Segment& seg : WallSegments(s.world)) {
+    if (SegmentDistance(p, seg.a, seg.b) < r) return "a wall";
+  }
+  for (const CircleObstacle& c : s.world.circles) {
+    if (std::hypot(p.x - c.center.x, p.y - c.center.y) < r + c.radius_m) return "a circle";
+  }
+  for (const BoxObstacle& box : s.world.boxes) {
+    const Pose2 local = Pose2{box.center.x, box.center.y, box.angle_rad}.Inverse() * Pose2{p.x, p.y, 0.0};
+    const double dx = std::max(std::abs(local.x) - box.width_m / 2.0, 0.0);
+    const double dy = std::max(std::abs(local.y) - box.height_m / 2.0, 0.0);
+    if (std::hypot(dx, dy) < r) return "a box";
+  }
+  return "";
+}
+
 double RouteLength(const Route& route) {
   double lap = 0.0;
   const auto& w = route.waypoints;
@@ -187,6 +215,12 @@ void ValidateScenario(const Scenario& s) {
   for (const PersonSpec& p : s.people) {
     if (p.path.size() < 2) Invalid(s, "people.path", "needs at least 2 points");
     if (!(p.speed_mps > 0.0)) Invalid(s, "people.speed_mps", "must be greater than 0");
+  }
+  if (const std::string what = StartObstruction(s); !what.empty()) {
+    const Pose2 start = StartPose(s);
+    Invalid(s, s.start || !s.route ? "start" : "route.waypoints",
+            "the robot (radius " + std::to_string(s.robot.radius_m).substr(0, 4) + " m) at (" +
+                std::to_string(start.x) + ", " + std::to_string(start.y) + ") overlaps " + what);
   }
 }
 
@@ -274,7 +308,8 @@ Scenario LoadScenario(const std::filesystem::path& path) {
       s.expect[key] = e.Double(key, 0.0);
     }
   }
-  // Field-level checks that need several keys, reported with the key's line.
+  s.world = LoadWorld(s.world_path);
+  // Field-level checks that need several keys or the world, reported with the key's line.
   try {
     ValidateScenario(s);
   } catch (const dpslam::InputError& error) {
@@ -282,7 +317,6 @@ Scenario LoadScenario(const std::filesystem::path& path) {
     const std::string top_key = field.substr(0, field.find('.'));
     throw dpslam::InputError(file, top.Line(top_key), field, error.message());
   }
-  s.world = LoadWorld(s.world_path);
   return s;
 }
 

@@ -10,15 +10,12 @@
 #include "dpsim/simulator.hpp"
 #include "dpslam/atomic_file.hpp"
 #include "dpslam/log_io.hpp"
+#include "format.hpp"
 
 namespace dpsim {
 namespace {
 
-std::string FormatNumber(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
+using internal::FormatNumber;
 
 // Cell coordinates (OpenCV: x = column, y = row from the top) with 4 fractional bits.
 constexpr int kShift = 4;

@@ -9,9 +9,12 @@
 
 #include "dpsim/random.hpp"
 #include "dpslam/error.hpp"
+#include "format.hpp"
 
 namespace dpsim {
 namespace {
+
+using internal::FormatNumber;
 
 using dpslam::Pose2;
 
@@ -20,12 +23,6 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kBumpDurationS = 0.1;
 constexpr double kTimeEpsilonS = 1e-9;
 constexpr const char* kHostname = "dpsim";
-
-std::string FormatNumber(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
 
 std::string FormatFixed(double value, int digits) {
   char buffer[64];
@@ -394,7 +391,7 @@ struct Simulator::Impl {
 
   // Sec. 4 of DESIGN.md: wheel speeds of a differential drive move the body; the encoders see
   // the wheels' turns, not the body's motion.
-  void Drive(const SimulationSink& sink) {
+  void Drive() {
     const RobotOptions& r = scenario.robot;
     const OdometryOptions& o = scenario.odometry;
     double v_des = 0.0, w_des = 0.0;
@@ -452,7 +449,6 @@ struct Simulator::Impl {
     };
     turn_wheel(left, left_radps, encoder_left);
     turn_wheel(right, right_radps, encoder_right);
-    (void)sink;
   }
 
   void IntegrateOdometry() {
@@ -571,7 +567,7 @@ struct Simulator::Impl {
       finished = true;
       return false;
     }
-    Drive(sink);
+    Drive();
     MovePeople(sink);
     const b2Vec2 before = robot->GetPosition();
     world->Step(static_cast<float>(dt), 8, 3);
@@ -604,7 +600,11 @@ std::vector<dpslam::ParamRecord> Simulator::Params() const {
   add("robot_wheel_base", FormatNumber(s.robot.wheel_base_m));
   add("robot_wheel_radius", FormatNumber(s.robot.wheel_radius_m));
   add("robot_width", FormatNumber(2.0 * s.robot.radius_m));
-  add("dpsim_scenario", s.name.empty() ? std::string("unnamed") : s.name);
+  std::string name = s.name.empty() ? std::string("unnamed") : s.name;
+  for (char& c : name) {
+    if (c == ' ' || c == '\t') c = '_';  // PARAM values are single tokens
+  }
+  add("dpsim_scenario", name);
   add("dpsim_seed", std::to_string(impl_->seed));
   add("dpsim_physics_step_s", FormatFixed(s.physics_step_s, 6));
   return params;
