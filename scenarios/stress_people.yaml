@@ -1,6 +1,5 @@
 # One loop lap among people walking the corridors and in and out of the open room: the laser
-# sees them, the ground-truth map does not. People may brush the robot (kinematic bodies push
-# it: a bump the encoders do not see).
+# sees them, the ground-truth map does not (people never collide with the robot).
 name: stress_people
 seed: 75
 world: ../worlds/loop_corridor.yaml
@@ -16,8 +15,8 @@ laser: {beams: 181, fov_deg: 180, max_range_m: 8.0, rate_hz: 5, range_sigma_m: 0
         spurious_rate: 0.001, dropout_rate: 0.002}
 people:
   - {path: [[14, 13.6], [2, 13.6]], speed_mps: 0.8, radius_m: 0.22}
-  - {path: [[7.5, 10.5], [7.5, 13.5]], speed_mps: 0.6, radius_m: 0.22, start_time_s: 50}
+  - {path: [[7.5, 10.0], [7.5, 12.3]], speed_mps: 0.6, radius_m: 0.22, start_time_s: 50}
   - {path: [[15.6, 3], [15.6, 11]], speed_mps: 1.0, radius_m: 0.22, start_time_s: 5}
-  - {path: [[0.5, 5.5], [0.5, 12]], speed_mps: 0.7, radius_m: 0.2}
+  - {path: [[0.35, 5.5], [0.35, 12]], speed_mps: 0.7, radius_m: 0.2}
 slam: {particles: 30, samples: 300}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

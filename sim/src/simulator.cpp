@@ -23,6 +23,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kBumpDurationS = 0.1;
 constexpr double kTimeEpsilonS = 1e-9;
 constexpr const char* kHostname = "dpsim";
+constexpr std::uint16_t kPersonCategory = 0x0002;
 
 std::string FormatFixed(double value, int digits) {
   char buffer[64];
@@ -199,7 +200,13 @@ struct Simulator::Impl {
       person.body = world->CreateBody(&def);
       b2CircleShape shape;
       shape.m_radius = static_cast<float>(spec.radius_m);
-      person.body->CreateFixture(&shape, 1.0f);
+      b2FixtureDef fixture;
+      fixture.shape = &shape;
+      // People never touch the robot: a kinematic body would squeeze the robot through a static
+      // wall. Ray casts ignore collision filters, so the laser still sees them.
+      fixture.filter.categoryBits = kPersonCategory;
+      fixture.filter.maskBits = 0;
+      person.body->CreateFixture(&fixture);
       people.push_back(person);
     }
   }

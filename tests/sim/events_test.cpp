@@ -173,5 +173,16 @@ TEST(People, WalkingPersonAppearsInScans) {
   EXPECT_LT(seen, run.scans.size());
 }
 
+TEST(People, PassThroughTheRobotWithoutPushingIt) {
+  Scenario scenario = CommandScenario(BoxRoomWorld(10.0, 4.0), {5.0, 2.0, 0.0}, {{0.0, 0.0, 6.0}});
+  PersonSpec person;
+  person.path = {{5.0, 0.4}, {5.0, 3.6}};  // straight through the standing robot
+  scenario.people.push_back(person);
+  Simulator simulator(scenario, 1);
+  simulator.Run({});
+  EXPECT_NEAR(simulator.true_pose().x, 5.0, 1e-6);
+  EXPECT_NEAR(simulator.true_pose().y, 2.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace dpsim

@@ -8,6 +8,7 @@
 
 #include "dpsim/scenes.hpp"
 #include "dpsim/simulator.hpp"
+#include "dpsim/world.hpp"
 
 namespace dpsim {
 namespace {
@@ -120,6 +121,22 @@ TEST(Laser, MountingOffsetAndOdometryInScan) {
   EXPECT_NEAR(scan.odom_T_robot.x, 2.0, 1e-12);
   EXPECT_NEAR(scan.logged_laser_pose.x, 2.0 + 0.2 * std::cos(0.5), 1e-12);
   EXPECT_EQ(scan.stamp.hostname, "dpsim");
+}
+
+TEST(Laser, SeesTheWallsOfAnImageWorld) {
+  // worlds/image_rooms.pgm: 5 cm pixels; the central block's lower face at y = 3.0 m, the
+  // outer wall's inner face at y = 0.65 m. Outlines run through boundary pixel centres, so
+  // surfaces sit up to half a pixel (2.5 cm) inside the occupied region.
+  const World world = LoadWorld(std::string(DPSLAM_SOURCE_DIR) + "/worlds/image_rooms.yaml");
+  ASSERT_TRUE(world.image.has_value());
+  ASSERT_FALSE(world.image_outlines.empty());
+  const Pose2 robot{4.0, 2.0, 0.0};
+  const Scenario scenario = CommandScenario(world, robot, {{0.0, 0.0, 0.2}});
+  const auto scans = Scans(scenario, 1);
+  ASSERT_FALSE(scans.empty());
+  const auto& scan = scans.front();
+  EXPECT_NEAR(scan.ranges_m[180], 3.0 - 2.0, 0.03);   // +90 deg: up to the block
+  EXPECT_NEAR(scan.ranges_m[0], 2.0 - 0.65, 0.03);    // -90 deg: down to the outer wall
 }
 
 }  // namespace

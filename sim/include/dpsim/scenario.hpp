@@ -119,7 +119,8 @@ struct EventRates {
   double corrupted_scan_per_m = 0.0;
 };
 
-// A person-sized body walking a path: the laser sees it, the ground-truth map does not.
+// A person-sized body walking a path: the laser sees it, the ground-truth map does not. People
+// pass through walls and through the robot (no collisions), and walk at constant speed.
 struct PersonSpec {
   std::vector<Point2> path;  // at least 2 points
   double speed_mps = 1.0;
