@@ -1,0 +1,187 @@
+#pragma once
+// The linear-time DP-SLAM map (paper sections 3.1-3.5; DESIGN.md section 5, "Ancestry tree,
+// grid and observation cache"):
+//  - one global grid of 64x64-cell tiles that grows as the robot explores; each cell holds a
+//    small dynamic array of observation entries {statistics, ancestry node, slot in the node's
+//    list};
+//  - an ancestry tree whose nodes list the entries they wrote and the poses of the iterations
+//    they represent; kept minimal by DeleteLineage and MergeOnlyChildren;
+//  - the observation cache: for every cell touched in the current epoch a row with, for every
+//    current particle, the index of the entry that particle sees (its nearest ancestor's), built
+//    lazily on first touch (pass 1: register the cell's entries by node; pass 2: fill the other
+//    nodes from their parents in top-down order) and thread-safe, so that proposals can be
+//    evaluated in parallel. Rows are recycled at every BeginEpoch.
+//
+// Reads (View) never change the grid's structure: a cell outside the allocated tiles is
+// "unseen". Structure changes (Observe, DeleteLineage, MergeOnlyChildren, AddChild,
+// BeginEpoch) are single-threaded. Cell coordinates are integer grid indices.
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dpslam/penetration_model.hpp"
+#include "dpslam/pose.hpp"
+
+namespace dpslam {
+
+class AncestryMap {
+ public:
+  using NodeId = std::int32_t;
+  static constexpr NodeId kNoNode = -1;
+
+  // `max_particles` bounds the particles of any epoch (the width of a cache row);
+  // `prior_distance_cells` is the distance a lineage's first entry for a cell starts with.
+  AncestryMap(std::size_t max_particles, double prior_distance_cells);
+  ~AncestryMap();
+  AncestryMap(const AncestryMap&) = delete;
+  AncestryMap& operator=(const AncestryMap&) = delete;
+
+  // --- Tree -----------------------------------------------------------------------------------
+  // Creates the root (the tree must be empty).
+  NodeId CreateRoot();
+  // Creates a new leaf under `parent`.
+  NodeId AddChild(NodeId parent);
+  // Appends the pose of one iteration to a node's path.
+  void AppendPose(NodeId node, const Pose2& pose);
+  // Deletes leaf `leaf` with its entries, then every ancestor left without children.
+  void DeleteLineage(NodeId leaf);
+  // Merges every only child into its parent (the child's entries replace the parent's in those
+  // cells, its path is appended, its children adopted), until no node has exactly one child.
+  // Entries of `leaves` that name a merged child are replaced by the node it merged into.
+  void MergeOnlyChildren(std::vector<NodeId>& leaves);
+
+  NodeId Parent(NodeId node) const { return nodes_[node].parent; }
+  std::size_t ChildCount(NodeId node) const { return nodes_[node].children.size(); }
+  bool IsAlive(NodeId node) const {
+    return node >= 0 && static_cast<std::size_t>(node) < nodes_.size() && nodes_[node].alive;
+  }
+  std::size_t NodeCount() const { return live_nodes_; }
+  std::size_t EntryCount() const { return live_entries_; }
+  // The path of the lineage ending at `node`, root first: one pose per iteration.
+  std::vector<Pose2> Path(NodeId node) const;
+
+  // --- Observation cache and map access -------------------------------------------------------
+  // Starts an epoch for the current particles (particle p is the leaf `leaves[p]`): clears the
+  // cache and fixes the top-down node order. Must follow any tree change before View/Observe.
+  void BeginEpoch(const std::vector<NodeId>& leaves);
+  // What particle p of the current epoch sees in cell (cx, cy): nullptr when no ancestor has
+  // observed it. Thread-safe; the pointer stays valid until the next structure change.
+  const CellStats* View(std::size_t particle, int cx, int cy) const;
+  // Adds one trace (chord in cells, hit or not) to particle p's own entry for the cell, creating
+  // it from the visible statistics (or the prior) if the particle's node has none.
+  void Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit);
+
+  // --- Inspection (tests, output) -------------------------------------------------------------
+  // The statistics `node`'s lineage sees in a cell, found by walking up the tree (no cache).
+  std::optional<CellStats> SlowView(NodeId node, int cx, int cy) const;
+  // Calls f(cx, cy, stats) for every cell the lineage of `node` has observed.
+  template <class F>
+  void ForEachCellOfLineage(NodeId node, F&& f) const;
+  // Checks the structural invariants for the current particles `leaves`; returns "" if they
+  // hold, else a description of the first violation: every leaf is a current particle, no
+  // interior node has one child, every entry's node is alive, each node's entry list matches
+  // the cells that hold its entries, at most one entry per (cell, node), counts add up.
+  std::string CheckInvariants(const std::vector<NodeId>& leaves) const;
+  // Grid bounds in cells, [min, max) over allocated tiles (empty map: all 0).
+  void CellBounds(int& min_cx, int& min_cy, int& max_cx, int& max_cy) const;
+  // Cache rows built in the current epoch (touched cells with entries).
+  std::size_t CacheRows() const { return next_row_.load(std::memory_order_relaxed); }
+
+ private:
+  static constexpr int kTileShift = 6;
+  static constexpr int kTileSize = 1 << kTileShift;
+
+  struct Entry {
+    CellStats stats;
+    NodeId node = kNoNode;
+    std::int32_t slot = 0;  // index in nodes_[node].refs
+  };
+  struct Cell {
+    std::vector<Entry> entries;
+    mutable std::atomic<std::uint64_t> cache_tag{0};  // (epoch << 32) | row; kBuilding while built
+  };
+  struct Tile {
+    Cell cells[kTileSize * kTileSize];
+  };
+  struct EntryRef {
+    int cx = 0;
+    int cy = 0;
+    std::int32_t index = 0;  // index in the cell's entries
+  };
+  struct Node {
+    NodeId parent = kNoNode;
+    std::vector<NodeId> children;
+    std::vector<EntryRef> refs;
+    std::vector<Pose2> poses;
+    bool alive = false;
+  };
+
+  const Cell* FindCell(int cx, int cy) const;
+  Cell& CellAt(int cx, int cy);  // allocates tiles as needed
+  const std::int32_t* Row(const Cell& cell) const;  // builds lazily
+  std::int32_t* BuildRow(const Cell& cell, std::uint64_t tag) const;
+  std::int32_t* RowPointer(std::uint32_t row) const;
+  void RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index);
+  void FreeNode(NodeId node);
+  NodeId NewNode(NodeId parent);
+
+  std::size_t row_width_;
+  double prior_distance_cells_;
+
+  // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.
+  std::vector<std::unique_ptr<Tile>> tiles_;
+  int tile_x0_ = 0, tile_y0_ = 0, tiles_w_ = 0, tiles_h_ = 0;
+
+  std::vector<Node> nodes_;
+  std::vector<NodeId> free_nodes_;
+  std::size_t live_nodes_ = 0;
+  std::size_t live_entries_ = 0;
+
+  // Epoch state.
+  std::uint32_t epoch_ = 0;
+  std::vector<NodeId> leaves_;
+  std::vector<NodeId> top_down_;  // live nodes, parents before children
+  // Row pool: fixed table of chunk pointers so that readers never see a reallocation.
+  static constexpr std::size_t kRowsPerChunk = 256;
+  static constexpr std::size_t kMaxChunks = 1 << 15;
+  mutable std::unique_ptr<std::atomic<std::int32_t*>[]> chunks_;
+  mutable std::vector<std::unique_ptr<std::int32_t[]>> chunk_storage_;
+  mutable std::mutex chunk_mutex_;
+  mutable std::atomic<std::uint32_t> next_row_{0};
+  struct Scratch;
+  std::unique_ptr<Scratch> scratch_;
+};
+
+template <class F>
+void AncestryMap::ForEachCellOfLineage(NodeId node, F&& f) const {
+  // Depth of each ancestor: the deepest ancestor's entry wins in a cell.
+  std::vector<std::int32_t> depth_of(nodes_.size(), -1);
+  std::vector<NodeId> chain;
+  for (NodeId n = node; n != kNoNode; n = nodes_[n].parent) chain.push_back(n);
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    depth_of[chain[i]] = static_cast<std::int32_t>(chain.size() - i);
+  }
+  for (NodeId n : chain) {
+    for (const EntryRef& ref : nodes_[n].refs) {
+      const Cell* cell = FindCell(ref.cx, ref.cy);
+      // Report the cell once: from the deepest ancestor having an entry there.
+      const Entry* best = nullptr;
+      std::int32_t best_depth = -1;
+      for (const Entry& e : cell->entries) {
+        if (depth_of[e.node] > best_depth) {
+          best_depth = depth_of[e.node];
+          best = &e;
+        }
+      }
+      if (best != nullptr && best->node == n) f(ref.cx, ref.cy, best->stats);
+    }
+  }
+}
+
+}  // namespace dpslam

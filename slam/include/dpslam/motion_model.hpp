@@ -1,0 +1,47 @@
+#pragma once
+// The DP-SLAM motion model (DESIGN.md section 5, "Motion model"): D along the mean heading,
+// C across it, T the turn, each Gaussian with a mean linear in the odometry distance d and
+// turn t and a deviation linear in |d| and |t| with a floor. Reverse motion (d < 0) and turns of
+// any size (t wrapped to [-pi, pi), no +-60 degree clipping) are handled.
+
+#include "dpslam/pose.hpp"
+#include "dpslam/random.hpp"
+#include "dpslam/slam_options.hpp"
+
+namespace dpslam {
+
+// The odometry's motion between two processed scans, as the model reads it.
+struct OdometryIncrement {
+  double distance_cells = 0.0;  // signed: negative when the robot moved backwards
+  double turn_rad = 0.0;        // wrapped to [-pi, pi)
+};
+
+// The increment from odometry pose `from` to `to` (metres, radians); the sign of the distance is
+// that of the displacement along the mean odometry heading.
+OdometryIncrement ComputeOdometryIncrement(const Pose2& from, const Pose2& to,
+                                           double cells_per_m);
+
+// One sampled motion: C and D in cells, T in radians.
+struct MotionSample {
+  double c_cells = 0.0;
+  double d_cells = 0.0;
+  double t_rad = 0.0;
+};
+
+// Means and deviations of C, D, T for one increment.
+struct MotionDistribution {
+  MotionSample mean;
+  MotionSample sigma;
+};
+
+MotionDistribution ComputeMotionDistribution(const MotionModelOptions& options,
+                                             const OdometryIncrement& increment);
+
+// Draws C, D, T (in this order, one Gaussian each) from `rng`.
+MotionSample SampleMotion(const MotionDistribution& distribution, Random& rng);
+
+// Moves a robot (pivot) pose by a sample: the heading turns by T, the pivot moves D along the
+// mean heading theta + T/2 and C to its left. Metres and radians in and out.
+Pose2 ApplyMotion(const Pose2& world_T_robot, const MotionSample& motion, double cells_per_m);
+
+}  // namespace dpslam

@@ -1,0 +1,201 @@
+#pragma once
+// The laser penetration model of DP-SLAM 2.0 (DESIGN.md section 5, "Map cells and the laser
+// penetration model"): per-entry statistics, the exact grid ray walk, the map update of one
+// beam, the full beam likelihood and the cheap window score.
+//
+// Units: everything in this header is in grid cells (positions, lengths, sigma), angles in
+// radians. Cell (cx, cy) covers [cx, cx + 1) x [cy, cy + 1) in cell coordinates, which are
+// world metres times cells_per_m. The model code is templated on a `lookup(cx, cy)` returning
+// `const CellStats*` (nullptr = no ancestor of the particle has seen the cell), so that the
+// ancestry-tree map and the reference filter of the tests run the very same arithmetic.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "dpslam/pose.hpp"
+#include "dpslam/sensor_data.hpp"
+#include "dpslam/slam_options.hpp"
+
+namespace dpslam {
+
+// Sufficient statistics of one observation entry: a trace that travels x cells inside the cell
+// stops there with probability 1 - exp(-x * hits / distance).
+struct CellStats {
+  double distance = 0.0;  // total length of traces through the cell, cells (prior included)
+  double hits = 0.0;      // traces that stopped in the cell
+  bool operator==(const CellStats&) const = default;
+};
+
+// The model's constants in cells, derived once from LaserModelOptions.
+struct BeamModel {
+  double cells_per_m = 35.0;
+  double variance_cells2 = 0.0;  // sigma^2 in cells^2
+  double max_range_cells = 0.0;
+  double prior_rate_per_cell = 0.0;  // stops per cell of travel through an unseen cell
+  double prior_distance_cells = 4.0;
+  double trace_past_cells = 20.0;
+  double error_cutoff_cells = 20.0;
+  double floor = 0.0;  // per-beam likelihood floor
+  double cheap_before_cells = 3.5;
+  double cheap_after_cells = 3.0;
+
+  explicit BeamModel(const LaserModelOptions& options);
+};
+
+// One beam of a scan as the filter uses it: angle in the laser frame, range in cells.
+struct Beam {
+  double angle_rad = 0.0;
+  double range_cells = 0.0;  // capped at the model's max range
+  bool max_range = false;    // no return (NaN, <= 0, or at/beyond max range): free space only
+};
+
+// Picks the beams the filter uses (beam_stride, max_beams) and converts ranges to cells.
+// "No return" readings (LaserScan::IsNoReturn, or >= max_range_m) become max-range beams.
+std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& options);
+
+// The laser's pose for a robot (pivot) pose, metres and radians.
+inline Pose2 LaserPose(const Pose2& world_T_robot, const LaserModelOptions& options) {
+  return world_T_robot * Pose2{options.laser_x_m, options.laser_y_m, options.laser_yaw_rad};
+}
+
+// Probability that a trace of `chord_cells` through a cell with statistics `stats` stops there;
+// `stats == nullptr` uses the prior for unseen cells.
+inline double StopProbability(const CellStats* stats, double chord_cells, double prior_rate) {
+  if (stats == nullptr) return 1.0 - std::exp(-prior_rate * chord_cells);
+  if (stats->hits <= 0.0) return 0.0;
+  return 1.0 - std::exp(-chord_cells * stats->hits / stats->distance);
+}
+
+// Adds one trace to an entry: `chord_cells` of distance and, if `hit`, one stop.
+inline void AddObservation(CellStats& stats, double chord_cells, bool hit) {
+  stats.distance += chord_cells;
+  if (hit) stats.hits += 1.0;
+}
+
+// The statistics a lineage's new entry for a cell starts from: a copy of what the particle sees
+// there, or the prior distance (hits 0) when the cell is unseen (L_PRIOR_DIST).
+inline CellStats StartingStats(const CellStats* visible, double prior_distance_cells) {
+  return visible != nullptr ? *visible : CellStats{prior_distance_cells, 0.0};
+}
+
+// Exact grid crossing (Amanatides & Woo): visits every cell the segment from (x0, y0) along the
+// unit direction (dir_x, dir_y) of length `length` cells passes, in order, as
+// visit(cx, cy, t_enter, t_exit) with t along the ray in cells (t_exit <= length). The first
+// visited cell is the start point's own cell (t_enter = 0). Stops early if visit returns false.
+template <class Visit>
+void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Visit&& visit) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  int cx = static_cast<int>(std::floor(x0));
+  int cy = static_cast<int>(std::floor(y0));
+  const int step_x = dir_x > 0.0 ? 1 : (dir_x < 0.0 ? -1 : 0);
+  const int step_y = dir_y > 0.0 ? 1 : (dir_y < 0.0 ? -1 : 0);
+  const double inv_x = step_x != 0 ? 1.0 / dir_x : 0.0;
+  const double inv_y = step_y != 0 ? 1.0 / dir_y : 0.0;
+  // Distance along the ray to the next vertical / horizontal grid line, computed from the line
+  // itself each step (no accumulated error).
+  auto next_x = [&] { return step_x == 0 ? kInf : ((cx + (step_x > 0 ? 1 : 0)) - x0) * inv_x; };
+  auto next_y = [&] { return step_y == 0 ? kInf : ((cy + (step_y > 0 ? 1 : 0)) - y0) * inv_y; };
+  double t = 0.0;
+  double t_max_x = next_x();
+  double t_max_y = next_y();
+  while (true) {
+    const double t_next = std::min(t_max_x, t_max_y);
+    const double t_exit = std::min(t_next, length);
+    if (!visit(cx, cy, t, t_exit)) return;
+    if (t_next >= length) return;
+    t = t_next;
+    if (t_max_x <= t_max_y) {
+      cx += step_x;
+      t_max_x = next_x();
+    } else {
+      cy += step_y;
+      t_max_y = next_y();
+    }
+  }
+}
+
+// The penetration likelihood of a trace from (x0, y0) along (c, s) over `length` cells, for a
+// reading `measured` cells from the start (DESIGN.md section 5, "Likelihood of one beam"):
+// sum of T_i P_stop,i exp(-(s_i - r)^2 / 2 sigma^2), plus T_end for a max-range reading, else
+// divided by (1 - T_end). The start point's own cell is skipped. Not floored.
+template <class Lookup>
+double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
+                       double c, double s, double measured, double length, bool max_range) {
+  double eval = 0.0;
+  double through = 1.0;  // T: probability the trace got this far
+  bool first = true;
+  const double two_var = 2.0 * model.variance_cells2;
+  WalkRay(x0, y0, c, s, length, [&](int cx, int cy, double t_enter, double t_exit) {
+    if (first) {
+      first = false;
+      return true;
+    }
+    const double p = through * StopProbability(lookup(cx, cy), t_exit - t_enter,
+                                               model.prior_rate_per_cell);
+    if (p > 0.0) {
+      const double error = std::fabs(t_exit - measured);
+      if (error < model.error_cutoff_cells) eval += p * std::exp(-(error * error) / two_var);
+      through -= p;
+    }
+    return true;
+  });
+  if (max_range) return eval + through;
+  if (through == 1.0) return 0.0;
+  return eval / (1.0 - through);
+}
+
+// The full score of one beam from a laser at (x0, y0) cells with world beam direction (c, s):
+// trace to the reading plus trace_past_cells (capped at max range), floored.
+template <class Lookup>
+double FullBeamLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
+                          double c, double s, const Beam& beam) {
+  const double length =
+      beam.max_range ? model.max_range_cells
+                     : std::min(beam.range_cells + model.trace_past_cells, model.max_range_cells);
+  const double value =
+      TraceLikelihood(lookup, model, x0, y0, c, s, beam.range_cells, length, beam.max_range);
+  return std::max(model.floor, value);
+}
+
+// The cheap culling score of one beam: only the window from cheap_before_cells before to
+// cheap_after_cells past the reading; max-range beams score 1 (QuickScore in the Duke code).
+template <class Lookup>
+double CheapBeamScore(const Lookup& lookup, const BeamModel& model, double x0, double y0,
+                      double c, double s, const Beam& beam) {
+  if (beam.max_range) return 1.0;
+  const double offset = std::max(0.0, beam.range_cells - model.cheap_before_cells);
+  const double measured = beam.range_cells - offset;
+  const double value = TraceLikelihood(lookup, model, x0 + c * offset, y0 + s * offset, c, s,
+                                       measured, measured + model.cheap_after_cells, false);
+  return std::max(model.floor, value);
+}
+
+// The map update of one beam (DESIGN.md section 5, "Map update of one beam"): every crossed
+// cell after the sensor's own gets observe(cx, cy, chord_cells, hit); a reading shorter than
+// max range ends with a hit in the endpoint cell (with its partial chord).
+template <class Observe>
+void TraceBeamUpdate(const BeamModel& model, double x0, double y0, double c, double s,
+                     const Beam& beam, Observe&& observe) {
+  const double length = std::min(beam.range_cells, model.max_range_cells);
+  bool first = true;
+  WalkRay(x0, y0, c, s, length, [&](int cx, int cy, double t_enter, double t_exit) {
+    if (first) {
+      first = false;
+      return true;
+    }
+    const bool last = t_exit >= length;
+    observe(cx, cy, t_exit - t_enter, !beam.max_range && last);
+    return true;
+  });
+}
+
+// Occupancy probability of a cell for a 1-cell chord: 1 - exp(-hits / distance).
+inline double OccupancyProbability(const CellStats& stats) {
+  if (stats.hits <= 0.0 || stats.distance <= 0.0) return 0.0;
+  return 1.0 - std::exp(-stats.hits / stats.distance);
+}
+
+}  // namespace dpslam

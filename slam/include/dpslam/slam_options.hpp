@@ -1,0 +1,77 @@
+#pragma once
+// Options of the DP-SLAM filter (DESIGN.md section 5). Defaults are the released Duke code's
+// (DP-SLAM 0.1.1): 35 cells per metre, sigma 0.13 m, max range 7.95 m, 180 beams, the laser
+// 0.40 m ahead of the pivot, 9 culling passes at 13 log units, 10 proposals per particle.
+//
+// Units: options are in metres and radians unless the name says cells. Internally the models
+// work in grid cells (DESIGN.md section 5 states the motion model in cells).
+
+#include <cstddef>
+#include <cstdint>
+
+namespace dpslam {
+
+// The laser penetration model and the grid (DESIGN.md section 5, "Map cells").
+struct LaserModelOptions {
+  double cells_per_m = 35.0;          // grid resolution (MAP_SCALE)
+  double sigma_m = 0.13;              // std. deviation of a range reading (LOW_VARIANCE)
+  double max_range_m = 7.95;          // readings at or beyond are "no return" (MAX_SENSE_RANGE)
+  double prior_stop_distance_m = 8.0; // unseen cells stop one trace per 8 m (L_PRIOR)
+  double prior_distance_cells = 4.0;  // a lineage's first entry starts with 4 cells of distance
+  double trace_past_cells = 20.0;     // full score traces this far past the reading
+  double error_cutoff_cells = 20.0;   // terms 20 or more cells off the reading are skipped
+  double floor_exponent = 24.0;       // per-beam floor exp(-floor_exponent / variance_cells2)
+  double cheap_before_cells = 3.5;    // cheap score window starts this far before the reading
+  double cheap_after_cells = 3.0;     // ... and ends this far past it
+  std::size_t max_beams = 180;        // beams used per scan (the first max_beams after striding)
+  std::size_t beam_stride = 1;        // use every beam_stride-th beam
+  double laser_x_m = 0.40;            // laser position ahead of the pivot (TURN_RADIUS)
+  double laser_y_m = 0.0;             // laser position left of the pivot
+  double laser_yaw_rad = 0.0;         // laser heading relative to the robot
+
+  // Throws std::invalid_argument naming the field when an option cannot be used.
+  void Validate() const;
+};
+
+// The motion model (DESIGN.md section 5): D along the mean heading, C across it, T the turn,
+// means linear in the odometry distance d (cells, signed) and turn t (rad); deviations linear in
+// |d| and |t| with floors. The defaults are the Duke ATRV Jr's numbers.
+struct MotionModelOptions {
+  double mean_c_d = -0.0107, mean_c_t = 0.0061;   // C mean = mean_c_d d + mean_c_t t  (cells)
+  double mean_d_d = 0.9577, mean_d_t = -0.1731;   // D mean (cells)
+  double mean_t_d = -0.0003, mean_t_t = 0.9437;   // T mean (rad)
+  double sigma_c_d = 0.0630, sigma_c_t = 2.2992;  // C sigma = |sigma_c_d d| + |sigma_c_t t|
+  double sigma_d_d = 0.1560, sigma_d_t = 1.9924;
+  double sigma_t_d = 0.0008, sigma_t_t = 0.1405;
+  double min_sigma_c_cells = 0.8;
+  double min_sigma_d_cells = 0.8;
+  double min_sigma_t_rad = 0.10;
+
+  void Validate() const;
+};
+
+// Particles, culling, resampling, gating, threads (DESIGN.md section 5).
+struct FilterOptions {
+  std::size_t particles = 50;         // P, kept particles
+  std::size_t samples = 0;            // S, proposals per iteration; 0 means 10 P
+  std::size_t culling_passes = 9;     // k interleaved beam subsets
+  double cull_threshold = 13.0;       // drop proposals this far (log units) below the best
+  bool cheap_passes = true;           // run the k passes with the cheap window score first
+  std::uint64_t seed = 1;             // one seed drives every random stream
+  std::size_t threads = 0;            // 0 means all cores; results do not depend on it
+  double gate_distance_m = 0.05;      // process a scan after this much motion ...
+  double gate_angle_rad = 0.03;       // ... or this much turn since the last processed scan
+
+  std::size_t Samples() const { return samples == 0 ? 10 * particles : samples; }
+  void Validate() const;
+};
+
+struct SlamOptions {
+  LaserModelOptions laser;
+  MotionModelOptions motion;
+  FilterOptions filter;
+
+  void Validate() const;
+};
+
+}  // namespace dpslam

@@ -1,0 +1,418 @@
+#include "dpslam/ancestry_map.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace dpslam {
+namespace {
+
+constexpr std::uint32_t kBuilding = 0xFFFFFFFFu;
+constexpr std::int32_t kUnset = -2;
+
+}  // namespace
+
+// Per-thread scratch for building cache rows (one value per ancestry node).
+struct AncestryMap::Scratch {
+  tbb::enumerable_thread_specific<std::vector<std::int32_t>> per_thread;
+};
+
+AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells)
+    : row_width_(std::max<std::size_t>(1, max_particles)),
+      prior_distance_cells_(prior_distance_cells),
+      chunks_(new std::atomic<std::int32_t*>[kMaxChunks]),
+      scratch_(std::make_unique<Scratch>()) {
+  for (std::size_t i = 0; i < kMaxChunks; ++i) chunks_[i].store(nullptr);
+}
+
+AncestryMap::~AncestryMap() = default;
+
+// --- Grid ----------------------------------------------------------------------------------
+
+const AncestryMap::Cell* AncestryMap::FindCell(int cx, int cy) const {
+  const int tx = (cx >> kTileShift) - tile_x0_;
+  const int ty = (cy >> kTileShift) - tile_y0_;
+  if (tx < 0 || ty < 0 || tx >= tiles_w_ || ty >= tiles_h_) return nullptr;
+  const Tile* tile = tiles_[static_cast<std::size_t>(ty) * tiles_w_ + tx].get();
+  if (tile == nullptr) return nullptr;
+  return &tile->cells[(cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1))];
+}
+
+AncestryMap::Cell& AncestryMap::CellAt(int cx, int cy) {
+  const int gx = cx >> kTileShift;
+  const int gy = cy >> kTileShift;
+  if (tiles_w_ == 0 || gx < tile_x0_ || gy < tile_y0_ || gx >= tile_x0_ + tiles_w_ ||
+      gy >= tile_y0_ + tiles_h_) {
+    // Grow the tile table with a margin of 4 tiles; tiles themselves never move.
+    constexpr int kMargin = 4;
+    int x0 = tiles_w_ == 0 ? gx - kMargin : std::min(tile_x0_, gx - kMargin);
+    int y0 = tiles_h_ == 0 ? gy - kMargin : std::min(tile_y0_, gy - kMargin);
+    int x1 = tiles_w_ == 0 ? gx + kMargin + 1 : std::max(tile_x0_ + tiles_w_, gx + kMargin + 1);
+    int y1 = tiles_h_ == 0 ? gy + kMargin + 1 : std::max(tile_y0_ + tiles_h_, gy + kMargin + 1);
+    std::vector<std::unique_ptr<Tile>> grown(static_cast<std::size_t>(x1 - x0) * (y1 - y0));
+    for (int ty = 0; ty < tiles_h_; ++ty) {
+      for (int tx = 0; tx < tiles_w_; ++tx) {
+        grown[static_cast<std::size_t>(ty + tile_y0_ - y0) * (x1 - x0) + (tx + tile_x0_ - x0)] =
+            std::move(tiles_[static_cast<std::size_t>(ty) * tiles_w_ + tx]);
+      }
+    }
+    tiles_ = std::move(grown);
+    tile_x0_ = x0;
+    tile_y0_ = y0;
+    tiles_w_ = x1 - x0;
+    tiles_h_ = y1 - y0;
+  }
+  auto& tile = tiles_[static_cast<std::size_t>(gy - tile_y0_) * tiles_w_ + (gx - tile_x0_)];
+  if (!tile) tile = std::make_unique<Tile>();
+  return tile->cells[(cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1))];
+}
+
+void AncestryMap::CellBounds(int& min_cx, int& min_cy, int& max_cx, int& max_cy) const {
+  min_cx = tile_x0_ * kTileSize;
+  min_cy = tile_y0_ * kTileSize;
+  max_cx = (tile_x0_ + tiles_w_) * kTileSize;
+  max_cy = (tile_y0_ + tiles_h_) * kTileSize;
+}
+
+// --- Tree ----------------------------------------------------------------------------------
+
+AncestryMap::NodeId AncestryMap::NewNode(NodeId parent) {
+  NodeId id;
+  if (!free_nodes_.empty()) {
+    id = free_nodes_.back();
+    free_nodes_.pop_back();
+  } else {
+    id = static_cast<NodeId>(nodes_.size());
+    nodes_.emplace_back();
+  }
+  Node& node = nodes_[id];
+  node.parent = parent;
+  node.children.clear();
+  node.refs.clear();
+  node.poses.clear();
+  node.alive = true;
+  ++live_nodes_;
+  if (parent != kNoNode) nodes_[parent].children.push_back(id);
+  return id;
+}
+
+void AncestryMap::FreeNode(NodeId id) {
+  Node& node = nodes_[id];
+  node.alive = false;
+  node.parent = kNoNode;
+  node.children.clear();
+  node.refs.clear();
+  node.refs.shrink_to_fit();
+  node.poses.clear();
+  node.poses.shrink_to_fit();
+  free_nodes_.push_back(id);
+  --live_nodes_;
+}
+
+AncestryMap::NodeId AncestryMap::CreateRoot() {
+  if (live_nodes_ != 0) throw std::logic_error("AncestryMap::CreateRoot: tree is not empty");
+  return NewNode(kNoNode);
+}
+
+AncestryMap::NodeId AncestryMap::AddChild(NodeId parent) {
+  if (!IsAlive(parent)) throw std::logic_error("AncestryMap::AddChild: dead parent");
+  return NewNode(parent);
+}
+
+void AncestryMap::AppendPose(NodeId node, const Pose2& pose) { nodes_[node].poses.push_back(pose); }
+
+std::vector<Pose2> AncestryMap::Path(NodeId node) const {
+  std::vector<NodeId> chain;
+  for (NodeId n = node; n != kNoNode; n = nodes_[n].parent) chain.push_back(n);
+  std::vector<Pose2> path;
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    const auto& poses = nodes_[*it].poses;
+    path.insert(path.end(), poses.begin(), poses.end());
+  }
+  return path;
+}
+
+// Removes entry `index` of `cell` and its reference in the owner node's list (both by moving
+// the last element into the hole and fixing the moved element's back-pointer): O(1).
+void AncestryMap::RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index) {
+  (void)cx;
+  (void)cy;
+  const Entry removed = cell.entries[index];
+  Node& owner = nodes_[removed.node];
+  const auto last_ref = static_cast<std::int32_t>(owner.refs.size()) - 1;
+  if (removed.slot != last_ref) {
+    const EntryRef moved = owner.refs[last_ref];
+    owner.refs[removed.slot] = moved;
+    CellAt(moved.cx, moved.cy).entries[moved.index].slot = removed.slot;
+  }
+  owner.refs.pop_back();
+  const auto last = static_cast<std::int32_t>(cell.entries.size()) - 1;
+  if (index != last) {
+    cell.entries[index] = cell.entries[last];
+    const Entry& moved = cell.entries[index];
+    nodes_[moved.node].refs[moved.slot].index = index;
+  }
+  cell.entries.pop_back();
+  --live_entries_;
+}
+
+// Paper section 3.5, first case: a node without surviving descendants is removed with its
+// entries, and so is every ancestor that this leaves childless.
+void AncestryMap::DeleteLineage(NodeId leaf) {
+  NodeId n = leaf;
+  while (n != kNoNode && IsAlive(n) && nodes_[n].children.empty()) {
+    while (!nodes_[n].refs.empty()) {
+      const EntryRef ref = nodes_[n].refs.back();
+      RemoveEntry(CellAt(ref.cx, ref.cy), ref.cx, ref.cy, ref.index);
+    }
+    const NodeId parent = nodes_[n].parent;
+    if (parent != kNoNode) {
+      auto& siblings = nodes_[parent].children;
+      siblings.erase(std::find(siblings.begin(), siblings.end(), n));
+    }
+    FreeNode(n);
+    n = parent;
+  }
+}
+
+// Paper section 3.5, second case: for each entry of the only child, the parent's entry in that
+// cell (if any) takes the child's statistics and the child's entry is removed; otherwise the
+// child's entry becomes the parent's. O(entries of the child x entries per cell).
+void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
+  std::vector<NodeId> merged_into(nodes_.size(), kNoNode);
+  for (std::size_t id = 0; id < nodes_.size(); ++id) {
+    const auto parent_id = static_cast<NodeId>(id);
+    while (nodes_[parent_id].alive && nodes_[parent_id].children.size() == 1) {
+      const NodeId child_id = nodes_[parent_id].children.front();
+      while (!nodes_[child_id].refs.empty()) {
+        const EntryRef ref = nodes_[child_id].refs.back();
+        Cell& cell = CellAt(ref.cx, ref.cy);
+        std::int32_t parent_entry = -1;
+        for (std::size_t j = 0; j < cell.entries.size(); ++j) {
+          if (cell.entries[j].node == parent_id) {
+            parent_entry = static_cast<std::int32_t>(j);
+            break;
+          }
+        }
+        if (parent_entry >= 0) {
+          cell.entries[parent_entry].stats = cell.entries[ref.index].stats;
+          RemoveEntry(cell, ref.cx, ref.cy, ref.index);
+        } else {
+          Entry& entry = cell.entries[ref.index];
+          entry.node = parent_id;
+          entry.slot = static_cast<std::int32_t>(nodes_[parent_id].refs.size());
+          nodes_[parent_id].refs.push_back(ref);
+          nodes_[child_id].refs.pop_back();
+        }
+      }
+      Node& child = nodes_[child_id];
+      Node& parent = nodes_[parent_id];
+      parent.poses.insert(parent.poses.end(), child.poses.begin(), child.poses.end());
+      parent.children = child.children;
+      for (NodeId grandchild : parent.children) nodes_[grandchild].parent = parent_id;
+      child.children.clear();
+      merged_into[child_id] = parent_id;
+      FreeNode(child_id);
+    }
+  }
+  for (NodeId& leaf : leaves) {
+    while (leaf != kNoNode && merged_into[leaf] != kNoNode) leaf = merged_into[leaf];
+  }
+}
+
+// --- Observation cache ---------------------------------------------------------------------
+
+void AncestryMap::BeginEpoch(const std::vector<NodeId>& leaves) {
+  if (leaves.size() > row_width_) {
+    throw std::logic_error("AncestryMap::BeginEpoch: more particles than max_particles");
+  }
+  ++epoch_;
+  leaves_ = leaves;
+  next_row_.store(0, std::memory_order_relaxed);
+  top_down_.clear();
+  for (std::size_t id = 0; id < nodes_.size(); ++id) {
+    if (nodes_[id].alive && nodes_[id].parent == kNoNode) top_down_.push_back(static_cast<NodeId>(id));
+  }
+  for (std::size_t i = 0; i < top_down_.size(); ++i) {
+    for (NodeId child : nodes_[top_down_[i]].children) top_down_.push_back(child);
+  }
+}
+
+std::int32_t* AncestryMap::RowPointer(std::uint32_t row) const {
+  const std::size_t chunk = row / kRowsPerChunk;
+  if (chunk >= kMaxChunks) throw std::length_error("AncestryMap: observation cache is full");
+  std::int32_t* base = chunks_[chunk].load(std::memory_order_acquire);
+  if (base == nullptr) {
+    std::lock_guard<std::mutex> lock(chunk_mutex_);
+    base = chunks_[chunk].load(std::memory_order_acquire);
+    if (base == nullptr) {
+      chunk_storage_.emplace_back(new std::int32_t[kRowsPerChunk * row_width_]);
+      base = chunk_storage_.back().get();
+      chunks_[chunk].store(base, std::memory_order_release);
+    }
+  }
+  return base + (row % kRowsPerChunk) * row_width_;
+}
+
+// Paper section 3.3, "Building the observation cache": pass 1 registers the cell's entries by
+// node, pass 2 fills the other nodes from their parents, top-down; the row keeps the leaves.
+std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
+  const std::uint64_t epoch_bits = static_cast<std::uint64_t>(epoch_) << 32;
+  while (true) {
+    if ((tag >> 32) == epoch_) {
+      const auto row = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
+      if (row != kBuilding) return RowPointer(row);
+      std::this_thread::yield();
+      tag = cell.cache_tag.load(std::memory_order_acquire);
+      continue;
+    }
+    if (!cell.cache_tag.compare_exchange_weak(tag, epoch_bits | kBuilding,
+                                              std::memory_order_acq_rel,
+                                              std::memory_order_acquire)) {
+      continue;  // `tag` now holds the current value
+    }
+    const std::uint32_t row = next_row_.fetch_add(1, std::memory_order_relaxed);
+    std::int32_t* out = RowPointer(row);
+    std::vector<std::int32_t>& scratch = scratch_->per_thread.local();
+    if (scratch.size() < nodes_.size()) scratch.resize(nodes_.size());
+    for (NodeId n : top_down_) scratch[n] = kUnset;
+    for (std::size_t j = 0; j < cell.entries.size(); ++j) {
+      scratch[cell.entries[j].node] = static_cast<std::int32_t>(j);
+    }
+    for (NodeId n : top_down_) {
+      if (scratch[n] == kUnset) {
+        const NodeId parent = nodes_[n].parent;
+        scratch[n] = parent == kNoNode ? -1 : scratch[parent];
+      }
+    }
+    for (std::size_t p = 0; p < leaves_.size(); ++p) out[p] = scratch[leaves_[p]];
+    cell.cache_tag.store(epoch_bits | row, std::memory_order_release);
+    return out;
+  }
+}
+
+const std::int32_t* AncestryMap::Row(const Cell& cell) const {
+  const std::uint64_t tag = cell.cache_tag.load(std::memory_order_acquire);
+  if ((tag >> 32) == epoch_) {
+    const auto row = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
+    if (row != kBuilding) return RowPointer(row);
+  }
+  return BuildRow(cell, tag);
+}
+
+const CellStats* AncestryMap::View(std::size_t particle, int cx, int cy) const {
+  const Cell* cell = FindCell(cx, cy);
+  if (cell == nullptr || cell->entries.empty()) return nullptr;
+  const std::int32_t index = Row(*cell)[particle];
+  return index < 0 ? nullptr : &cell->entries[index].stats;
+}
+
+void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit) {
+  Cell& cell = CellAt(cx, cy);
+  std::int32_t* row = const_cast<std::int32_t*>(Row(cell));
+  const std::int32_t index = row[particle];
+  const NodeId node = leaves_[particle];
+  if (index >= 0 && cell.entries[index].node == node) {
+    AddObservation(cell.entries[index].stats, chord_cells, hit);
+    return;
+  }
+  CellStats stats =
+      StartingStats(index >= 0 ? &cell.entries[index].stats : nullptr, prior_distance_cells_);
+  AddObservation(stats, chord_cells, hit);
+  const auto new_index = static_cast<std::int32_t>(cell.entries.size());
+  cell.entries.push_back(Entry{stats, node, static_cast<std::int32_t>(nodes_[node].refs.size())});
+  nodes_[node].refs.push_back(EntryRef{cx, cy, new_index});
+  row[particle] = new_index;
+  ++live_entries_;
+}
+
+// --- Inspection ----------------------------------------------------------------------------
+
+std::optional<CellStats> AncestryMap::SlowView(NodeId node, int cx, int cy) const {
+  const Cell* cell = FindCell(cx, cy);
+  if (cell == nullptr) return std::nullopt;
+  for (NodeId n = node; n != kNoNode; n = nodes_[n].parent) {
+    for (const Entry& e : cell->entries) {
+      if (e.node == n) return e.stats;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string AncestryMap::CheckInvariants(const std::vector<NodeId>& leaves) const {
+  std::ostringstream error;
+  std::vector<char> is_leaf(nodes_.size(), 0);
+  for (NodeId leaf : leaves) {
+    if (!IsAlive(leaf)) return "particle leaf is not a live node";
+    if (is_leaf[leaf]) return "two particles share a leaf";
+    is_leaf[leaf] = 1;
+  }
+  std::size_t live = 0;
+  std::size_t roots = 0;
+  std::size_t refs_total = 0;
+  for (std::size_t id = 0; id < nodes_.size(); ++id) {
+    const Node& node = nodes_[id];
+    if (!node.alive) continue;
+    ++live;
+    if (node.parent == kNoNode) ++roots;
+    if (node.parent != kNoNode) {
+      if (!IsAlive(node.parent)) return "node " + std::to_string(id) + " has a dead parent";
+      const auto& siblings = nodes_[node.parent].children;
+      if (std::count(siblings.begin(), siblings.end(), static_cast<NodeId>(id)) != 1) {
+        return "node " + std::to_string(id) + " missing from its parent's children";
+      }
+    }
+    if (node.children.empty() && !is_leaf[id]) {
+      return "leaf node " + std::to_string(id) + " is not a current particle";
+    }
+    if (!node.children.empty() && is_leaf[id]) return "a particle's node has children";
+    if (node.children.size() == 1) return "interior node " + std::to_string(id) + " has one child";
+    for (NodeId child : node.children) {
+      if (!IsAlive(child) || nodes_[child].parent != static_cast<NodeId>(id)) {
+        return "node " + std::to_string(id) + " has a child that does not name it";
+      }
+    }
+    for (std::size_t s = 0; s < node.refs.size(); ++s) {
+      const EntryRef& ref = node.refs[s];
+      const Cell* cell = FindCell(ref.cx, ref.cy);
+      if (cell == nullptr || ref.index < 0 ||
+          static_cast<std::size_t>(ref.index) >= cell->entries.size()) {
+        return "node " + std::to_string(id) + " lists a missing entry";
+      }
+      const Entry& e = cell->entries[ref.index];
+      if (e.node != static_cast<NodeId>(id) || e.slot != static_cast<std::int32_t>(s)) {
+        return "node " + std::to_string(id) + "'s entry list does not match the cell";
+      }
+    }
+    refs_total += node.refs.size();
+  }
+  if (live != live_nodes_) return "live node count is off";
+  if (live > 0 && roots != 1) return "the tree does not have exactly one root";
+  if (refs_total != live_entries_) return "entry lists do not add up to the entry count";
+  std::size_t entries_total = 0;
+  for (const auto& tile : tiles_) {
+    if (!tile) continue;
+    for (const Cell& cell : tile->cells) {
+      entries_total += cell.entries.size();
+      for (std::size_t j = 0; j < cell.entries.size(); ++j) {
+        const Entry& e = cell.entries[j];
+        if (!IsAlive(e.node)) return "an entry's node is dead";
+        const Node& owner = nodes_[e.node];
+        if (e.slot < 0 || static_cast<std::size_t>(e.slot) >= owner.refs.size() ||
+            owner.refs[e.slot].index != static_cast<std::int32_t>(j)) {
+          return "an entry's back-pointer is wrong";
+        }
+        for (std::size_t k = j + 1; k < cell.entries.size(); ++k) {
+          if (cell.entries[k].node == e.node) return "two entries of one node in a cell";
+        }
+      }
+    }
+  }
+  if (entries_total != live_entries_) return "cells do not add up to the entry count";
+  return error.str();
+}
+
+}  // namespace dpslam

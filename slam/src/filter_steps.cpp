@@ -1,0 +1,75 @@
+#include "dpslam/filter_steps.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace dpslam {
+
+Pose2 ScanGate::OdometryOf(const LaserScan& scan) const {
+  return scan.has_odometry ? scan.odom_T_robot : last_seen_;
+}
+
+bool ScanGate::ShouldProcess(const LaserScan& scan) const {
+  if (!started_) return true;
+  const Pose2 odom = OdometryOf(scan);
+  const double moved = std::hypot(odom.x - last_processed_.x, odom.y - last_processed_.y);
+  const double turned = std::fabs(AngleDifference(odom.theta, last_processed_.theta));
+  return moved >= options_.gate_distance_m || turned >= options_.gate_angle_rad;
+}
+
+void ScanGate::MarkProcessed(const LaserScan& scan) {
+  last_processed_ = OdometryOf(scan);
+  started_ = true;
+}
+
+void ScanGate::MarkSeen(const LaserScan& scan) { last_seen_ = OdometryOf(scan); }
+
+void GenerateProposals(const SlamOptions& options, std::uint64_t iteration,
+                       const std::vector<Pose2>& particle_poses,
+                       const std::vector<std::size_t>& children,
+                       const OdometryIncrement& increment, std::vector<Pose2>& poses,
+                       std::vector<std::size_t>& parents) {
+  const MotionDistribution distribution = ComputeMotionDistribution(options.motion, increment);
+  poses.clear();
+  parents.clear();
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < particle_poses.size(); ++j) {
+    for (std::size_t c = 0; c < children[j]; ++c, ++k) {
+      Random rng = Random::Stream(options.filter.seed, iteration, StreamPurpose::kMotion, k);
+      const MotionSample sample = SampleMotion(distribution, rng);
+      poses.push_back(ApplyMotion(particle_poses[j], sample, options.laser.cells_per_m));
+      parents.push_back(j);
+    }
+  }
+}
+
+std::vector<double> RelativeWeights(const std::vector<double>& log_weights,
+                                    std::size_t& best_index) {
+  constexpr double kCulled = -std::numeric_limits<double>::infinity();
+  best_index = 0;
+  double best = kCulled;
+  for (std::size_t i = 0; i < log_weights.size(); ++i) {
+    if (log_weights[i] > best) {
+      best = log_weights[i];
+      best_index = i;
+    }
+  }
+  if (best == kCulled) throw std::logic_error("RelativeWeights: every proposal was culled");
+  std::vector<double> weights(log_weights.size(), 0.0);
+  for (std::size_t i = 0; i < log_weights.size(); ++i) {
+    if (log_weights[i] != kCulled) weights[i] = std::exp(log_weights[i] - best);
+  }
+  return weights;
+}
+
+std::vector<Pose2> ScanPoseBook::Resolve(const std::vector<Pose2>& iteration_poses) const {
+  std::vector<Pose2> poses;
+  poses.reserve(iterations_.size());
+  for (std::size_t i = 0; i < iterations_.size(); ++i) {
+    poses.push_back(iteration_poses.at(iterations_[i]) * motions_[i]);
+  }
+  return poses;
+}
+
+}  // namespace dpslam

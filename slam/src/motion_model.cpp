@@ -1,0 +1,57 @@
+#include "dpslam/motion_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace dpslam {
+
+OdometryIncrement ComputeOdometryIncrement(const Pose2& from, const Pose2& to,
+                                           double cells_per_m) {
+  OdometryIncrement increment;
+  increment.turn_rad = AngleDifference(to.theta, from.theta);
+  const double dx = to.x - from.x;
+  const double dy = to.y - from.y;
+  const double mean_heading = from.theta + 0.5 * increment.turn_rad;
+  const double along = dx * std::cos(mean_heading) + dy * std::sin(mean_heading);
+  const double distance = std::hypot(dx, dy) * cells_per_m;
+  increment.distance_cells = along < 0.0 ? -distance : distance;
+  return increment;
+}
+
+MotionDistribution ComputeMotionDistribution(const MotionModelOptions& o,
+                                             const OdometryIncrement& increment) {
+  const double d = increment.distance_cells;
+  const double t = increment.turn_rad;
+  MotionDistribution dist;
+  dist.mean.c_cells = o.mean_c_d * d + o.mean_c_t * t;
+  dist.mean.d_cells = o.mean_d_d * d + o.mean_d_t * t;
+  dist.mean.t_rad = o.mean_t_d * d + o.mean_t_t * t;
+  dist.sigma.c_cells =
+      std::max(std::fabs(o.sigma_c_d * d) + std::fabs(o.sigma_c_t * t), o.min_sigma_c_cells);
+  dist.sigma.d_cells =
+      std::max(std::fabs(o.sigma_d_d * d) + std::fabs(o.sigma_d_t * t), o.min_sigma_d_cells);
+  dist.sigma.t_rad =
+      std::max(std::fabs(o.sigma_t_d * d) + std::fabs(o.sigma_t_t * t), o.min_sigma_t_rad);
+  return dist;
+}
+
+MotionSample SampleMotion(const MotionDistribution& distribution, Random& rng) {
+  MotionSample sample;
+  sample.c_cells = distribution.mean.c_cells + distribution.sigma.c_cells * rng.Gaussian();
+  sample.d_cells = distribution.mean.d_cells + distribution.sigma.d_cells * rng.Gaussian();
+  sample.t_rad = distribution.mean.t_rad + distribution.sigma.t_rad * rng.Gaussian();
+  return sample;
+}
+
+Pose2 ApplyMotion(const Pose2& world_T_robot, const MotionSample& motion, double cells_per_m) {
+  const double mean_heading = world_T_robot.theta + 0.5 * motion.t_rad;
+  const double c = std::cos(mean_heading);
+  const double s = std::sin(mean_heading);
+  const double d_m = motion.d_cells / cells_per_m;
+  const double c_m = motion.c_cells / cells_per_m;
+  return {world_T_robot.x + d_m * c - c_m * s, world_T_robot.y + d_m * s + c_m * c,
+          WrapAngle(world_T_robot.theta + motion.t_rad)};
+}
+
+}  // namespace dpslam

@@ -1,0 +1,74 @@
+#include "dpslam/slam_options.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace dpslam {
+namespace {
+
+void Require(bool ok, const char* field, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string(field) + ": " + what);
+}
+void RequirePositive(double value, const char* field) {
+  Require(std::isfinite(value) && value > 0.0, field, "must be a positive number");
+}
+void RequireNonNegative(double value, const char* field) {
+  Require(std::isfinite(value) && value >= 0.0, field, "must be a non-negative number");
+}
+void RequireFinite(double value, const char* field) {
+  Require(std::isfinite(value), field, "must be a finite number");
+}
+
+}  // namespace
+
+void LaserModelOptions::Validate() const {
+  RequirePositive(cells_per_m, "laser.cells_per_m");
+  RequirePositive(sigma_m, "laser.sigma_m");
+  RequirePositive(max_range_m, "laser.max_range_m");
+  RequirePositive(prior_stop_distance_m, "laser.prior_stop_distance_m");
+  RequirePositive(prior_distance_cells, "laser.prior_distance_cells");
+  RequireNonNegative(trace_past_cells, "laser.trace_past_cells");
+  RequirePositive(error_cutoff_cells, "laser.error_cutoff_cells");
+  RequirePositive(floor_exponent, "laser.floor_exponent");
+  RequireNonNegative(cheap_before_cells, "laser.cheap_before_cells");
+  RequireNonNegative(cheap_after_cells, "laser.cheap_after_cells");
+  Require(max_beams > 0, "laser.max_beams", "must be at least 1");
+  Require(beam_stride > 0, "laser.beam_stride", "must be at least 1");
+  RequireFinite(laser_x_m, "laser.laser_x_m");
+  RequireFinite(laser_y_m, "laser.laser_y_m");
+  RequireFinite(laser_yaw_rad, "laser.laser_yaw_rad");
+}
+
+void MotionModelOptions::Validate() const {
+  const double means[] = {mean_c_d, mean_c_t, mean_d_d, mean_d_t, mean_t_d, mean_t_t};
+  const char* mean_names[] = {"motion.mean_c_d", "motion.mean_c_t", "motion.mean_d_d",
+                              "motion.mean_d_t", "motion.mean_t_d", "motion.mean_t_t"};
+  for (int i = 0; i < 6; ++i) RequireFinite(means[i], mean_names[i]);
+  const double sigmas[] = {sigma_c_d, sigma_c_t, sigma_d_d, sigma_d_t, sigma_t_d, sigma_t_t};
+  const char* sigma_names[] = {"motion.sigma_c_d", "motion.sigma_c_t", "motion.sigma_d_d",
+                               "motion.sigma_d_t", "motion.sigma_t_d", "motion.sigma_t_t"};
+  for (int i = 0; i < 6; ++i) RequireNonNegative(sigmas[i], sigma_names[i]);
+  RequireNonNegative(min_sigma_c_cells, "motion.min_sigma_c_cells");
+  RequireNonNegative(min_sigma_d_cells, "motion.min_sigma_d_cells");
+  RequireNonNegative(min_sigma_t_rad, "motion.min_sigma_t_rad");
+}
+
+void FilterOptions::Validate() const {
+  Require(particles > 0, "filter.particles", "must be at least 1");
+  Require(particles <= 1000000, "filter.particles", "must be at most 1000000");
+  Require(samples == 0 || samples >= particles, "filter.samples",
+          "must be 0 (= 10 particles) or at least the number of particles");
+  Require(culling_passes > 0, "filter.culling_passes", "must be at least 1");
+  RequirePositive(cull_threshold, "filter.cull_threshold");
+  RequireNonNegative(gate_distance_m, "filter.gate_distance_m");
+  RequireNonNegative(gate_angle_rad, "filter.gate_angle_rad");
+}
+
+void SlamOptions::Validate() const {
+  laser.Validate();
+  motion.Validate();
+  filter.Validate();
+}
+
+}  // namespace dpslam
