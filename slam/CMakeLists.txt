@@ -3,13 +3,20 @@
 add_library(dpslam_slam
   src/ancestry_map.cpp
   src/atomic_file.cpp
+  src/carmen_reader.cpp
+  src/carmen_writer.cpp
   src/error.cpp
   src/filter_steps.cpp
+  src/line_reader.cpp
+  src/log_open.cpp
   src/motion_model.cpp
+  src/native_reader.cpp
+  src/occupancy_image.cpp
   src/particle_filter.cpp
   src/penetration_model.cpp
   src/resampler.cpp
   src/slam_options.cpp
+  src/trajectory_io.cpp
 )
 add_library(dpslam::slam ALIAS dpslam_slam)
 target_include_directories(dpslam_slam
