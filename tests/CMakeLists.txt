@@ -35,3 +35,23 @@ dpslam_add_test(slam_log_io_test
 dpslam_add_test(slam_trajectory_io_test
   SOURCES slam/trajectory_io_test.cpp slam/occupancy_image_io_test.cpp
   LIBS dpslam::slam)
+
+# The DP-SLAM filter (slam helper).
+add_library(dpslam_reference_filter STATIC
+  testing/reference_filter.cpp
+  testing/synthetic_scans.cpp)
+target_link_libraries(dpslam_reference_filter PUBLIC dpslam::slam dpslam_testing)
+dpslam_set_warnings(dpslam_reference_filter)
+dpslam_add_test(slam_model_test
+  SOURCES slam/penetration_model_test.cpp slam/motion_model_test.cpp slam/resampler_test.cpp
+  LIBS dpslam::slam)
+dpslam_add_test(slam_ancestry_map_test
+  SOURCES slam/ancestry_map_test.cpp
+  LIBS dpslam::slam)
+dpslam_add_test(slam_filter_test
+  SOURCES slam/filter_equivalence_test.cpp slam/filter_determinism_test.cpp
+  LIBS dpslam_reference_filter)
+dpslam_add_test(slam_filter_loop5_test
+  SOURCES slam/filter_loop5_equivalence_test.cpp
+  LIBS dpslam_reference_filter
+  LABELS slow)

@@ -12,7 +12,9 @@ dpslam_set_warnings(dpslam_report)
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
   cli/main.cpp
+  cli/map_job.cpp
   cli/progress.cpp
+  cli/slam_config.cpp
   cli/verb_eval.cpp
   cli/verb_info.cpp
   cli/verb_map.cpp
@@ -21,5 +23,15 @@ add_executable(dpslam
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json)
+                                     nlohmann_json::nlohmann_json yaml-cpp)
 dpslam_set_warnings(dpslam)
+
+if(DPSLAM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  # ms per iteration of the flat filter against P (S = 10 P) on the first scans of loop5.
+  add_executable(dpslam_filter_bench bench/filter_bench.cpp)
+  target_compile_definitions(dpslam_filter_bench PRIVATE
+    DPSLAM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  target_link_libraries(dpslam_filter_bench PRIVATE dpslam::slam benchmark::benchmark)
+  dpslam_set_warnings(dpslam_filter_bench)
+endif()

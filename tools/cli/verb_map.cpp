@@ -1,11 +1,65 @@
+// `dpslam map LOG -o DIR`: flat DP-SLAM over a log (DESIGN.md section 2).
+
+#include <fmt/core.h>
+
+#include <optional>
+#include <string>
+
+#include "cli/exit_codes.hpp"
+#include "cli/map_job.hpp"
+#include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
+#include "dpslam/error.hpp"
 
 namespace dpslam::cli {
 
 VerbMain AddMapVerb(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("map", "(not built yet)");
-  command->allow_extras();
-  return [] { return NotBuiltYet("map"); };
+  struct Args {
+    std::string log;
+    std::string output;
+    std::string config;
+    std::optional<std::size_t> particles, samples, threads, max_scans;
+    std::optional<std::uint64_t> seed;
+    bool flat = false;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* command = app.add_subcommand(
+      "map",
+      "Run DP-SLAM over a log (CARMEN .clf/.log, gzipped or not, or DP-SLAM native) and write "
+      "DIR/map.pgm, map.yaml, map.png, trajectory.tum, trajectory.clf and run.json. Only the "
+      "flat filter is built so far: --flat is accepted and is the only mode.");
+  command->add_option("log", args->log, "input log")->required();
+  command->add_option("-o,--output", args->output, "output directory")->required();
+  command->add_option("--config", args->config,
+                      "SLAM options YAML (sections laser, motion, filter; unknown keys rejected)");
+  command->add_option("--particles", args->particles, "kept particles P (overrides the config)");
+  command->add_option("--samples", args->samples, "proposals per iteration S (0 = 10 P)");
+  command->add_flag("--flat", args->flat, "flat DP-SLAM (the only mode built so far)");
+  command->add_option("--threads", args->threads, "threads (0 = all cores)");
+  command->add_option("--seed", args->seed, "random seed");
+  command->add_option("--max-scans", args->max_scans, "stop after this many scans");
+  command->add_flag("-q,--quiet", args->quiet, "no progress line");
+  return [args] {
+    MapJobOptions job;
+    job.log_path = args->log;
+    job.output_dir = args->output;
+    if (!args->config.empty()) job.slam = LoadSlamConfig(args->config);
+    if (args->particles) job.slam.filter.particles = *args->particles;
+    if (args->samples) job.slam.filter.samples = *args->samples;
+    if (args->threads) job.slam.filter.threads = *args->threads;
+    if (args->seed) job.slam.filter.seed = *args->seed;
+    if (args->max_scans) job.max_scans = *args->max_scans;
+    job.quiet = args->quiet;
+    const MapJobResult result = RunMapJob(job);
+    if (!args->quiet) {
+      fmt::print("dpslam map: {} scans ({} processed), {:.1f} ms per processed scan (p95 {:.1f}), "
+                 "{:.1f} s wall; wrote {}\n",
+                 result.scans, result.iterations, result.ms_per_scan_mean, result.ms_per_scan_p95,
+                 result.wall_s, job.output_dir.string());
+    }
+    return kExitOk;
+  };
 }
 
 }  // namespace dpslam::cli

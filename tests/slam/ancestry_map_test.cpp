@@ -1,0 +1,158 @@
+// Tests of the ancestry-tree map and observation cache (paper sections 3.1-3.5).
+
+#include "dpslam/ancestry_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <numeric>
+#include <random>
+#include <utility>
+
+namespace dpslam {
+namespace {
+
+using NodeId = AncestryMap::NodeId;
+using CellMap = std::map<std::pair<int, int>, CellStats>;
+
+// Applies one observation to a plain map copy the way the filter's reference does.
+void Apply(CellMap& map, int cx, int cy, double chord, bool hit) {
+  auto it = map.find({cx, cy});
+  if (it == map.end()) it = map.emplace(std::make_pair(cx, cy), StartingStats(nullptr, 4.0)).first;
+  AddObservation(it->second, chord, hit);
+}
+
+TEST(AncestryMapTest, CellSeenByEveryParticleAndCellSeenByNone) {
+  AncestryMap map(3, 4.0);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 10, -3, 1.0, true);
+  std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root), map.AddChild(root)};
+  map.BeginEpoch(leaves);
+  for (std::size_t p = 0; p < 3; ++p) {
+    const CellStats* seen = map.View(p, 10, -3);
+    ASSERT_NE(seen, nullptr);
+    EXPECT_EQ(*seen, (CellStats{5.0, 1.0}));
+    EXPECT_EQ(map.View(p, 11, -3), nullptr);           // inside an allocated tile
+    EXPECT_EQ(map.View(p, 100000, 100000), nullptr);  // far outside: no allocation
+  }
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+}
+
+TEST(AncestryMapTest, ChildEntriesShadowTheParentsAndMergeReplacesThem) {
+  AncestryMap map(2, 4.0);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 0, 0, 1.0, false);  // root: {5, 0}
+  map.Observe(0, 1, 0, 1.0, true);   // root: {5, 1}
+  std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root)};
+  map.BeginEpoch(leaves);
+  map.Observe(0, 0, 0, 2.0, true);  // child 0: {7, 1}, shadows the root's
+  map.Observe(0, 0, 0, 1.0, false); // in place: {8, 1}
+  map.Observe(1, 2, 0, 0.5, false); // child 1: new cell {4.5, 0}
+  EXPECT_EQ(*map.View(0, 0, 0), (CellStats{8.0, 1.0}));
+  EXPECT_EQ(*map.View(1, 0, 0), (CellStats{5.0, 0.0}));
+  EXPECT_EQ(map.View(0, 2, 0), nullptr);
+  EXPECT_EQ(map.EntryCount(), 4u);
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+
+  // Lineage 1 dies: its entries go, the root is left with one child and merges it.
+  map.DeleteLineage(leaves[1]);
+  leaves.pop_back();
+  map.MergeOnlyChildren(leaves);
+  EXPECT_EQ(leaves[0], root);
+  EXPECT_EQ(map.NodeCount(), 1u);
+  EXPECT_EQ(map.EntryCount(), 2u);  // the baseline: one entry per cell of the lineage
+  map.BeginEpoch(leaves);
+  EXPECT_EQ(*map.View(0, 0, 0), (CellStats{8.0, 1.0}));
+  EXPECT_EQ(*map.View(0, 1, 0), (CellStats{5.0, 1.0}));
+  EXPECT_EQ(map.View(0, 2, 0), nullptr);
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+}
+
+// Random trees against per-lineage map copies: views, invariants, and the leak baseline.
+TEST(AncestryMapTest, RandomLineagesMatchMapCopiesAndLeaveNoLeaks) {
+  std::mt19937 prng(42);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::size_t max_particles = 8;
+    AncestryMap map(max_particles, 4.0);
+    std::vector<NodeId> leaves = {map.CreateRoot()};
+    std::vector<CellMap> copies(1);
+    std::uniform_int_distribution<int> cell(-70, 70);
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      // Observations of this iteration.
+      map.BeginEpoch(leaves);
+      for (std::size_t p = 0; p < leaves.size(); ++p) {
+        for (int k = 0; k < 40; ++k) {
+          const int cx = cell(prng) / 8, cy = cell(prng) / 8;  // overlapping cells
+          const double chord = 0.25 * static_cast<double>(1 + prng() % 4);
+          const bool hit = prng() % 5 == 0;
+          map.Observe(p, cx, cy, chord, hit);
+          Apply(copies[p], cx, cy, chord, hit);
+        }
+      }
+      ASSERT_EQ(map.CheckInvariants(leaves), "") << "trial " << trial << " it " << iteration;
+      for (std::size_t p = 0; p < leaves.size(); ++p) {
+        for (int cx = -9; cx <= 9; ++cx) {
+          for (int cy = -9; cy <= 9; ++cy) {
+            const auto it = copies[p].find({cx, cy});
+            const CellStats* view = map.View(p, cx, cy);
+            const auto slow = map.SlowView(leaves[p], cx, cy);
+            if (it == copies[p].end()) {
+              ASSERT_EQ(view, nullptr);
+              ASSERT_FALSE(slow.has_value());
+            } else {
+              ASSERT_NE(view, nullptr);
+              ASSERT_EQ(*view, it->second);
+              ASSERT_EQ(*slow, it->second);
+            }
+          }
+        }
+      }
+      // Resampling: each particle gets 0..3 children, at least one particle survives.
+      std::vector<std::size_t> kids(leaves.size());
+      std::size_t total = 0;
+      for (auto& k : kids) total += (k = prng() % 3);
+      if (total == 0) kids[prng() % kids.size()] = 1;
+      while (std::accumulate(kids.begin(), kids.end(), std::size_t{0}) > max_particles) {
+        for (auto& k : kids) k = k > 0 ? k - 1 : 0;
+        if (std::accumulate(kids.begin(), kids.end(), std::size_t{0}) == 0) kids[0] = 1;
+      }
+      for (std::size_t q = 0; q < leaves.size(); ++q) {
+        if (kids[q] == 0) map.DeleteLineage(leaves[q]);
+      }
+      map.MergeOnlyChildren(leaves);
+      std::vector<NodeId> next;
+      std::vector<CellMap> next_copies;
+      for (std::size_t q = 0; q < leaves.size(); ++q) {
+        for (std::size_t c = 0; c < kids[q]; ++c) {
+          next.push_back(kids[q] == 1 ? leaves[q] : map.AddChild(leaves[q]));
+          next_copies.push_back(copies[q]);
+        }
+      }
+      leaves = std::move(next);
+      copies = std::move(next_copies);
+      ASSERT_EQ(map.CheckInvariants(leaves), "");
+    }
+    // All but one lineage die: counts return to the baseline of a single map.
+    for (std::size_t q = 1; q < leaves.size(); ++q) map.DeleteLineage(leaves[q]);
+    leaves.resize(1);
+    map.MergeOnlyChildren(leaves);
+    EXPECT_EQ(map.NodeCount(), 1u);
+    EXPECT_EQ(map.EntryCount(), copies[0].size());
+    ASSERT_EQ(map.CheckInvariants(leaves), "");
+    std::size_t cells = 0;
+    map.ForEachCellOfLineage(leaves[0], [&](int cx, int cy, const CellStats& stats) {
+      ++cells;
+      EXPECT_EQ(stats, copies[0].at({cx, cy}));
+    });
+    EXPECT_EQ(cells, copies[0].size());
+    // And the last lineage dying empties the map.
+    map.DeleteLineage(leaves[0]);
+    EXPECT_EQ(map.NodeCount(), 0u);
+    EXPECT_EQ(map.EntryCount(), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace dpslam

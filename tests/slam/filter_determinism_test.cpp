@@ -1,0 +1,81 @@
+// Determinism: results are bit-identical for any thread count and for repeated runs.
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "dpslam/particle_filter.hpp"
+#include "testing/synthetic_scans.hpp"
+
+namespace dpslam {
+namespace {
+
+struct FilterRun {
+  std::vector<std::vector<double>> log_weights;
+  std::vector<std::vector<std::size_t>> kept;
+  std::vector<Pose2> trajectory;
+  std::size_t entries = 0;
+};
+
+FilterRun RunFilter(const std::vector<LaserScan>& scans, std::size_t threads) {
+  SlamOptions options;
+  options.filter.particles = 10;
+  options.filter.samples = 100;
+  options.filter.seed = 11;
+  options.filter.threads = threads;
+  DpSlam filter(options);
+  FilterRun run;
+  for (const LaserScan& scan : scans) {
+    if (filter.ProcessScan(scan)) {
+      run.log_weights.push_back(filter.LastDetail().log_weights);
+      run.kept.push_back(filter.LastDetail().kept);
+    }
+  }
+  run.trajectory = filter.EstimatedPoses();
+  run.entries = filter.Map().EntryCount();
+  return run;
+}
+
+TEST(FilterDeterminismTest, OneAndTwoThreadsGiveBitIdenticalResults) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = 30;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  const FilterRun one = RunFilter(log.scans, 1);
+  const FilterRun two = RunFilter(log.scans, 2);
+  const FilterRun again = RunFilter(log.scans, 2);
+  ASSERT_EQ(one.log_weights.size(), two.log_weights.size());
+  for (std::size_t i = 0; i < one.log_weights.size(); ++i) {
+    ASSERT_EQ(one.log_weights[i], two.log_weights[i]) << "iteration " << i;
+    ASSERT_EQ(one.kept[i], two.kept[i]) << "iteration " << i;
+    ASSERT_EQ(two.log_weights[i], again.log_weights[i]) << "iteration " << i;
+  }
+  ASSERT_EQ(one.trajectory.size(), log.scans.size());
+  for (std::size_t i = 0; i < one.trajectory.size(); ++i) {
+    ASSERT_EQ(one.trajectory[i], two.trajectory[i]) << "scan " << i;
+  }
+  EXPECT_EQ(one.entries, two.entries);
+}
+
+TEST(FilterDeterminismTest, SyntheticRunTracksTheTruePath) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = 60;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  SlamOptions options;
+  options.filter.particles = 10;
+  options.filter.samples = 100;
+  DpSlam filter(options);
+  for (const LaserScan& scan : log.scans) filter.ProcessScan(scan);
+  const auto poses = filter.EstimatedPoses();
+  ASSERT_EQ(poses.size(), log.truth.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    worst = std::max(worst, std::hypot(poses[i].x - log.truth[i].x, poses[i].y - log.truth[i].y));
+  }
+  EXPECT_LT(worst, 0.25) << "the filter lost track of the synthetic robot";
+  const OccupancyImage map = filter.BestMap();
+  EXPECT_GT(map.width, 300);  // the 10 m room at 35 cells per metre
+  EXPECT_GT(map.height, 200);
+}
+
+}  // namespace
+}  // namespace dpslam

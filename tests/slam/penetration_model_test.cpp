@@ -1,0 +1,226 @@
+// Unit tests of the laser penetration model against hand-computed values (DESIGN.md section 5).
+
+#include "dpslam/penetration_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <utility>
+#include <vector>
+
+namespace dpslam {
+namespace {
+
+struct Visit {
+  int cx, cy;
+  double t0, t1;
+};
+
+std::vector<Visit> Walk(double x0, double y0, double angle, double length) {
+  std::vector<Visit> visits;
+  WalkRay(x0, y0, std::cos(angle), std::sin(angle), length, [&](int cx, int cy, double a, double b) {
+    visits.push_back({cx, cy, a, b});
+    return true;
+  });
+  return visits;
+}
+
+// A lookup over a fixed std::map of cells; unseen cells return nullptr.
+struct MapLookup {
+  std::map<std::pair<int, int>, CellStats> cells;
+  const CellStats* operator()(int cx, int cy) const {
+    const auto it = cells.find({cx, cy});
+    return it == cells.end() ? nullptr : &it->second;
+  }
+};
+
+BeamModel DefaultModel() { return BeamModel(LaserModelOptions{}); }
+
+TEST(WalkRayTest, AxisAlignedRayVisitsEachCellWithItsChord) {
+  const auto v = Walk(0.5, 0.5, 0.0, 3.0);
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(v[0].cx, 0);
+  EXPECT_DOUBLE_EQ(v[0].t1, 0.5);
+  EXPECT_EQ(v[1].cx, 1);
+  EXPECT_DOUBLE_EQ(v[1].t1 - v[1].t0, 1.0);
+  EXPECT_EQ(v[3].cx, 3);
+  EXPECT_DOUBLE_EQ(v[3].t0, 2.5);
+  EXPECT_DOUBLE_EQ(v[3].t1, 3.0);
+  for (const Visit& visit : v) EXPECT_EQ(visit.cy, 0);
+}
+
+TEST(WalkRayTest, NegativeDirectionCrossesIntoNegativeCells) {
+  const auto v = Walk(0.5, 0.5, M_PI, 2.0);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[1].cx, -1);
+  EXPECT_EQ(v[2].cx, -2);
+  EXPECT_DOUBLE_EQ(v[2].t1, 2.0);
+}
+
+TEST(WalkRayTest, DiagonalRayChordLengthsMatchHandComputation) {
+  // From (0.5, 0.25) at 45 degrees: x = 0.5 + t/sqrt2, y = 0.25 + t/sqrt2. Grid lines are met
+  // at x = 1 (t = 0.5 sqrt2), y = 1 (0.75 sqrt2), x = 2 (1.5 sqrt2), y = 2 (1.75 sqrt2), ...
+  const double r2 = std::sqrt(2.0);
+  const auto v = Walk(0.5, 0.25, M_PI / 4.0, 2.4 * r2);
+  ASSERT_EQ(v.size(), 5u);
+  const int cells[5][2] = {{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}};
+  const double exits[5] = {0.5 * r2, 0.75 * r2, 1.5 * r2, 1.75 * r2, 2.4 * r2};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(v[i].cx, cells[i][0]) << i;
+    EXPECT_EQ(v[i].cy, cells[i][1]) << i;
+    EXPECT_NEAR(v[i].t1, exits[i], 1e-12) << i;
+  }
+  EXPECT_NEAR(v[1].t1 - v[1].t0, 0.25 * r2, 1e-12);  // short chord, corner clipped
+  EXPECT_NEAR(v[2].t1 - v[2].t0, 0.75 * r2, 1e-12);  // long chord
+}
+
+TEST(WalkRayTest, MatchesANaiveStepperOnRandomRays) {
+  std::mt19937 prng(42);
+  std::uniform_real_distribution<double> pos(-20.0, 20.0);
+  std::uniform_real_distribution<double> ang(-M_PI, M_PI);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double x0 = pos(prng), y0 = pos(prng), a = ang(prng);
+    const double length = 15.0;
+    std::map<std::pair<int, int>, double> exact;
+    double total = 0.0;
+    double last_t = 0.0;
+    for (const Visit& v : Walk(x0, y0, a, length)) {
+      EXPECT_NEAR(v.t0, last_t, 1e-9);
+      last_t = v.t1;
+      exact[{v.cx, v.cy}] += v.t1 - v.t0;
+      total += v.t1 - v.t0;
+    }
+    EXPECT_NEAR(total, length, 1e-9);
+    std::map<std::pair<int, int>, double> naive;
+    const double dt = 1e-4;
+    for (double t = dt / 2; t < length; t += dt) {
+      naive[{static_cast<int>(std::floor(x0 + t * std::cos(a))),
+             static_cast<int>(std::floor(y0 + t * std::sin(a)))}] += dt;
+    }
+    for (const auto& [cell, chord] : naive) {
+      ASSERT_TRUE(exact.count(cell)) << "naive stepper visited a cell the walk skipped";
+      EXPECT_NEAR(exact[cell], chord, 2e-3);
+    }
+  }
+}
+
+TEST(PenetrationModelTest, DefaultsAreTheReleasedCodes) {
+  const BeamModel m = DefaultModel();
+  EXPECT_DOUBLE_EQ(m.variance_cells2, 0.13 * 35 * 0.13 * 35);
+  EXPECT_DOUBLE_EQ(m.max_range_cells, 7.95 * 35);
+  EXPECT_DOUBLE_EQ(m.prior_rate_per_cell, 1.0 / 280.0);
+  EXPECT_DOUBLE_EQ(m.floor, std::exp(-24.0 / (0.13 * 35 * 0.13 * 35)));
+}
+
+TEST(PenetrationModelTest, StopProbability) {
+  const CellStats empty{10.0, 0.0};
+  const CellStats wall{2.0, 4.0};
+  EXPECT_EQ(StopProbability(&empty, 1.0, 1.0 / 280), 0.0);
+  EXPECT_DOUBLE_EQ(StopProbability(&wall, 0.5, 1.0 / 280), 1.0 - std::exp(-1.0));
+  EXPECT_DOUBLE_EQ(StopProbability(nullptr, 2.0, 1.0 / 280), 1.0 - std::exp(-2.0 / 280));
+}
+
+TEST(PenetrationModelTest, BeamThroughEmptyCellsStopsAtAnOpaqueCell) {
+  const BeamModel m = DefaultModel();
+  MapLookup lookup;
+  for (int x = 1; x <= 4; ++x) lookup.cells[{x, 0}] = {10.0, 0.0};  // empty
+  lookup.cells[{5, 0}] = {1.0, 1000.0};                             // fully opaque
+  // The reading ends where the ray leaves the opaque cell: error 0.
+  Beam exact{0.0, 5.5, false};
+  EXPECT_DOUBLE_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, exact), 1.0);
+  // A reading 2 cells short: the only stop is 2 cells off.
+  Beam short_beam{0.0, 3.5, false};
+  EXPECT_DOUBLE_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, short_beam),
+                   std::exp(-4.0 / (2.0 * m.variance_cells2)));
+  // A max-range reading through the opaque cell: nothing passes, the stop is far off: floor.
+  Beam max_beam{0.0, m.max_range_cells, true};
+  EXPECT_DOUBLE_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, max_beam), m.floor);
+  // The cheap window (3.5 before to 3 past the reading) sees the same stop.
+  EXPECT_DOUBLE_EQ(CheapBeamScore(lookup, m, 0.5, 0.5, 1.0, 0.0, exact), 1.0);
+  EXPECT_EQ(CheapBeamScore(lookup, m, 0.5, 0.5, 1.0, 0.0, max_beam), 1.0);
+}
+
+TEST(PenetrationModelTest, ReadingThroughKnownEmptySpaceIsFloored) {
+  const BeamModel m = DefaultModel();
+  MapLookup lookup;
+  for (int x = 1; x <= 40; ++x) lookup.cells[{x, 0}] = {10.0, 0.0};
+  Beam beam{0.0, 10.0, false};  // nothing can stop: T_end = 1, likelihood 0 -> floor
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, beam), m.floor);
+  Beam max_beam{0.0, m.max_range_cells, true};  // cells beyond 40 are unknown
+  const double value = FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, max_beam);
+  EXPECT_GT(value, m.floor);
+  EXPECT_LE(value, 1.0);
+}
+
+TEST(PenetrationModelTest, MaxRangeBeamThroughUnknownCellsMatchesClosedForm) {
+  const BeamModel m = DefaultModel();
+  MapLookup lookup;  // nothing seen
+  const double r = m.max_range_cells;  // 278.25 cells, from x = 0.5: cells 1..278
+  Beam beam{0.0, r, true};
+  // Cell i (1..277) has chord 1 and exit s_i = i + 0.5; cell 278 has chord 0.75, exit 278.25.
+  const double q = 1.0 / 280.0;
+  double through = 1.0, eval = 0.0;
+  for (int i = 1; i <= 278; ++i) {
+    const double chord = i < 278 ? 1.0 : 0.75;
+    const double exit = i < 278 ? i + 0.5 : 278.25;
+    const double p = through * (1.0 - std::exp(-q * chord));
+    if (std::fabs(exit - r) < 20.0) {
+      eval += p * std::exp(-(exit - r) * (exit - r) / (2.0 * m.variance_cells2));
+    }
+    through -= p;
+  }
+  EXPECT_NEAR(through, std::exp(-277.75 / 280.0), 1e-12);
+  EXPECT_NEAR(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, beam), eval + through, 1e-12);
+}
+
+TEST(PenetrationModelTest, MapUpdateAddsChordsAndOneHitAtTheEnd) {
+  const BeamModel m = DefaultModel();
+  std::vector<std::tuple<int, int, double, bool>> updates;
+  auto record = [&](int cx, int cy, double chord, bool hit) {
+    updates.emplace_back(cx, cy, chord, hit);
+  };
+  TraceBeamUpdate(m, 0.5, 0.5, 1.0, 0.0, Beam{0.0, 3.2, false}, record);
+  ASSERT_EQ(updates.size(), 3u);  // the sensor's own cell is skipped
+  EXPECT_EQ(updates[0], std::make_tuple(1, 0, 1.0, false));
+  EXPECT_EQ(updates[1], std::make_tuple(2, 0, 1.0, false));
+  EXPECT_EQ(std::get<0>(updates[2]), 3);
+  EXPECT_NEAR(std::get<2>(updates[2]), 0.7, 1e-12);
+  EXPECT_TRUE(std::get<3>(updates[2]));
+
+  updates.clear();
+  TraceBeamUpdate(m, 0.5, 0.5, 0.0, 1.0, Beam{0.0, m.max_range_cells, true}, record);
+  ASSERT_EQ(updates.size(), 278u);
+  for (const auto& u : updates) EXPECT_FALSE(std::get<3>(u)) << "max range adds free space only";
+}
+
+TEST(PenetrationModelTest, FirstEntryStartsFromThePriorDistance) {
+  CellStats stats = StartingStats(nullptr, 4.0);
+  AddObservation(stats, 0.7, true);
+  EXPECT_EQ(stats, (CellStats{4.7, 1.0}));
+  const CellStats seen{12.0, 2.0};
+  CellStats next = StartingStats(&seen, 4.0);
+  AddObservation(next, 1.0, false);
+  EXPECT_EQ(next, (CellStats{13.0, 2.0}));
+  EXPECT_DOUBLE_EQ(OccupancyProbability(CellStats{4.0, 2.0}), 1.0 - std::exp(-0.5));
+  EXPECT_EQ(OccupancyProbability(CellStats{4.0, 0.0}), 0.0);
+}
+
+TEST(PenetrationModelTest, PrepareBeamsTurnsNoReturnsIntoMaxRangeBeams) {
+  LaserScan scan;
+  scan.max_range_m = 8.18;
+  scan.ranges_m = {1.0, 8.18, 7.96, std::nan(""), 0.0, 2.0};
+  LaserModelOptions options;
+  options.max_beams = 5;
+  const auto beams = PrepareBeams(scan, options);
+  ASSERT_EQ(beams.size(), 5u);
+  EXPECT_FALSE(beams[0].max_range);
+  EXPECT_DOUBLE_EQ(beams[0].range_cells, 35.0);
+  for (int i = 1; i < 5; ++i) EXPECT_TRUE(beams[i].max_range) << i;
+  options.beam_stride = 2;
+  EXPECT_EQ(PrepareBeams(scan, options).size(), 3u);
+}
+
+}  // namespace
+}  // namespace dpslam

@@ -1,0 +1,119 @@
+#pragma once
+// Runs the library filter and the reference filter side by side and asserts (gtest) that they
+// agree exactly after every scan: proposals, weights, resampling, poses, tree invariants and
+// the statistics of every cell any particle touched (DESIGN.md section 5).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "dpslam/particle_filter.hpp"
+#include "testing/reference_filter.hpp"
+
+namespace dpslam::testing {
+
+
+inline void ExpectSamePoses(const std::vector<Pose2>& a, const std::vector<Pose2>& b, const char* what,
+                     std::size_t iteration) {
+  ASSERT_EQ(a.size(), b.size()) << what << " at iteration " << iteration;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].x, b[i].x) << what << " " << i << " at iteration " << iteration;
+    ASSERT_EQ(a[i].y, b[i].y) << what << " " << i << " at iteration " << iteration;
+    ASSERT_EQ(a[i].theta, b[i].theta) << what << " " << i << " at iteration " << iteration;
+  }
+}
+
+// Runs both filters over `scans` and compares them after every scan.
+// `max_kept` (if given) receives the largest number of particles kept in any iteration.
+inline void RunEquivalence(const std::vector<LaserScan>& scans, const SlamOptions& options,
+                           std::size_t* max_kept = nullptr) {
+  DpSlam library(options);
+  ReferenceFilter reference(options);
+  std::size_t processed = 0;
+  for (const LaserScan& scan : scans) {
+    const bool lib_processed = library.ProcessScan(scan).has_value();
+    ASSERT_EQ(lib_processed, reference.ProcessScan(scan));
+    if (!lib_processed) continue;
+    ++processed;
+    const IterationDetail& a = library.LastDetail();
+    const IterationDetail& b = reference.LastDetail();
+    const std::size_t it = a.iteration;
+    ASSERT_EQ(a.iteration, b.iteration);
+    ExpectSamePoses(a.proposal_poses, b.proposal_poses, "proposal", it);
+    ASSERT_EQ(a.proposal_parents, b.proposal_parents) << "iteration " << it;
+    ASSERT_EQ(a.log_weights.size(), b.log_weights.size());
+    for (std::size_t i = 0; i < a.log_weights.size(); ++i) {
+      ASSERT_EQ(a.log_weights[i], b.log_weights[i]) << "proposal " << i << " iteration " << it;
+    }
+    ASSERT_EQ(a.after_cheap, b.after_cheap);
+    ASSERT_EQ(a.after_full, b.after_full);
+    ASSERT_EQ(a.kept, b.kept) << "iteration " << it;
+    ASSERT_EQ(a.children, b.children) << "iteration " << it;
+    if (max_kept != nullptr) *max_kept = std::max(*max_kept, a.kept.size());
+    ASSERT_EQ(library.BestParticle(), reference.BestParticle());
+
+    const auto& particles = reference.particles();
+    const auto& leaves = library.ParticleNodes();
+    ASSERT_EQ(leaves.size(), particles.size());
+    std::vector<Pose2> ref_poses;
+    for (const auto& p : particles) ref_poses.push_back(p.pose);
+    ExpectSamePoses(library.ParticlePoses(), ref_poses, "particle", it);
+    ASSERT_EQ(library.Map().CheckInvariants(leaves), "") << "iteration " << it;
+
+    // Every cell any particle read or changed: the cached view, the tree walk and the copy
+    // agree for every particle.
+    for (const std::uint64_t key : reference.TouchedCells()) {
+      const int cx = KeyX(key), cy = KeyY(key);
+      for (std::size_t p = 0; p < particles.size(); ++p) {
+        const auto found = particles[p].map.find(key);
+        const CellStats* cached = library.Map().View(p, cx, cy);
+        const auto walked = library.Map().SlowView(leaves[p], cx, cy);
+        if (found == particles[p].map.end()) {
+          ASSERT_EQ(cached, nullptr) << "cell " << cx << "," << cy << " particle " << p;
+          ASSERT_FALSE(walked.has_value());
+        } else {
+          ASSERT_NE(cached, nullptr) << "cell " << cx << "," << cy << " particle " << p;
+          ASSERT_EQ(cached->distance, found->second.distance) << "iteration " << it;
+          ASSERT_EQ(cached->hits, found->second.hits) << "iteration " << it;
+          ASSERT_EQ(*walked, found->second);
+        }
+      }
+    }
+  }
+  ASSERT_GT(processed, 5u);
+  ExpectSamePoses(library.EstimatedPoses(), reference.EstimatedPoses(), "trajectory", 0);
+  ASSERT_EQ(library.EstimatedPoses().size(), scans.size());
+  // The whole map of every particle, once at the end.
+  const auto& particles = reference.particles();
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    std::size_t cells = 0;
+    library.Map().ForEachCellOfLineage(
+        library.ParticleNodes()[p], [&](int cx, int cy, const CellStats& stats) {
+          ++cells;
+          const auto found = particles[p].map.find(CellKey(cx, cy));
+          ASSERT_NE(found, particles[p].map.end());
+          ASSERT_EQ(stats, found->second);
+        });
+    ASSERT_EQ(cells, particles[p].map.size()) << "particle " << p;
+  }
+}
+
+inline SlamOptions EquivalenceOptions(std::size_t particles, std::size_t samples,
+                                      std::uint64_t seed) {
+  SlamOptions options;
+  options.filter.particles = particles;
+  options.filter.samples = samples;
+  options.filter.seed = seed;
+  options.filter.threads = 2;
+  return options;
+}
+
+struct EquivalenceCase {
+  std::size_t particles;
+  std::size_t samples;
+  std::uint64_t seed;
+};
+
+}  // namespace dpslam::testing

@@ -1,0 +1,40 @@
+#pragma once
+// The work of `dpslam map` (DESIGN.md section 2), callable from `dpslam run`: reads a log,
+// runs the flat DP-SLAM filter over it and writes, atomically, into the output directory:
+// map.pgm + map.yaml, map.png (map with the trajectory), trajectory.tum (one pose per scan),
+// trajectory.clf (FLASER lines with both pose triples set to the estimate) and run.json.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dpslam/slam_options.hpp"
+
+namespace dpslam::cli {
+
+struct MapJobOptions {
+  std::filesystem::path log_path;
+  std::filesystem::path output_dir;
+  SlamOptions slam;
+  std::size_t max_scans = 0;  // 0 = all scans
+  bool quiet = false;         // no progress line
+};
+
+struct MapJobResult {
+  std::size_t scans = 0;            // scans read and fed
+  std::size_t iterations = 0;       // scans processed (past the gate)
+  std::size_t no_return_readings = 0;
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+  double ms_per_scan_mean = 0.0;    // over processed scans
+  double ms_per_scan_p95 = 0.0;
+  std::filesystem::path map_yaml;
+  std::filesystem::path trajectory_tum;
+  std::filesystem::path run_json;
+};
+
+// Runs the job. Throws dpslam::InputError for an unreadable log or bad options.
+MapJobResult RunMapJob(const MapJobOptions& options);
+
+}  // namespace dpslam::cli

@@ -1,0 +1,163 @@
+#include "cli/slam_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "dpslam/error.hpp"
+
+namespace dpslam::cli {
+namespace {
+
+// One option: where it lives in the YAML, how to read it and how to report it.
+struct Field {
+  std::string section;
+  std::string key;
+  std::function<void(SlamOptions&, const YAML::Node&)> parse;
+  std::function<nlohmann::json(const SlamOptions&)> to_json;
+};
+
+template <class Section, class T>
+Field MakeField(const char* section_name, const char* key, Section SlamOptions::*section,
+                T Section::*member) {
+  Field field;
+  field.section = section_name;
+  field.key = key;
+  field.parse = [section, member](SlamOptions& options, const YAML::Node& node) {
+    if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
+      const auto value = node.as<long long>();
+      if (value < 0) throw std::invalid_argument("must not be negative");
+      (options.*section).*member = static_cast<T>(value);
+    } else {
+      (options.*section).*member = node.as<T>();
+    }
+  };
+  field.to_json = [section, member](const SlamOptions& options) {
+    return nlohmann::json((options.*section).*member);
+  };
+  return field;
+}
+
+const std::vector<Field>& Fields() {
+  static const std::vector<Field> kFields = [] {
+    using L = LaserModelOptions;
+    using M = MotionModelOptions;
+    using F = FilterOptions;
+    const auto laser = &SlamOptions::laser;
+    const auto motion = &SlamOptions::motion;
+    const auto filter = &SlamOptions::filter;
+    return std::vector<Field>{
+        MakeField("laser", "cells_per_m", laser, &L::cells_per_m),
+        MakeField("laser", "sigma_m", laser, &L::sigma_m),
+        MakeField("laser", "max_range_m", laser, &L::max_range_m),
+        MakeField("laser", "prior_stop_distance_m", laser, &L::prior_stop_distance_m),
+        MakeField("laser", "prior_distance_cells", laser, &L::prior_distance_cells),
+        MakeField("laser", "trace_past_cells", laser, &L::trace_past_cells),
+        MakeField("laser", "error_cutoff_cells", laser, &L::error_cutoff_cells),
+        MakeField("laser", "floor_exponent", laser, &L::floor_exponent),
+        MakeField("laser", "cheap_before_cells", laser, &L::cheap_before_cells),
+        MakeField("laser", "cheap_after_cells", laser, &L::cheap_after_cells),
+        MakeField("laser", "max_beams", laser, &L::max_beams),
+        MakeField("laser", "beam_stride", laser, &L::beam_stride),
+        MakeField("laser", "laser_x_m", laser, &L::laser_x_m),
+        MakeField("laser", "laser_y_m", laser, &L::laser_y_m),
+        MakeField("laser", "laser_yaw_rad", laser, &L::laser_yaw_rad),
+        MakeField("motion", "mean_c_d", motion, &M::mean_c_d),
+        MakeField("motion", "mean_c_t", motion, &M::mean_c_t),
+        MakeField("motion", "mean_d_d", motion, &M::mean_d_d),
+        MakeField("motion", "mean_d_t", motion, &M::mean_d_t),
+        MakeField("motion", "mean_t_d", motion, &M::mean_t_d),
+        MakeField("motion", "mean_t_t", motion, &M::mean_t_t),
+        MakeField("motion", "sigma_c_d", motion, &M::sigma_c_d),
+        MakeField("motion", "sigma_c_t", motion, &M::sigma_c_t),
+        MakeField("motion", "sigma_d_d", motion, &M::sigma_d_d),
+        MakeField("motion", "sigma_d_t", motion, &M::sigma_d_t),
+        MakeField("motion", "sigma_t_d", motion, &M::sigma_t_d),
+        MakeField("motion", "sigma_t_t", motion, &M::sigma_t_t),
+        MakeField("motion", "min_sigma_c_cells", motion, &M::min_sigma_c_cells),
+        MakeField("motion", "min_sigma_d_cells", motion, &M::min_sigma_d_cells),
+        MakeField("motion", "min_sigma_t_rad", motion, &M::min_sigma_t_rad),
+        MakeField("filter", "particles", filter, &F::particles),
+        MakeField("filter", "samples", filter, &F::samples),
+        MakeField("filter", "culling_passes", filter, &F::culling_passes),
+        MakeField("filter", "cull_threshold", filter, &F::cull_threshold),
+        MakeField("filter", "cheap_passes", filter, &F::cheap_passes),
+        MakeField("filter", "seed", filter, &F::seed),
+        MakeField("filter", "threads", filter, &F::threads),
+        MakeField("filter", "gate_distance_m", filter, &F::gate_distance_m),
+        MakeField("filter", "gate_angle_rad", filter, &F::gate_angle_rad),
+    };
+  }();
+  return kFields;
+}
+
+int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
+
+}  // namespace
+
+SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
+                                SlamOptions base) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", e.msg);
+  }
+  if (root.IsNull()) return base;
+  if (!root.IsMap()) throw InputError(source_name, LineOf(root), "", "expected a mapping");
+  for (const auto& section : root) {
+    const auto section_name = section.first.as<std::string>();
+    bool known_section = false;
+    for (const Field& f : Fields()) known_section = known_section || f.section == section_name;
+    if (!known_section) {
+      throw InputError(source_name, LineOf(section.first), section_name,
+                       "unknown section (expected laser, motion or filter)");
+    }
+    if (!section.second.IsMap()) {
+      throw InputError(source_name, LineOf(section.second), section_name, "expected a mapping");
+    }
+    for (const auto& entry : section.second) {
+      const auto key = entry.first.as<std::string>();
+      const Field* field = nullptr;
+      for (const Field& f : Fields()) {
+        if (f.section == section_name && f.key == key) field = &f;
+      }
+      const std::string name = section_name + "." + key;
+      if (field == nullptr) throw InputError(source_name, LineOf(entry.first), name, "unknown key");
+      try {
+        field->parse(base, entry.second);
+      } catch (const YAML::Exception&) {
+        throw InputError(source_name, LineOf(entry.second), name, "value has the wrong type");
+      } catch (const std::invalid_argument& e) {
+        throw InputError(source_name, LineOf(entry.second), name, e.what());
+      }
+    }
+  }
+  try {
+    base.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source_name, 0, "", e.what());
+  }
+  return base;
+}
+
+SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), 0, "", "cannot open the config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseSlamConfigYaml(text.str(), path.string(), std::move(base));
+}
+
+nlohmann::json SlamOptionsToJson(const SlamOptions& options) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const Field& f : Fields()) json[f.section][f.key] = f.to_json(options);
+  return json;
+}
+
+}  // namespace dpslam::cli

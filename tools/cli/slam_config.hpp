@@ -1,0 +1,31 @@
+#pragma once
+// SLAM options from YAML (DESIGN.md section 2, `dpslam map --config`):
+//
+//   laser:  {cells_per_m: 35, sigma_m: 0.13, max_range_m: 7.95, laser_x_m: 0.40, ...}
+//   motion: {mean_d_d: 0.9577, sigma_d_d: 0.1560, min_sigma_t_rad: 0.10, ...}
+//   filter: {particles: 50, samples: 500, culling_passes: 9, cull_threshold: 13, seed: 1, ...}
+//
+// Every key of dpslam::SlamOptions is accepted under its section with the member's name;
+// unknown sections or keys, and values of the wrong type, throw dpslam::InputError naming the
+// file, line and key. Keys not given keep the value of `base`.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "dpslam/slam_options.hpp"
+
+namespace dpslam::cli {
+
+// Parses `yaml_text` (named `source_name` in errors) over `base`, then validates the result.
+SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
+                                SlamOptions base = {});
+
+// Reads and parses a YAML file (see ParseSlamConfigYaml).
+SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base = {});
+
+// The options as JSON, with the same section and key names as the YAML.
+nlohmann::json SlamOptionsToJson(const SlamOptions& options);
+
+}  // namespace dpslam::cli
