@@ -16,7 +16,9 @@ add_executable(dpslam
   cli/eval_report.cpp
   cli/main.cpp
   cli/map_yaml.cpp
+  cli/map_job.cpp
   cli/progress.cpp
+  cli/slam_config.cpp
   cli/verb_eval.cpp
   cli/verb_info.cpp
   cli/verb_map.cpp
@@ -36,4 +38,10 @@ if(DPSLAM_BUILD_BENCHMARKS)
   target_compile_definitions(dpslam_sim_bench PRIVATE DPSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(dpslam_sim_bench PRIVATE dpslam::sim benchmark::benchmark)
   dpslam_set_warnings(dpslam_sim_bench)
+  # ms per iteration of the flat filter against P (S = 10 P) on the first scans of loop5.
+  add_executable(dpslam_filter_bench bench/filter_bench.cpp)
+  target_compile_definitions(dpslam_filter_bench PRIVATE
+    DPSLAM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  target_link_libraries(dpslam_filter_bench PRIVATE dpslam::slam benchmark::benchmark)
+  dpslam_set_warnings(dpslam_filter_bench)
 endif()
