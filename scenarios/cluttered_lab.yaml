@@ -12,5 +12,5 @@ route:
   waypoints: [[1.4, 2.2], [13.5, 2.2], [13.5, 10.0], [1.4, 10.0]]
   laps: 2
   speed_mps: 0.4
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

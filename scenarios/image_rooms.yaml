@@ -12,5 +12,5 @@ route:
   waypoints: [[2.3, 2.2], [17.7, 2.2], [17.7, 13.2], [2.3, 13.2]]
   laps: 2
   speed_mps: 0.5
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

@@ -13,5 +13,5 @@ route:
   waypoints: [[8, 7], [72, 7], [72, 43], [8, 43]]
   laps: 1
   speed_mps: 0.5
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.30, loop_closure_error_max_m: 0.30, map_f1: 0.80, map_ghost_share: 0.05}

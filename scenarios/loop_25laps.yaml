@@ -13,5 +13,5 @@ route:
   waypoints: [[1, 1], [15, 1], [15, 13], [1, 13]]
   laps: 25
   speed_mps: 0.5
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.05, loop_closure_error_max_m: 0.05, map_f1: 0.90, map_ghost_share: 0.01}

@@ -14,5 +14,5 @@ route:
               [39, 15], [39, 1]]
   laps: 1
   speed_mps: 0.5
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

@@ -12,5 +12,5 @@ route:
   waypoints: [[5, 5], [35, 5], [35, 35], [5, 35]]
   laps: 2
   speed_mps: 0.5
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.30, map_f1: 0.70, map_ghost_share: 0.05}

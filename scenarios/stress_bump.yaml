@@ -16,5 +16,5 @@ events:
   - {kind: bump, time_s: 20, magnitude: 0.15, direction_deg: 90, turn_deg: 8}
   - {kind: bump, time_s: 60, magnitude: 0.2, direction_deg: -120, turn_deg: -5}
 event_rates: {bump_per_m: 0.02}
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

@@ -16,5 +16,5 @@ events:
   - {kind: corrupted_scan, time_s: 10, magnitude: 1.0}
   - {kind: corrupted_scan, time_s: 40, magnitude: 0.5}
 event_rates: {corrupted_scan_per_m: 0.05}
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

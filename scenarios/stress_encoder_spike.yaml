@@ -16,5 +16,5 @@ events:
   - {kind: encoder_spike, time_s: 25, wheel: left, magnitude: 400}
   - {kind: encoder_spike, time_s: 70, wheel: right, magnitude: -300}
 event_rates: {encoder_spike_per_m: 0.05}
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

@@ -18,5 +18,5 @@ people:
   - {path: [[7.5, 10.0], [7.5, 12.3]], speed_mps: 0.6, radius_m: 0.22, start_time_s: 50}
   - {path: [[15.6, 3], [15.6, 11]], speed_mps: 1.0, radius_m: 0.22, start_time_s: 5}
   - {path: [[0.35, 5.5], [0.35, 12]], speed_mps: 0.7, radius_m: 0.2}
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

@@ -17,5 +17,5 @@ events:
   - {kind: wheel_slip, time_s: 50, wheel: right, duration_s: 0.5, magnitude: 0.8}
   - {kind: wheel_slip, time_s: 80, wheel: left, duration_s: 2.0, magnitude: 0.3}
 event_rates: {wheel_slip_per_m: 0.05}
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

@@ -13,5 +13,5 @@ route:
   waypoints: [[1, 1], [15, 1], [15, 11], [29, 11], [29, 1], [15, 1], [15, 11], [1, 11]]
   laps: 2
   speed_mps: 0.5
-slam: {particles: 30, samples: 300}
+slam: {filter: {particles: 30, samples: 300}}
 expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

@@ -13,5 +13,5 @@ commands:
   - {v: 0.5, w: 0.0, duration_s: 4}
   - {v: 0.2, w: 0.8, duration_s: 2}
   - {v: 0.4, w: 0.0, duration_s: 2}
-slam: {particles: 20, samples: 200}
+slam: {filter: {particles: 20, samples: 200}}
 expect: {ate_rmse_m: 0.05, map_f1: 0.8}

@@ -1,11 +1,140 @@
+// `dpslam run SCENARIO.yaml -o DIR`: simulate, map, eval, report (DESIGN.md section 2).
+//
+// Everything lands in DIR, side by side: the simulator's files (log.clf, truth.tum,
+// odometry.tum, events.csv, world.pgm/.yaml, truth.relations, scenario.yaml), the filter's
+// (map.pgm/.yaml/.png, trajectory.tum/.clf, run.json), metrics.json and report.html with its
+// pictures. The SLAM options are the scenario's `slam:` block (same sections and keys as
+// `dpslam map --config`), then the command-line overrides. Exit 3 when an `expect:` bound fails.
+
+#include <fmt/core.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli/eval_job.hpp"
+#include "cli/eval_report.hpp"
+#include "cli/exit_codes.hpp"
+#include "cli/map_job.hpp"
+#include "cli/simulate_job.hpp"
+#include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
+#include "dpslam/atomic_file.hpp"
 
 namespace dpslam::cli {
+namespace {
+
+std::vector<std::uint8_t> ReadBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string FormatBound(const report::BoundCheck& check) {
+  const std::string value = check.value ? fmt::format("{:.4g}", *check.value) : "missing";
+  return fmt::format("{} = {} (bound {} {:.4g})", check.metric, value, check.lower ? ">=" : "<=",
+                     check.bound);
+}
+
+}  // namespace
 
 VerbMain AddRunVerb(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("run", "(not built yet)");
-  command->allow_extras();
-  return [] { return NotBuiltYet("run"); };
+  struct Args {
+    std::string scenario;
+    std::string output;
+    std::optional<std::uint64_t> seed;
+    std::optional<std::size_t> particles, samples, threads, max_scans;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* command = app.add_subcommand(
+      "run",
+      "Simulate a scenario, map its log with DP-SLAM, score the result against ground truth and "
+      "write DIR/report.html and DIR/metrics.json; exit 3 when an expect: bound fails");
+  command->add_option("scenario", args->scenario, "scenario file (scenarios/*.yaml)")->required();
+  command->add_option("-o,--output", args->output, "output directory")->required();
+  command->add_option("--seed", args->seed, "simulation seed (overrides the scenario's)");
+  command->add_option("--particles", args->particles, "kept particles P (overrides slam:)");
+  command->add_option("--samples", args->samples, "proposals per iteration S (0 = 10 P)");
+  command->add_option("--threads", args->threads, "threads (0 = all cores)");
+  command->add_option("--max-scans", args->max_scans, "map only the first K scans");
+  command->add_flag("-q,--quiet", args->quiet, "no progress lines and no summary");
+  return [args] {
+    const std::filesystem::path dir = args->output;
+    std::filesystem::create_directories(dir);
+
+    SimulateJob simulate;
+    simulate.scenario_path = args->scenario;
+    simulate.out_dir = dir;
+    simulate.seed = args->seed;
+    simulate.quiet = args->quiet;
+    const SimulateResult simulated = RunSimulateJob(simulate);
+    const dpsim::Scenario& scenario = simulated.scenario;
+
+    MapJobOptions map;
+    map.log_path = dir / "log.clf";
+    map.output_dir = dir;
+    map.slam = ParseSlamConfigYaml(scenario.slam_config_yaml,
+                                   scenario.source.empty() ? args->scenario
+                                                           : scenario.source.string());
+    if (args->particles) map.slam.filter.particles = *args->particles;
+    if (args->samples) map.slam.filter.samples = *args->samples;
+    if (args->threads) map.slam.filter.threads = *args->threads;
+    if (args->max_scans) map.max_scans = *args->max_scans;
+    map.quiet = args->quiet;
+    const MapJobResult mapped = RunMapJob(map);
+
+    EvalJobOptions eval;
+    eval.estimate_path = mapped.trajectory_tum;
+    eval.truth_path = dir / "truth.tum";
+    eval.relations_path = dir / "truth.relations";
+    eval.odometry_path = dir / "odometry.tum";
+    eval.map_path = mapped.map_yaml;
+    eval.truth_map_path = dir / "world.yaml";
+    const EvalResult result = RunEval(eval);
+    for (const std::string& warning : result.warnings) {
+      fmt::print(stderr, "warning: {}\n", warning);
+    }
+    WriteFileAtomically(dir / "metrics.json", MetricsToJson(result.metrics));
+
+    RunReportOptions report;
+    report.scenario_name = scenario.name;
+    report.expect = scenario.expect;
+    report.events = ReadEventsCsv(dir / "events.csv");
+    report.map_png = ReadBytes(dir / "map.png");
+    report.facts = {
+        {"scenario", args->scenario},
+        {"seed", std::to_string(simulated.seed)},
+        {"simulated", fmt::format("{:.1f} s, {:.1f} m, {} scans, {} rare events",
+                                  simulated.summary.simulated_s, simulated.summary.distance_m,
+                                  simulated.summary.scans, simulated.summary.events)},
+        {"filter", fmt::format("flat DP-SLAM, P = {}, S = {}", map.slam.filter.particles,
+                               map.slam.filter.Samples())},
+        {"mapping", fmt::format("{} scans ({} processed), {:.1f} ms per processed scan "
+                                "(p95 {:.1f}), {:.1f} s wall, {:.1f} s CPU",
+                                mapped.scans, mapped.iterations, mapped.ms_per_scan_mean,
+                                mapped.ms_per_scan_p95, mapped.wall_s, mapped.cpu_s)},
+    };
+    const report::ReportInputs inputs = MakeRunReport(result, report);
+    report::WriteReportFiles(dir, inputs);
+
+    const std::vector<report::BoundCheck> checks = report::CheckBounds(result.metrics,
+                                                                       scenario.expect);
+    const bool pass = report::AllPass(checks);
+    if (!args->quiet) {
+      fmt::print("dpslam run {}: {}\n", scenario.name, pass ? "all bounds met" : "BOUNDS FAILED");
+      fmt::print("  map:     {}\n", (dir / "map.png").string());
+      fmt::print("  metrics: {}\n", (dir / "metrics.json").string());
+      fmt::print("  report:  {}\n", (dir / "report.html").string());
+    }
+    for (const report::BoundCheck& check : checks) {
+      if (!check.pass) fmt::print(stderr, "expect failed: {}\n", FormatBound(check));
+    }
+    return pass ? kExitOk : kExitExpectationsFailed;
+  };
 }
 
 }  // namespace dpslam::cli
