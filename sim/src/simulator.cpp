@@ -516,7 +516,11 @@ struct Simulator::Impl {
     scan.has_odometry = true;
     scan.logged_laser_pose = odom_pose * robot_T_laser;
     scan.stamp = Stamp();
-    scan.kind = dpslam::LaserMessageKind::kFlaser;
+    // FLASER lines cannot state their geometry; readers take 180 deg with an odd count as
+    // beams from -90 to +90 deg. Any other geometry goes out as ROBOTLASER1, which states it.
+    const bool flaser_geometry = l.fov_deg == 180.0 && l.beams % 2 == 1;
+    scan.kind = flaser_geometry ? dpslam::LaserMessageKind::kFlaser : dpslam::LaserMessageKind::kRobotLaser1;
+    scan.fov_rad = fov;
     ClosestHit hit(robot_fixture);
     const b2Vec2 origin = ToB2({world_T_laser.x, world_T_laser.y});
     for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {

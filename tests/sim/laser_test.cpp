@@ -87,6 +87,8 @@ TEST(Laser, ConfigurableBeamsAndFov) {
   EXPECT_EQ(scans.front().size(), 361u);
   EXPECT_NEAR(scans.front().BeamAngle(0), -0.75 * std::numbers::pi, 1e-12);
   EXPECT_NEAR(scans.front().angle_increment_rad, 0.75 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_EQ(scans.front().kind, dpslam::LaserMessageKind::kRobotLaser1);  // not FLASER geometry
+  EXPECT_NEAR(scans.front().fov_rad, 1.5 * std::numbers::pi, 1e-12);
 }
 
 TEST(Laser, DropoutAndSpuriousRatesMatch) {
@@ -121,6 +123,7 @@ TEST(Laser, MountingOffsetAndOdometryInScan) {
   EXPECT_NEAR(scan.odom_T_robot.x, 2.0, 1e-12);
   EXPECT_NEAR(scan.logged_laser_pose.x, 2.0 + 0.2 * std::cos(0.5), 1e-12);
   EXPECT_EQ(scan.stamp.hostname, "dpsim");
+  EXPECT_EQ(scan.kind, dpslam::LaserMessageKind::kFlaser);
 }
 
 TEST(Laser, SeesTheWallsOfAnImageWorld) {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "dpsim/scenario.hpp"
+#include "dpsim/scenes.hpp"
 #include "dpsim/simulation_output.hpp"
 #include "dpslam/log_io.hpp"
 #include "dpslam/trajectory_io.hpp"
@@ -137,6 +138,28 @@ TEST(ScenarioRun, Loop5LapsLogReadsBack) {
   std::size_t revisits = 0;
   for (const auto& r : relations) revisits += (r.t2_s - r.t1_s > 30.0) ? 1 : 0;
   EXPECT_GT(revisits, 100u);
+  fs::remove_all(out);
+}
+
+TEST(ScenarioRun, NonFlaserGeometryRoundTripsAsRobotLaser1) {
+  dpsim::Scenario scenario =
+      dpsim::CommandScenario(dpsim::BoxRoomWorld(6.0, 6.0), {3.0, 3.0, 0.3}, {{0.2, 0.1, 1.0}});
+  scenario.laser.beams = 271;
+  scenario.laser.fov_deg = 270.0;
+  const fs::path out = TempDir("dpslam_robotlaser1");
+  dpsim::WriteSimulation(scenario, 1, out);
+  auto reader = dpslam::OpenLog(out / "log.clf");
+  std::size_t scans = 0;
+  while (auto record = reader->Next()) {
+    if (const auto* scan = std::get_if<dpslam::LaserScan>(&*record)) {
+      EXPECT_EQ(scan->kind, dpslam::LaserMessageKind::kRobotLaser1);
+      ASSERT_EQ(scan->size(), 271u);
+      EXPECT_NEAR(scan->BeamAngle(0), -0.75 * 3.141592653589793, 1e-9);
+      EXPECT_NEAR(scan->BeamAngle(270), 0.75 * 3.141592653589793, 1e-9);
+      ++scans;
+    }
+  }
+  EXPECT_EQ(scans, 6u);
   fs::remove_all(out);
 }
 

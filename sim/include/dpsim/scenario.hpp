@@ -63,6 +63,8 @@ struct OdometryOptions {
   double noise = 0.0;
 };
 
+// Scans are logged as FLASER when fov_deg is 180 and beams is odd (the FLASER convention of
+// beams from -90 to +90 deg), else as ROBOTLASER1, which states its geometry.
 struct LaserOptions {
   int beams = 181;
   double fov_deg = 180.0;       // beams spread evenly from -fov/2 to +fov/2
