@@ -185,6 +185,7 @@ SimulationSummary WriteSimulation(const Scenario& scenario, std::uint64_t seed,
   log_file.Commit();
   summary.simulated_s = simulator.time_s();
   summary.distance_m = simulator.distance_m();
+  summary.route_completed = simulator.route_completed();
 
   auto write_text = [&](const char* name, auto&& fill) {
     std::ostringstream text;

@@ -228,6 +228,10 @@ struct Simulator::Impl {
     double command_end = 0.0;
     for (const Command& c : scenario.commands) command_end += c.duration_s;
     end_time_s = scenario.duration_s > 0.0 ? scenario.duration_s : command_end;
+    if (scenario.route && scenario.duration_s <= 0.0) {
+      // A robot that cannot reach a waypoint must not run forever.
+      end_time_s = 3.0 * ExpectedDuration(scenario) + 60.0;
+    }
   }
 
   Pose2 TruePose() const {
@@ -633,5 +637,8 @@ double Simulator::time_s() const { return impl_->time_s(); }
 dpslam::Pose2 Simulator::true_pose() const { return impl_->TruePose(); }
 dpslam::Pose2 Simulator::odometry_pose() const { return impl_->odom_pose; }
 double Simulator::distance_m() const { return impl_->distance_m; }
+bool Simulator::route_completed() const {
+  return !impl_->scenario.route || impl_->target_index >= impl_->targets.size();
+}
 
 }  // namespace dpsim

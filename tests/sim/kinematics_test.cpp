@@ -105,5 +105,27 @@ TEST(Walls, RobotDrivenIntoWallStaysInside) {
   }
 }
 
+TEST(Walls, BlockedRouteEndsWithoutCompleting) {
+  // The second waypoint lies behind a wall the robot cannot pass.
+  Scenario scenario;
+  scenario.world = BoxRoomWorld(6.0, 4.0);
+  scenario.world.walls.push_back({{{3.0, 0.0}, {3.0, 4.0}}, false});
+  Route route;
+  route.waypoints = {{1.0, 2.0}, {5.0, 2.0}};
+  route.closed = false;
+  scenario.route = route;
+  Simulator simulator(scenario, 1);
+  simulator.Run({});
+  EXPECT_FALSE(simulator.route_completed());
+  EXPECT_NEAR(simulator.time_s(), 3.0 * ExpectedDuration(scenario) + 60.0, 0.02);
+  EXPECT_LT(simulator.true_pose().x, 3.0);
+
+  scenario.world.walls.pop_back();
+  Simulator free_run(scenario, 1);
+  free_run.Run({});
+  EXPECT_TRUE(free_run.route_completed());
+  EXPECT_NEAR(free_run.true_pose().x, 5.0, scenario.route->tolerance_m + 0.05);
+}
+
 }  // namespace
 }  // namespace dpsim

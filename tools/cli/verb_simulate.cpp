@@ -25,6 +25,10 @@ VerbMain AddSimulateVerb(CLI::App& app) {
   return [job, seed, seed_option] {
     if (seed_option->count() > 0) job->seed = *seed;
     const SimulateResult result = RunSimulateJob(*job);
+    if (!result.summary.route_completed) {
+      fmt::print(stderr, "warning: {}: the robot did not finish its route in {:.0f} s (stuck?)\n",
+                 job->scenario_path.string(), result.summary.simulated_s);
+    }
     if (!job->quiet) {
       fmt::print("simulated {}: {:.1f} s, {:.1f} m, {} scans, {} odometry readings, {} events, "
                  "seed {} -> {}\n",

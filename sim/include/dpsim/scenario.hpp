@@ -169,7 +169,8 @@ void ValidateScenario(const Scenario& scenario);
 // The robot's start pose: `start`, else the first waypoint facing the second, else the origin.
 Pose2 StartPose(const Scenario& scenario);
 
-// The resolved scenario as YAML (every value explicit, world as an absolute path, `seed`).
+// The resolved scenario as YAML (every value explicit, `seed`, the world as an absolute path;
+// empty for a world built in code, which then does not load back).
 std::string ScenarioToYaml(const Scenario& scenario, std::uint64_t seed);
 
 // The simulated time the scenario should take in seconds: duration_s if set, else the command

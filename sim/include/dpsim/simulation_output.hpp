@@ -20,6 +20,7 @@ struct SimulationSummary {
   std::size_t scans = 0;
   std::size_t odometry_readings = 0;
   std::size_t events = 0;
+  bool route_completed = true;  // false when the robot got stuck and the run was cut off
 };
 
 // Called now and then with simulated seconds done and expected in total (0 when unknown).

@@ -57,6 +57,10 @@ class Simulator {
   dpslam::Pose2 true_pose() const;    // world_T_robot (the body pose)
   dpslam::Pose2 odometry_pose() const;  // odom_T_robot integrated from the encoders
   double distance_m() const;          // true path length travelled so far
+  // True when there is no route or every waypoint of every lap has been reached. Without a
+  // duration_s, a route run stops at three times ExpectedDuration plus 60 s even if the robot
+  // is stuck; then this is false.
+  bool route_completed() const;
 
  private:
   struct Impl;
