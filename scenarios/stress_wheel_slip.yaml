@@ -8,8 +8,8 @@ route:
   speed_mps: 0.5
 robot: {wheel_base_m: 0.5, wheel_radius_m: 0.1, radius_m: 0.3, max_speed_mps: 1.0,
         max_accel_mps2: 1.0, max_turn_rate_radps: 1.5, laser_offset_m: 0.25}
-odometry: {rate_hz: 20, left_radius_error: 0.01, right_radius_error: -0.005,
-           wheel_base_error: 0.02, ticks_per_rev: 4096, noise: 0.01}
+odometry: {rate_hz: 20, left_radius_error: 0.002, right_radius_error: -0.001,
+           wheel_base_error: 0.01, ticks_per_rev: 4096, noise: 0.005}
 laser: {beams: 181, fov_deg: 180, max_range_m: 8.0, rate_hz: 5, range_sigma_m: 0.015,
         spurious_rate: 0.001, dropout_rate: 0.002}
 events:
