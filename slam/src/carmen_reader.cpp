@@ -91,7 +91,8 @@ class CarmenReader final : public LogReader {
 
   double Number(std::size_t index, const char* field) const {
     double value = 0.0;
-    if (!ParseDouble(tokens_[index], value)) Fail(field, Quote(tokens_[index]) + " is not a number");
+    if (!ParseDouble(tokens_[index], value))
+      Fail(field, Quote(tokens_[index]) + " is not a number");
     return value;
   }
 
@@ -109,9 +110,9 @@ class CarmenReader final : public LogReader {
   void ExpectFields(const std::vector<const char*>& fields) const {
     const std::size_t expected = fields.size() + 1;
     if (tokens_.size() < expected) {
-      Fail(fields[tokens_.size() - 1],
-           "line ends early: " + std::string(tokens_[0]) + " needs " + std::to_string(expected) +
-               " fields, found " + std::to_string(tokens_.size()) + " (truncated line?)");
+      Fail(fields[tokens_.size() - 1], "line ends early: " + std::string(tokens_[0]) + " needs " +
+                                           std::to_string(expected) + " fields, found " +
+                                           std::to_string(tokens_.size()) + " (truncated line?)");
     }
     if (tokens_.size() > expected) {
       Fail(std::string(tokens_[0]), "too many fields: " + std::string(tokens_[0]) + " needs " +
@@ -171,7 +172,8 @@ class CarmenReader final : public LogReader {
   // timestamp; then both stamps take the logger's. A value may hold spaces (joined by one).
   LogRecord ParseParam() {
     if (tokens_.size() < 3) {
-      Fail(tokens_.size() < 2 ? "name" : "value", "line ends early: PARAM needs a name and a value");
+      Fail(tokens_.size() < 2 ? "name" : "value",
+           "line ends early: PARAM needs a name and a value");
     }
     ParamRecord param;
     param.name = std::string(tokens_[1]);
@@ -201,7 +203,8 @@ class CarmenReader final : public LogReader {
     } else if (param.name == kParamFrontLaserResolution) {
       double value = 0.0;
       if (!ParseDouble(param.value, value) || !(value > 0.0) || !std::isfinite(value)) {
-        Fail(kParamFrontLaserResolution, Quote(param.value) + " is not a positive angle in degrees");
+        Fail(kParamFrontLaserResolution,
+             Quote(param.value) + " is not a positive angle in degrees");
       }
       front_laser_resolution_rad_ = value * std::numbers::pi / 180.0;
     } else if (param.name == kParamFrontLaserOffset) {
@@ -215,8 +218,8 @@ class CarmenReader final : public LogReader {
   }
 
   LogRecord ParseOdom() {
-    ExpectFields({"x", "y", "theta", "tv", "rv", "accel", "ipc_timestamp", "hostname",
-                  "logger_timestamp"});
+    ExpectFields(
+        {"x", "y", "theta", "tv", "rv", "accel", "ipc_timestamp", "hostname", "logger_timestamp"});
     OdometryReading odom;
     odom.odom_T_robot = PoseAt(1, "x", "y", "theta");
     odom.translational_velocity_mps = Finite(4, "tv");
@@ -277,8 +280,10 @@ class CarmenReader final : public LogReader {
       static const char* const kNames[] = {"laser_type",     "start_angle", "fov",
                                            "angular_res",    "max_range",   "accuracy",
                                            "remission_mode", "num_readings"};
-      Fail(kNames[tokens_.size() - 1], "line ends early: ROBOTLASER1 needs at least 26 fields, "
-                                       "found " + std::to_string(tokens_.size()));
+      Fail(kNames[tokens_.size() - 1],
+           "line ends early: ROBOTLASER1 needs at least 26 fields, "
+           "found " +
+               std::to_string(tokens_.size()));
     }
     LaserScan scan;
     scan.kind = LaserMessageKind::kRobotLaser1;

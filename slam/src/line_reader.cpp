@@ -54,9 +54,9 @@ void LineSource::Fill() {
   }
   if (end_ == buffer_.size()) {
     if (buffer_.size() >= kMaxLineBytes) {
-      throw InputError(file_, line_number_ + 1, "",
-                       "line longer than " + std::to_string(kMaxLineBytes >> 20) +
-                           " MiB: not a text log");
+      throw InputError(
+          file_, line_number_ + 1, "",
+          "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB: not a text log");
     }
     buffer_.resize(buffer_.size() * 2);
   }

@@ -17,10 +17,10 @@ namespace {
 
 // Message types that only a CARMEN log has (read or skipped).
 constexpr std::array<std::string_view, 24> kCarmenKeywords = {
-    "PARAM",       "ODOM",        "FLASER",      "RLASER",     "LASER3",     "LASER4",
-    "ROBOTLASER1", "ROBOTLASER2", "RAWLASER1",   "RAWLASER2",  "RAWLASER3",  "RAWLASER4",
-    "TRUEPOS",     "NEFF",        "SYNC",        "GPSNMEA",    "GPSNMEAGGA", "GPSNMEARMC",
-    "SONAR",       "BUMPER",      "POSITIONLASER", "IMU",      "VECTORMOVE", "ROBOTVELOCITY"};
+    "PARAM",       "ODOM",        "FLASER",        "RLASER",    "LASER3",     "LASER4",
+    "ROBOTLASER1", "ROBOTLASER2", "RAWLASER1",     "RAWLASER2", "RAWLASER3",  "RAWLASER4",
+    "TRUEPOS",     "NEFF",        "SYNC",          "GPSNMEA",   "GPSNMEAGGA", "GPSNMEARMC",
+    "SONAR",       "BUMPER",      "POSITIONLASER", "IMU",       "VECTORMOVE", "ROBOTVELOCITY"};
 
 bool IsUpperKeyword(std::string_view token) {
   if (token.empty() || !(token[0] >= 'A' && token[0] <= 'Z')) return false;
@@ -54,9 +54,9 @@ LogFormat DetectLogFormat(const std::filesystem::path& path) {
       return LogFormat::kCarmen;
     }
     if (!IsUpperKeyword(keyword)) {
-      throw InputError(lines.file(), lines.line_number(), "keyword",
-                       "not a CARMEN or DP-SLAM log: the line starts with " +
-                           detail::Quote(keyword));
+      throw InputError(
+          lines.file(), lines.line_number(), "keyword",
+          "not a CARMEN or DP-SLAM log: the line starts with " + detail::Quote(keyword));
     }
   }
   if (messages > 0) return LogFormat::kCarmen;  // only message types we skip, all upper case

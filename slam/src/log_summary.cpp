@@ -78,11 +78,10 @@ LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format,
   while (std::optional<LogRecord> record = reader->Next()) {
     if (const auto* scan = std::get_if<LaserScan>(&*record)) {
       ++summary.scans_by_beam_count[scan->size()];
-      const double fov_deg =
-          scan->size() > 1
-              ? static_cast<double>(scan->size() - 1) * scan->angle_increment_rad * 180.0 /
-                    std::numbers::pi
-              : 0.0;
+      const double fov_deg = scan->size() > 1
+                                 ? static_cast<double>(scan->size() - 1) *
+                                       scan->angle_increment_rad * 180.0 / std::numbers::pi
+                                 : 0.0;
       if (scans == 0) {
         summary.min_fov_deg = summary.max_fov_deg = fov_deg;
         summary.min_max_range_m = summary.max_max_range_m = scan->max_range_m;

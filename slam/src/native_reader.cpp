@@ -59,7 +59,8 @@ class NativeReader final : public LogReader {
 
   double Finite(std::size_t index, const char* field) const {
     double value = 0.0;
-    if (!ParseDouble(tokens_[index], value)) Fail(field, Quote(tokens_[index]) + " is not a number");
+    if (!ParseDouble(tokens_[index], value))
+      Fail(field, Quote(tokens_[index]) + " is not a number");
     if (!std::isfinite(value)) Fail(field, Quote(tokens_[index]) + " is not a finite number");
     return value;
   }
@@ -78,7 +79,8 @@ class NativeReader final : public LogReader {
                                            std::to_string(tokens_.size()) + " (truncated line?)");
     }
     if (tokens_.size() > 4) {
-      Fail("Odometry", "too many fields: Odometry needs 4, found " + std::to_string(tokens_.size()));
+      Fail("Odometry",
+           "too many fields: Odometry needs 4, found " + std::to_string(tokens_.size()));
     }
     OdometryReading odom;
     odom.odom_T_robot = {Finite(1, "x"), Finite(2, "y"), Finite(3, "theta")};

@@ -68,9 +68,7 @@ inline std::string FormatDouble(double value) {
   return text;
 }
 
-inline bool IsSpace(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
+inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 // Splits `line` at runs of white space into `tokens` (views into `line`).
 inline void Tokenize(std::string_view line, std::vector<std::string_view>& tokens) {

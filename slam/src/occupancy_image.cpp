@@ -18,7 +18,8 @@ namespace {
 // A cursor over a whole PGM file that tracks line numbers for messages.
 class PgmCursor {
  public:
-  PgmCursor(std::string file, std::string bytes) : file_(std::move(file)), bytes_(std::move(bytes)) {}
+  PgmCursor(std::string file, std::string bytes)
+      : file_(std::move(file)), bytes_(std::move(bytes)) {}
 
   [[noreturn]] void Fail(const std::string& field, const std::string& message) const {
     throw InputError(file_, line_, field, message);
@@ -164,8 +165,8 @@ OccupancyImage ReadPgm(const std::filesystem::path& path) {
       }
       std::size_t value = 0;
       if (!detail::ParseCount(token, value, maxval)) {
-        cursor.Fail("pixels", detail::Quote(token) + " is not a pixel value in 0.." +
-                                  std::to_string(maxval));
+        cursor.Fail("pixels",
+                    detail::Quote(token) + " is not a pixel value in 0.." + std::to_string(maxval));
       }
       image.pixels[i] = Scale(value, maxval);
     }

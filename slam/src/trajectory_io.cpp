@@ -57,33 +57,34 @@ void ReadTable(const std::filesystem::path& path, const std::vector<const char*>
 
 Trajectory ReadTum(const std::filesystem::path& path) {
   Trajectory trajectory;
-  ReadTable(path, {"t", "x", "y", "z", "qx", "qy", "qz", "qw"},
-            [&](const std::vector<double>& v, const detail::LineSource& lines) {
-              auto fail = [&](const char* field, const std::string& message) {
-                throw InputError(lines.file(), lines.line_number(), field, message);
-              };
-              const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
-              if (std::abs(norm - 1.0) > kQuaternionTolerance) {
-                fail("qw", "quaternion is not unit (norm " + detail::FormatDouble(norm) + ")");
-              }
-              if (std::abs(v[4]) > kQuaternionTolerance) {
-                fail("qx", "quaternion is not a rotation about z (qx = " +
-                               detail::FormatDouble(v[4]) + "): not a planar trajectory");
-              }
-              if (std::abs(v[5]) > kQuaternionTolerance) {
-                fail("qy", "quaternion is not a rotation about z (qy = " +
-                               detail::FormatDouble(v[5]) + "): not a planar trajectory");
-              }
-              if (!trajectory.empty() && v[0] < trajectory.back().timestamp_s) {
-                fail("t", "timestamp goes backwards (from " +
-                              detail::FormatDouble(trajectory.back().timestamp_s) + " to " +
-                              detail::FormatDouble(v[0]) + ")");
-              }
-              StampedPose pose;
-              pose.timestamp_s = v[0];
-              pose.pose = {v[1], v[2], WrapAngle(2.0 * std::atan2(v[6], v[7]))};
-              trajectory.push_back(pose);
-            });
+  ReadTable(
+      path, {"t", "x", "y", "z", "qx", "qy", "qz", "qw"},
+      [&](const std::vector<double>& v, const detail::LineSource& lines) {
+        auto fail = [&](const char* field, const std::string& message) {
+          throw InputError(lines.file(), lines.line_number(), field, message);
+        };
+        const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+        if (std::abs(norm - 1.0) > kQuaternionTolerance) {
+          fail("qw", "quaternion is not unit (norm " + detail::FormatDouble(norm) + ")");
+        }
+        if (std::abs(v[4]) > kQuaternionTolerance) {
+          fail("qx", "quaternion is not a rotation about z (qx = " + detail::FormatDouble(v[4]) +
+                         "): not a planar trajectory");
+        }
+        if (std::abs(v[5]) > kQuaternionTolerance) {
+          fail("qy", "quaternion is not a rotation about z (qy = " + detail::FormatDouble(v[5]) +
+                         "): not a planar trajectory");
+        }
+        if (!trajectory.empty() && v[0] < trajectory.back().timestamp_s) {
+          fail("t", "timestamp goes backwards (from " +
+                        detail::FormatDouble(trajectory.back().timestamp_s) + " to " +
+                        detail::FormatDouble(v[0]) + ")");
+        }
+        StampedPose pose;
+        pose.timestamp_s = v[0];
+        pose.pose = {v[1], v[2], WrapAngle(2.0 * std::atan2(v[6], v[7]))};
+        trajectory.push_back(pose);
+      });
   return trajectory;
 }
 

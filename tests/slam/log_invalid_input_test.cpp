@@ -22,8 +22,8 @@ enum class Reader { kLog, kNative, kTum, kRelations, kPgm };
 struct InvalidCase {
   const char* fixture;
   Reader reader;
-  int line;                            // the line the error must name (0: none)
-  std::vector<const char*> contains;   // substrings of what()
+  int line;                           // the line the error must name (0: none)
+  std::vector<const char*> contains;  // substrings of what()
 };
 
 void ReadWith(Reader reader, const fs::path& path) {
@@ -50,31 +50,53 @@ void ReadWith(Reader reader, const fs::path& path) {
 const std::vector<InvalidCase>& Cases() {
   static const std::vector<InvalidCase> cases = {
       {"truncated_line.clf", Reader::kLog, 3, {"truncated_line.clf:3: tv: ", "line ends early"}},
-      {"beam_count_mismatch.clf", Reader::kLog, 2,
+      {"beam_count_mismatch.clf",
+       Reader::kLog,
+       2,
        {"beam_count_mismatch.clf:2: num_readings: ", "says 5 readings", "disagrees"}},
-      {"not_a_number.clf", Reader::kLog, 2, {"not_a_number.clf:2: range[2]: ", "'abc' is not a number"}},
-      {"time_backwards.clf", Reader::kLog, 3,
+      {"not_a_number.clf",
+       Reader::kLog,
+       2,
+       {"not_a_number.clf:2: range[2]: ", "'abc' is not a number"}},
+      {"time_backwards.clf",
+       Reader::kLog,
+       3,
        {"time_backwards.clf:3: ipc_timestamp: ", "time goes backwards by 2.5 s"}},
-      {"native_unknown_keyword.log", Reader::kNative, 3,
+      {"native_unknown_keyword.log",
+       Reader::kNative,
+       3,
        {"native_unknown_keyword.log:3: keyword: ", "unknown keyword 'Sonar'"}},
       {"empty.clf", Reader::kLog, 0, {"empty.clf: ", "empty file"}},
       {"comments_only.clf", Reader::kLog, 0, {"comments_only.clf: ", "no messages"}},
-      {"not_a_log.txt", Reader::kLog, 1,
+      {"not_a_log.txt",
+       Reader::kLog,
+       1,
        {"not_a_log.txt:1: keyword: ", "not a CARMEN or DP-SLAM log", "'hello'"}},
       {"binary_garbage.clf", Reader::kLog, 1, {"binary_garbage.clf:1: ", "binary data (byte 0x00"}},
-      {"truncated_gzip.clf.gz", Reader::kLog, -1, {"truncated_gzip.clf.gz:", "truncated"}},  // line: below
+      {"truncated_gzip.clf.gz",
+       Reader::kLog,
+       -1,
+       {"truncated_gzip.clf.gz:", "truncated"}},  // line: below
       {"no_such_file.clf", Reader::kLog, 0, {"no_such_file.clf: ", "no such file"}},
-      {"tum_wrong_field_count.tum", Reader::kTum, 3,
+      {"tum_wrong_field_count.tum",
+       Reader::kTum,
+       3,
        {"tum_wrong_field_count.tum:3: qw: ", "expected 8 fields, found 7"}},
       {"tum_bad_quaternion.tum", Reader::kTum, 2, {"tum_bad_quaternion.tum:2: qw: ", "not unit"}},
       {"tum_non_planar.tum", Reader::kTum, 2, {"tum_non_planar.tum:2: qx: ", "not a planar"}},
-      {"tum_time_backwards.tum", Reader::kTum, 3,
+      {"tum_time_backwards.tum",
+       Reader::kTum,
+       3,
        {"tum_time_backwards.tum:3: t: ", "goes backwards"}},
       {"no_such_file.tum", Reader::kTum, 0, {"no_such_file.tum: ", "no such file"}},
-      {"relations_not_a_number.relations", Reader::kRelations, 2,
+      {"relations_not_a_number.relations",
+       Reader::kRelations,
+       2,
        {"relations_not_a_number.relations:2: y: ", "'x' is not a number"}},
       {"pgm_truncated.pgm", Reader::kPgm, 5, {"pgm_truncated.pgm:5: pixels: ", "ends early"}},
-      {"pgm_value_above_maxval.pgm", Reader::kPgm, 4,
+      {"pgm_value_above_maxval.pgm",
+       Reader::kPgm,
+       4,
        {"pgm_value_above_maxval.pgm:4: pixels: ", "'300'"}},
       {"no_such_file.pgm", Reader::kPgm, 0, {"no_such_file.pgm: ", "no such file"}},
   };

@@ -1,6 +1,8 @@
 // Log readers and the CARMEN writer (DESIGN.md section 3): round trips, the FLASER beam
 // geometry, skipped messages, gzip, no-return readings, the native format, the real logs.
 
+#include "dpslam/log_io.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -12,14 +14,13 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "dpslam/error.hpp"
-#include "dpslam/log_io.hpp"
 
 namespace dpslam {
 namespace {
@@ -54,11 +55,10 @@ bool SameScan(const LaserScan& a, const LaserScan& b) {
          SameDouble(a.angle_increment_rad, b.angle_increment_rad) &&
          SameDouble(a.max_range_m, b.max_range_m) && SamePose(a.robot_T_laser, b.robot_T_laser) &&
          SamePose(a.odom_T_robot, b.odom_T_robot) && a.has_odometry == b.has_odometry &&
-         SamePose(a.logged_laser_pose, b.logged_laser_pose) &&
-         a.has_timestamp == b.has_timestamp && SameStamp(a.stamp, b.stamp) && a.kind == b.kind &&
-         a.laser_type == b.laser_type && SameDouble(a.fov_rad, b.fov_rad) &&
-         SameDouble(a.accuracy_m, b.accuracy_m) && a.remission_mode == b.remission_mode &&
-         SameVector(a.remissions, b.remissions) &&
+         SamePose(a.logged_laser_pose, b.logged_laser_pose) && a.has_timestamp == b.has_timestamp &&
+         SameStamp(a.stamp, b.stamp) && a.kind == b.kind && a.laser_type == b.laser_type &&
+         SameDouble(a.fov_rad, b.fov_rad) && SameDouble(a.accuracy_m, b.accuracy_m) &&
+         a.remission_mode == b.remission_mode && SameVector(a.remissions, b.remissions) &&
          SameDouble(a.translational_velocity_mps, b.translational_velocity_mps) &&
          SameDouble(a.rotational_velocity_radps, b.rotational_velocity_radps) &&
          SameDouble(a.forward_safety_dist_m, b.forward_safety_dist_m) &&
@@ -205,8 +205,8 @@ std::vector<LogRecord> RandomRecords(std::uint64_t seed, std::size_t count) {
         for (double& r : scan.ranges_m) r = random.Range(max_range_m);
         const std::size_t n = scan.ranges_m.size();
         scan.start_angle_rad = n == 1 ? 0.0 : -std::numbers::pi / 2.0;
-        scan.angle_increment_rad = n == 0   ? std::numbers::pi / 180.0
-                                   : n == 1 ? 0.0
+        scan.angle_increment_rad = n == 0       ? std::numbers::pi / 180.0
+                                   : n == 1     ? 0.0
                                    : n % 2 == 0 ? std::numbers::pi / static_cast<double>(n)
                                                 : std::numbers::pi / static_cast<double>(n - 1);
         scan.max_range_m = max_range_m;
@@ -295,8 +295,8 @@ TEST_F(LogIo, WriterFormatsSpecialValues) {
   CarmenWriter writer(text);
   LaserScan scan;
   scan.ranges_m = {std::numeric_limits<double>::quiet_NaN(),
-                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                   0.1, 1e-320};
+                   std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(), 0.1, 1e-320};
   scan.stamp = {1.5, "h", 2.0};
   writer.Write(scan);
   EXPECT_EQ(text.str(), "FLASER 5 nan inf -inf 0.1 1e-320 0 0 0 0 0 0 1.5 h 2\n");
@@ -357,9 +357,11 @@ TEST_F(LogIo, StatedLaserResolutionOverridesTheHalfCircleRule) {
   for (int i = 0; i < 180; ++i) ranges += " 2";
   const fs::path path = Write("resolution.clf",
                               "PARAM laser_front_laser_resolution 1.0 0 h 0\n"
-                              "FLASER 180" + ranges + " 0 0 0 0 0 0 1 h 1\n"
-                              "PARAM laser_front_laser_resolution 0.5 0 h 0\n"
-                              "FLASER 3 1 1 1 0 0 0 0 0 0 2 h 2\n");
+                              "FLASER 180" +
+                                  ranges +
+                                  " 0 0 0 0 0 0 1 h 1\n"
+                                  "PARAM laser_front_laser_resolution 0.5 0 h 0\n"
+                                  "FLASER 3 1 1 1 0 0 0 0 0 0 2 h 2\n");
   auto reader = OpenLog(path);
   const auto standard = NextScan(*reader);
   ASSERT_TRUE(standard.has_value());  // 1 deg agrees with the rule for 180 beams: unchanged
@@ -425,14 +427,17 @@ TEST_F(LogIo, ReadsGzippedLogsByContentNotName) {
 }
 
 TEST_F(LogIo, NativeLogPairsOdometryWithLaser) {
-  const fs::path path = Write("native.dat",
-                              "Laser 3 1 2 3\n"
-                              "Odometry 1.5 -2 0.25 \n"
-                              "Laser 181" + [] {
-                                std::string r;
-                                for (int i = 0; i < 181; ++i) r += i % 2 ? " 8.183001" : " 2.5";
-                                return r;
-                              }() + "\n");
+  const fs::path path = Write(
+      "native.dat",
+      "Laser 3 1 2 3\n"
+      "Odometry 1.5 -2 0.25 \n"
+      "Laser 181" +
+          [] {
+            std::string r;
+            for (int i = 0; i < 181; ++i) r += i % 2 ? " 8.183001" : " 2.5";
+            return r;
+          }() +
+          "\n");
   EXPECT_EQ(DetectLogFormat(path), LogFormat::kNative);
   auto reader = OpenLog(path);
   EXPECT_EQ(reader->format(), LogFormat::kNative);
@@ -560,13 +565,12 @@ TEST_F(LogIo, BadParamValuesAndNonFinitePosesAreErrors) {
     const char* text;
     const char* field;
   };
-  for (const Case c : {Case{"PARAM robot_front_laser_max -3 0 h 0\n", "robot_front_laser_max"},
-                       Case{"PARAM robot_frontlaser_offset abc 0 h 0\n", "robot_frontlaser_offset"},
-                       Case{"ODOM nan 0 0 0 0 0 1 h 1\n", "x"},
-                       Case{"ODOM 0 0 0 0 0 0 1 h 1 extra\n", "ODOM"},
-                       Case{"FLASER -1 0 0 0 0 0 0 1 h 1\n", "num_readings"},
-                       Case{"TRUEPOS 0 0 0 0 0 0 inf h 1\n", "ipc_timestamp"},
-                       Case{"1.0 2.0 3.0\n", "keyword"}}) {
+  for (const Case c :
+       {Case{"PARAM robot_front_laser_max -3 0 h 0\n", "robot_front_laser_max"},
+        Case{"PARAM robot_frontlaser_offset abc 0 h 0\n", "robot_frontlaser_offset"},
+        Case{"ODOM nan 0 0 0 0 0 1 h 1\n", "x"}, Case{"ODOM 0 0 0 0 0 0 1 h 1 extra\n", "ODOM"},
+        Case{"FLASER -1 0 0 0 0 0 0 1 h 1\n", "num_readings"},
+        Case{"TRUEPOS 0 0 0 0 0 0 inf h 1\n", "ipc_timestamp"}, Case{"1.0 2.0 3.0\n", "keyword"}}) {
     try {
       auto reader = OpenLog(Write("bad.clf", c.text), LogFormat::kCarmen);
       while (reader->Next()) {
@@ -582,7 +586,8 @@ TEST_F(LogIo, BadParamValuesAndNonFinitePosesAreErrors) {
 TEST_F(LogIo, DamagedLogsGiveInputErrorsNeverCrashes) {
   // Random byte edits of a valid log: every outcome is a clean read or an InputError.
   const std::string text = WriteCarmen(RandomRecords(31, 12));
-  const std::string native = "Odometry 1 2 0.5\nLaser 5 1 2 3 4 5\nOdometry 1.5 2 0.5\nLaser 3 1 2 3\n";
+  const std::string native =
+      "Odometry 1 2 0.5\nLaser 5 1 2 3 4 5\nOdometry 1.5 2 0.5\nLaser 3 1 2 3\n";
   Random random(99);
   const std::string alphabet = " \n\t#-+.e0123456789nainfFLASERODOMPARAM\x01";
   std::size_t errors = 0;

@@ -1,7 +1,5 @@
 // PGM + map_server YAML output and the PGM reader (DESIGN.md section 3).
 
-#include "dpslam/occupancy_image.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +9,7 @@
 #include <sstream>
 
 #include "dpslam/error.hpp"
+#include "dpslam/occupancy_image.hpp"
 
 namespace dpslam {
 namespace {

@@ -43,8 +43,9 @@ TEST_F(TrajectoryIo, TumRoundTripKeepsTimeAndPositionExactlyAndYawToRoundOff) {
   double t = 1.2e9;
   for (int i = 0; i < 2000; ++i) {
     t += Uniform(engine, 0.0, 0.5);
-    trajectory.push_back({t, {Uniform(engine, -1e3, 1e3), Uniform(engine, -1e3, 1e3),
-                              Uniform(engine, -std::numbers::pi, std::numbers::pi)}});
+    trajectory.push_back({t,
+                          {Uniform(engine, -1e3, 1e3), Uniform(engine, -1e3, 1e3),
+                           Uniform(engine, -std::numbers::pi, std::numbers::pi)}});
   }
   trajectory.push_back({t, {0.0, 0.0, -std::numbers::pi}});  // equal stamps are allowed
   const fs::path path = dir_ / "trajectory.tum";
@@ -81,8 +82,9 @@ TEST_F(TrajectoryIo, TumLineIsTheStandardLayout) {
 
 TEST_F(TrajectoryIo, TumReaderSkipsCommentsAndAcceptsSixDigitQuaternions) {
   const fs::path path = dir_ / "six_digits.tum";
-  std::ofstream(path) << "# timestamp tx ty tz qx qy qz qw\n\n"
-                         "0.000000 1.000000 2.000000 0.000000 0.000000 0.000000 0.707107 0.707107\n";
+  std::ofstream(path)
+      << "# timestamp tx ty tz qx qy qz qw\n\n"
+         "0.000000 1.000000 2.000000 0.000000 0.000000 0.000000 0.707107 0.707107\n";
   const Trajectory read = ReadTum(path);
   ASSERT_EQ(read.size(), 1u);
   EXPECT_NEAR(read[0].pose.theta, std::numbers::pi / 2.0, 1e-6);
@@ -93,9 +95,10 @@ TEST_F(TrajectoryIo, RelationsRoundTripIsBitExact) {
   std::vector<Relation> relations;
   for (int i = 0; i < 1000; ++i) {
     const double t1 = Uniform(engine, 0.0, 1e4);
-    relations.push_back({t1, t1 + Uniform(engine, 0.0, 100.0),
-                         {Uniform(engine, -10, 10), Uniform(engine, -10, 10),
-                          Uniform(engine, -3.14, 3.14)}});
+    relations.push_back(
+        {t1,
+         t1 + Uniform(engine, 0.0, 100.0),
+         {Uniform(engine, -10, 10), Uniform(engine, -10, 10), Uniform(engine, -3.14, 3.14)}});
   }
   const fs::path path = dir_ / "truth.relations";
   {

@@ -122,9 +122,10 @@ void PrintText(const LogSummary& s) {
   if (s.odometry_poses > 0) {
     fmt::print("odometry path:   {:.2f} m (from the {}, {} poses)\n", s.odometry_path_m,
                OdometrySourceName(s.odometry_source), s.odometry_poses);
-    fmt::print("odometry box:    x {:.2f} to {:.2f} m, y {:.2f} to {:.2f} m ({:.2f} m x {:.2f} m)\n",
-               s.odometry_min_x_m, s.odometry_max_x_m, s.odometry_min_y_m, s.odometry_max_y_m,
-               s.odometry_max_x_m - s.odometry_min_x_m, s.odometry_max_y_m - s.odometry_min_y_m);
+    fmt::print(
+        "odometry box:    x {:.2f} to {:.2f} m, y {:.2f} to {:.2f} m ({:.2f} m x {:.2f} m)\n",
+        s.odometry_min_x_m, s.odometry_max_x_m, s.odometry_min_y_m, s.odometry_max_y_m,
+        s.odometry_max_x_m - s.odometry_min_x_m, s.odometry_max_y_m - s.odometry_min_y_m);
   } else {
     fmt::print("odometry:        none\n");
   }

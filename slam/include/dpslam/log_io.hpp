@@ -16,12 +16,12 @@
 //   start_angle = -pi/2, increment = pi/n for even n (180 beams: -90..+89 deg, as CARMEN) and
 //   pi/(n-1) for odd n (181 beams: -90..+90 deg); n = 1 is one beam straight ahead, n = 0 an
 //   empty scan. If a `PARAM laser_front_laser_resolution` (degrees) states another increment,
-//   that increment is used and the beams are centred on the heading instead. max_range_m is the value of the last `PARAM robot_front_laser_max` before the
-//   scan, else kDefaultFlaserMaxRange_m (81.91 m, the SICK's "no return" value). The first pose
-//   triple goes to LaserScan::logged_laser_pose, the odometry triple to odom_T_robot
-//   (has_odometry = true). robot_T_laser = (robot_frontlaser_offset, 0, 0) from the last
-//   `PARAM robot_frontlaser_offset` (metres ahead of the robot's pivot along x; default 0);
-//   ROBOTLASER1 scans take the same offset.
+//   that increment is used and the beams are centred on the heading instead. max_range_m is the
+//   value of the last `PARAM robot_front_laser_max` before the scan, else kDefaultFlaserMaxRange_m
+//   (81.91 m, the SICK's "no return" value). The first pose triple goes to
+//   LaserScan::logged_laser_pose, the odometry triple to odom_T_robot (has_odometry = true).
+//   robot_T_laser = (robot_frontlaser_offset, 0, 0) from the last `PARAM robot_frontlaser_offset`
+//   (metres ahead of the robot's pivot along x; default 0); ROBOTLASER1 scans take the same offset.
 // - ROBOTLASER1: every field of the line is kept in LaserScan (laser triple -> logged_laser_pose,
 //   robot triple -> odom_T_robot), so that CarmenWriter reproduces it exactly.
 // - Timestamps are kept as read (epoch or relative). Within one stream (laser: FLASER and
@@ -75,9 +75,9 @@ struct LogReadStats {
   std::size_t comment_lines = 0;
   std::size_t blank_lines = 0;
   std::size_t scans = 0;
-  std::size_t readings = 0;             // beams over all scans
-  std::size_t no_return_readings = 0;   // NaN, inf, <= 0 or >= max range (kept, not dropped)
-  std::size_t lines = 0;                // lines read
+  std::size_t readings = 0;            // beams over all scans
+  std::size_t no_return_readings = 0;  // NaN, inf, <= 0 or >= max range (kept, not dropped)
+  std::size_t lines = 0;               // lines read
 };
 
 class LogReader {

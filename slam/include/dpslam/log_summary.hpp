@@ -37,7 +37,7 @@ struct LogSummary {
   enum class OdometrySource { kNone, kScans, kOdomMessages };
   OdometrySource odometry_source = OdometrySource::kNone;
   std::size_t odometry_poses = 0;
-  double odometry_path_m = 0.0;  // sum of the distances between consecutive poses
+  double odometry_path_m = 0.0;   // sum of the distances between consecutive poses
   double odometry_min_x_m = 0.0;  // bounding box of the odometry positions
   double odometry_max_x_m = 0.0;
   double odometry_min_y_m = 0.0;
