@@ -91,7 +91,8 @@ class CarmenReader final : public LogReader {
 
   double Number(std::size_t index, const char* field) const {
     double value = 0.0;
-    if (!ParseDouble(tokens_[index], value)) Fail(field, Quote(tokens_[index]) + " is not a number");
+    if (!ParseDouble(tokens_[index], value))
+      Fail(field, Quote(tokens_[index]) + " is not a number");
     return value;
   }
 
@@ -109,9 +110,9 @@ class CarmenReader final : public LogReader {
   void ExpectFields(const std::vector<const char*>& fields) const {
     const std::size_t expected = fields.size() + 1;
     if (tokens_.size() < expected) {
-      Fail(fields[tokens_.size() - 1],
-           "line ends early: " + std::string(tokens_[0]) + " needs " + std::to_string(expected) +
-               " fields, found " + std::to_string(tokens_.size()) + " (truncated line?)");
+      Fail(fields[tokens_.size() - 1], "line ends early: " + std::string(tokens_[0]) + " needs " +
+                                           std::to_string(expected) + " fields, found " +
+                                           std::to_string(tokens_.size()) + " (truncated line?)");
     }
     if (tokens_.size() > expected) {
       Fail(std::string(tokens_[0]), "too many fields: " + std::string(tokens_[0]) + " needs " +
@@ -171,7 +172,8 @@ class CarmenReader final : public LogReader {
   // timestamp; then both stamps take the logger's. A value may hold spaces (joined by one).
   LogRecord ParseParam() {
     if (tokens_.size() < 3) {
-      Fail(tokens_.size() < 2 ? "name" : "value", "line ends early: PARAM needs a name and a value");
+      Fail(tokens_.size() < 2 ? "name" : "value",
+           "line ends early: PARAM needs a name and a value");
     }
     ParamRecord param;
     param.name = std::string(tokens_[1]);
@@ -198,6 +200,13 @@ class CarmenReader final : public LogReader {
         Fail(kParamFrontLaserMaxRange, Quote(param.value) + " is not a positive range in metres");
       }
       front_laser_max_range_m_ = value;
+    } else if (param.name == kParamFrontLaserResolution) {
+      double value = 0.0;
+      if (!ParseDouble(param.value, value) || !(value > 0.0) || !std::isfinite(value)) {
+        Fail(kParamFrontLaserResolution,
+             Quote(param.value) + " is not a positive angle in degrees");
+      }
+      front_laser_resolution_rad_ = value * std::numbers::pi / 180.0;
     } else if (param.name == kParamFrontLaserOffset) {
       double value = 0.0;
       if (!ParseDouble(param.value, value) || !std::isfinite(value)) {
@@ -209,8 +218,8 @@ class CarmenReader final : public LogReader {
   }
 
   LogRecord ParseOdom() {
-    ExpectFields({"x", "y", "theta", "tv", "rv", "accel", "ipc_timestamp", "hostname",
-                  "logger_timestamp"});
+    ExpectFields(
+        {"x", "y", "theta", "tv", "rv", "accel", "ipc_timestamp", "hostname", "logger_timestamp"});
     OdometryReading odom;
     odom.odom_T_robot = PoseAt(1, "x", "y", "theta");
     odom.translational_velocity_mps = Finite(4, "tv");
@@ -245,6 +254,13 @@ class CarmenReader final : public LogReader {
     scan.kind = LaserMessageKind::kFlaser;
     RangesAt(2, n, scan.ranges_m, "range");
     SetHalfCircleBeams(scan);
+    // A stated resolution that disagrees with the 180-degree rule wins; the beams are then
+    // centred on the heading.
+    if (front_laser_resolution_rad_ && n > 1 &&
+        std::abs(*front_laser_resolution_rad_ - scan.angle_increment_rad) > 1e-6) {
+      scan.angle_increment_rad = *front_laser_resolution_rad_;
+      scan.start_angle_rad = -0.5 * static_cast<double>(n - 1) * scan.angle_increment_rad;
+    }
     scan.max_range_m = front_laser_max_range_m_;
     scan.robot_T_laser = Pose2{front_laser_offset_m_, 0.0, 0.0};
     scan.logged_laser_pose = PoseAt(n + 2, "x", "y", "theta");
@@ -264,8 +280,10 @@ class CarmenReader final : public LogReader {
       static const char* const kNames[] = {"laser_type",     "start_angle", "fov",
                                            "angular_res",    "max_range",   "accuracy",
                                            "remission_mode", "num_readings"};
-      Fail(kNames[tokens_.size() - 1], "line ends early: ROBOTLASER1 needs at least 26 fields, "
-                                       "found " + std::to_string(tokens_.size()));
+      Fail(kNames[tokens_.size() - 1],
+           "line ends early: ROBOTLASER1 needs at least 26 fields, "
+           "found " +
+               std::to_string(tokens_.size()));
     }
     LaserScan scan;
     scan.kind = LaserMessageKind::kRobotLaser1;
@@ -321,6 +339,7 @@ class CarmenReader final : public LogReader {
   LogReadStats stats_;
   double front_laser_max_range_m_ = kDefaultFlaserMaxRange_m;
   double front_laser_offset_m_ = 0.0;
+  std::optional<double> front_laser_resolution_rad_;
   StreamClock laser_clock_;
   StreamClock odom_clock_;
   StreamClock truth_clock_;

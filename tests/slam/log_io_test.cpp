@@ -1,6 +1,8 @@
 // Log readers and the CARMEN writer (DESIGN.md section 3): round trips, the FLASER beam
 // geometry, skipped messages, gzip, no-return readings, the native format, the real logs.
 
+#include "dpslam/log_io.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -12,14 +14,13 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "dpslam/error.hpp"
-#include "dpslam/log_io.hpp"
 
 namespace dpslam {
 namespace {
@@ -54,11 +55,10 @@ bool SameScan(const LaserScan& a, const LaserScan& b) {
          SameDouble(a.angle_increment_rad, b.angle_increment_rad) &&
          SameDouble(a.max_range_m, b.max_range_m) && SamePose(a.robot_T_laser, b.robot_T_laser) &&
          SamePose(a.odom_T_robot, b.odom_T_robot) && a.has_odometry == b.has_odometry &&
-         SamePose(a.logged_laser_pose, b.logged_laser_pose) &&
-         a.has_timestamp == b.has_timestamp && SameStamp(a.stamp, b.stamp) && a.kind == b.kind &&
-         a.laser_type == b.laser_type && SameDouble(a.fov_rad, b.fov_rad) &&
-         SameDouble(a.accuracy_m, b.accuracy_m) && a.remission_mode == b.remission_mode &&
-         SameVector(a.remissions, b.remissions) &&
+         SamePose(a.logged_laser_pose, b.logged_laser_pose) && a.has_timestamp == b.has_timestamp &&
+         SameStamp(a.stamp, b.stamp) && a.kind == b.kind && a.laser_type == b.laser_type &&
+         SameDouble(a.fov_rad, b.fov_rad) && SameDouble(a.accuracy_m, b.accuracy_m) &&
+         a.remission_mode == b.remission_mode && SameVector(a.remissions, b.remissions) &&
          SameDouble(a.translational_velocity_mps, b.translational_velocity_mps) &&
          SameDouble(a.rotational_velocity_radps, b.rotational_velocity_radps) &&
          SameDouble(a.forward_safety_dist_m, b.forward_safety_dist_m) &&
@@ -130,7 +130,7 @@ class Random {
   std::mt19937_64 engine_;
 };
 
-class TempDir : public ::testing::Test {
+class LogIo : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
@@ -205,8 +205,8 @@ std::vector<LogRecord> RandomRecords(std::uint64_t seed, std::size_t count) {
         for (double& r : scan.ranges_m) r = random.Range(max_range_m);
         const std::size_t n = scan.ranges_m.size();
         scan.start_angle_rad = n == 1 ? 0.0 : -std::numbers::pi / 2.0;
-        scan.angle_increment_rad = n == 0   ? std::numbers::pi / 180.0
-                                   : n == 1 ? 0.0
+        scan.angle_increment_rad = n == 0       ? std::numbers::pi / 180.0
+                                   : n == 1     ? 0.0
                                    : n % 2 == 0 ? std::numbers::pi / static_cast<double>(n)
                                                 : std::numbers::pi / static_cast<double>(n - 1);
         scan.max_range_m = max_range_m;
@@ -257,7 +257,7 @@ std::string WriteCarmen(const std::vector<LogRecord>& records) {
   return text.str();
 }
 
-TEST_F(TempDir, CarmenRoundTripIsBitExact) {
+TEST_F(LogIo, CarmenRoundTripIsBitExact) {
   for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     const std::vector<LogRecord> records = RandomRecords(seed, 300);
     const fs::path path = Write("round_trip.clf", WriteCarmen(records));
@@ -269,7 +269,7 @@ TEST_F(TempDir, CarmenRoundTripIsBitExact) {
   }
 }
 
-TEST_F(TempDir, CarmenRoundTripCountsNoReturnReadings) {
+TEST_F(LogIo, CarmenRoundTripCountsNoReturnReadings) {
   const std::vector<LogRecord> records = RandomRecords(11, 200);
   std::size_t scans = 0, readings = 0, no_return = 0;
   for (const LogRecord& record : records) {
@@ -290,13 +290,13 @@ TEST_F(TempDir, CarmenRoundTripCountsNoReturnReadings) {
   EXPECT_EQ(reader->format(), LogFormat::kCarmen);
 }
 
-TEST_F(TempDir, WriterFormatsSpecialValues) {
+TEST_F(LogIo, WriterFormatsSpecialValues) {
   std::ostringstream text;
   CarmenWriter writer(text);
   LaserScan scan;
   scan.ranges_m = {std::numeric_limits<double>::quiet_NaN(),
-                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                   0.1, 1e-320};
+                   std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(), 0.1, 1e-320};
   scan.stamp = {1.5, "h", 2.0};
   writer.Write(scan);
   EXPECT_EQ(text.str(), "FLASER 5 nan inf -inf 0.1 1e-320 0 0 0 0 0 0 1.5 h 2\n");
@@ -307,7 +307,7 @@ TEST_F(TempDir, WriterFormatsSpecialValues) {
   EXPECT_THROW(writer.Write(odom), std::invalid_argument);
 }
 
-TEST_F(TempDir, FlaserBeamGeometry) {
+TEST_F(LogIo, FlaserBeamGeometry) {
   struct Case {
     std::size_t n;
     double start_deg;
@@ -328,7 +328,7 @@ TEST_F(TempDir, FlaserBeamGeometry) {
   }
 }
 
-TEST_F(TempDir, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
+TEST_F(LogIo, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   const fs::path path = Write("params.clf",
                               "PARAM robot_frontlaser_offset 0.25 nohost 0\n"
                               "FLASER 3 1.0 8.0 9.0 1 2 0.5 1.5 2.5 0.25 1.0 sim 1.0\n"
@@ -352,7 +352,28 @@ TEST_F(TempDir, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   EXPECT_EQ(std::get<ParamRecord>(records[2]).stamp.ipc_timestamp_s, 2.0);
 }
 
-TEST_F(TempDir, SkipsAndCountsOtherMessagesCommentsAndBlankLines) {
+TEST_F(LogIo, StatedLaserResolutionOverridesTheHalfCircleRule) {
+  std::string ranges;
+  for (int i = 0; i < 180; ++i) ranges += " 2";
+  const fs::path path = Write("resolution.clf",
+                              "PARAM laser_front_laser_resolution 1.0 0 h 0\n"
+                              "FLASER 180" +
+                                  ranges +
+                                  " 0 0 0 0 0 0 1 h 1\n"
+                                  "PARAM laser_front_laser_resolution 0.5 0 h 0\n"
+                                  "FLASER 3 1 1 1 0 0 0 0 0 0 2 h 2\n");
+  auto reader = OpenLog(path);
+  const auto standard = NextScan(*reader);
+  ASSERT_TRUE(standard.has_value());  // 1 deg agrees with the rule for 180 beams: unchanged
+  EXPECT_EQ(standard->start_angle_rad, -std::numbers::pi / 2.0);
+  EXPECT_EQ(standard->angle_increment_rad, std::numbers::pi / 180.0);
+  const auto narrow = NextScan(*reader);
+  ASSERT_TRUE(narrow.has_value());  // 3 beams at 0.5 deg, centred
+  EXPECT_NEAR(narrow->BeamAngle(0), -0.5 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_NEAR(narrow->BeamAngle(2), 0.5 * std::numbers::pi / 180.0, 1e-15);
+}
+
+TEST_F(LogIo, SkipsAndCountsOtherMessagesCommentsAndBlankLines) {
   const fs::path path = Write("skips.log",
                               "# comment\n"
                               "\n"
@@ -378,7 +399,7 @@ TEST_F(TempDir, SkipsAndCountsOtherMessagesCommentsAndBlankLines) {
   EXPECT_EQ(stats.skipped_counts.count("ODOM"), 0u);
 }
 
-TEST_F(TempDir, BeamCountMayChangeAndSmallTimeJitterIsAccepted) {
+TEST_F(LogIo, BeamCountMayChangeAndSmallTimeJitterIsAccepted) {
   const fs::path path = Write("changes.clf",
                               "FLASER 2 1 2 0 0 0 0 0 0 1000.5 h 1000.5\n"
                               "FLASER 3 1 2 3 0 0 0 0 0 0 1000.0 h 1000.0\n"
@@ -390,7 +411,7 @@ TEST_F(TempDir, BeamCountMayChangeAndSmallTimeJitterIsAccepted) {
   EXPECT_EQ(reader->stats().no_return_readings, 1u);
 }
 
-TEST_F(TempDir, ReadsGzippedLogsByContentNotName) {
+TEST_F(LogIo, ReadsGzippedLogsByContentNotName) {
   const std::vector<LogRecord> records = RandomRecords(21, 100);
   const std::string text = WriteCarmen(records);
   const fs::path path = dir_ / "log_without_gz_suffix.txt";
@@ -405,15 +426,18 @@ TEST_F(TempDir, ReadsGzippedLogsByContentNotName) {
   for (std::size_t i = 0; i < records.size(); ++i) EXPECT_TRUE(SameRecord(records[i], read[i]));
 }
 
-TEST_F(TempDir, NativeLogPairsOdometryWithLaser) {
-  const fs::path path = Write("native.dat",
-                              "Laser 3 1 2 3\n"
-                              "Odometry 1.5 -2 0.25 \n"
-                              "Laser 181" + [] {
-                                std::string r;
-                                for (int i = 0; i < 181; ++i) r += i % 2 ? " 8.183001" : " 2.5";
-                                return r;
-                              }() + "\n");
+TEST_F(LogIo, NativeLogPairsOdometryWithLaser) {
+  const fs::path path = Write(
+      "native.dat",
+      "Laser 3 1 2 3\n"
+      "Odometry 1.5 -2 0.25 \n"
+      "Laser 181" +
+          [] {
+            std::string r;
+            for (int i = 0; i < 181; ++i) r += i % 2 ? " 8.183001" : " 2.5";
+            return r;
+          }() +
+          "\n");
   EXPECT_EQ(DetectLogFormat(path), LogFormat::kNative);
   auto reader = OpenLog(path);
   EXPECT_EQ(reader->format(), LogFormat::kNative);
@@ -445,14 +469,14 @@ TEST_F(TempDir, NativeLogPairsOdometryWithLaser) {
   EXPECT_EQ(again->stamp.ipc_timestamp_s, 1.0);
 }
 
-TEST_F(TempDir, FormatIsForcedWhenAsked) {
+TEST_F(LogIo, FormatIsForcedWhenAsked) {
   const fs::path path = Write("native.clf", "Odometry 0 0 0\nLaser 1 1.0\n");
   auto reader = OpenLog(path, LogFormat::kCarmen);  // a CARMEN reader skips what it does not know
   EXPECT_FALSE(NextScan(*reader).has_value());
   EXPECT_EQ(reader->stats().skipped_counts.at("Laser"), 1u);
 }
 
-TEST_F(TempDir, ReadsARobotLaser1Line) {
+TEST_F(LogIo, ReadsARobotLaser1Line) {
   // The layout of ROBOTLASER1 in Freiburg's CARMEN logs (5 beams, no remissions).
   const fs::path path = Write("robotlaser.clf",
                               "ROBOTLASER1 0 -1.570796 3.141593 0.785398 81.9 0.01 0 5 1.1 2.2 "
@@ -486,7 +510,7 @@ TEST_F(TempDir, ReadsARobotLaser1Line) {
   EXPECT_TRUE(SameScan(*scan, *again));
 }
 
-TEST_F(TempDir, RobotLaser1RemissionCountMustAgree) {
+TEST_F(LogIo, RobotLaser1RemissionCountMustAgree) {
   const fs::path path = Write("remissions.clf",
                               "ROBOTLASER1 0 -1.5 3.1 0.7 81.9 0.01 0 2 1.0 2.0 3 0.5 0.5 "
                               "0 0 0 0 0 0 0 0 0 0 0 1.0 h 1.0\n");
@@ -499,7 +523,7 @@ TEST_F(TempDir, RobotLaser1RemissionCountMustAgree) {
   }
 }
 
-TEST_F(TempDir, StreamsHaveTheirOwnClocks) {
+TEST_F(LogIo, StreamsHaveTheirOwnClocks) {
   // ODOM time earlier than the laser's is fine: each stream is checked on its own.
   const fs::path path = Write("clocks.clf",
                               "FLASER 1 1.0 0 0 0 0 0 0 100.0 h 100.0\n"
@@ -521,7 +545,7 @@ TEST_F(TempDir, StreamsHaveTheirOwnClocks) {
   }
 }
 
-TEST_F(TempDir, LinesLongerThanTheBufferAreRead) {
+TEST_F(LogIo, LinesLongerThanTheBufferAreRead) {
   std::string line = "FLASER 100000";
   for (int i = 0; i < 100000; ++i) line += " 12.345";
   line += " 0 0 0 0 0 0 1 h 1\nODOM 1 2 3 0 0 0 2 h 2\n";
@@ -536,18 +560,17 @@ TEST_F(TempDir, LinesLongerThanTheBufferAreRead) {
   EXPECT_EQ(std::get<OdometryReading>(*odom).odom_T_robot, (Pose2{1.0, 2.0, 3.0}));
 }
 
-TEST_F(TempDir, BadParamValuesAndNonFinitePosesAreErrors) {
+TEST_F(LogIo, BadParamValuesAndNonFinitePosesAreErrors) {
   struct Case {
     const char* text;
     const char* field;
   };
-  for (const Case c : {Case{"PARAM robot_front_laser_max -3 0 h 0\n", "robot_front_laser_max"},
-                       Case{"PARAM robot_frontlaser_offset abc 0 h 0\n", "robot_frontlaser_offset"},
-                       Case{"ODOM nan 0 0 0 0 0 1 h 1\n", "x"},
-                       Case{"ODOM 0 0 0 0 0 0 1 h 1 extra\n", "ODOM"},
-                       Case{"FLASER -1 0 0 0 0 0 0 1 h 1\n", "num_readings"},
-                       Case{"TRUEPOS 0 0 0 0 0 0 inf h 1\n", "ipc_timestamp"},
-                       Case{"1.0 2.0 3.0\n", "keyword"}}) {
+  for (const Case c :
+       {Case{"PARAM robot_front_laser_max -3 0 h 0\n", "robot_front_laser_max"},
+        Case{"PARAM robot_frontlaser_offset abc 0 h 0\n", "robot_frontlaser_offset"},
+        Case{"ODOM nan 0 0 0 0 0 1 h 1\n", "x"}, Case{"ODOM 0 0 0 0 0 0 1 h 1 extra\n", "ODOM"},
+        Case{"FLASER -1 0 0 0 0 0 0 1 h 1\n", "num_readings"},
+        Case{"TRUEPOS 0 0 0 0 0 0 inf h 1\n", "ipc_timestamp"}, Case{"1.0 2.0 3.0\n", "keyword"}}) {
     try {
       auto reader = OpenLog(Write("bad.clf", c.text), LogFormat::kCarmen);
       while (reader->Next()) {
@@ -560,7 +583,45 @@ TEST_F(TempDir, BadParamValuesAndNonFinitePosesAreErrors) {
   }
 }
 
-TEST(RealLogs, Loop5NativeLog) {
+TEST_F(LogIo, DamagedLogsGiveInputErrorsNeverCrashes) {
+  // Random byte edits of a valid log: every outcome is a clean read or an InputError.
+  const std::string text = WriteCarmen(RandomRecords(31, 12));
+  const std::string native =
+      "Odometry 1 2 0.5\nLaser 5 1 2 3 4 5\nOdometry 1.5 2 0.5\nLaser 3 1 2 3\n";
+  Random random(99);
+  const std::string alphabet = " \n\t#-+.e0123456789nainfFLASERODOMPARAM\x01";
+  std::size_t errors = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    std::string damaged = trial % 3 == 0 ? native : text;
+    const std::size_t edits = 1 + random.Index(4);
+    for (std::size_t k = 0; k < edits; ++k) {
+      const std::size_t at = random.Index(damaged.size());
+      switch (random.Index(3)) {
+        case 0:
+          damaged[at] = alphabet[random.Index(alphabet.size())];
+          break;
+        case 1:
+          damaged.erase(at, 1 + random.Index(20));
+          break;
+        default:
+          damaged.insert(at, 1, alphabet[random.Index(alphabet.size())]);
+      }
+      if (damaged.empty()) damaged = "#";
+    }
+    const fs::path path = Write("damaged.clf", damaged);
+    try {
+      auto reader = OpenLog(path);
+      while (reader->Next()) {
+      }
+    } catch (const InputError& e) {
+      ++errors;
+      EXPECT_EQ(e.file(), path.string());
+    }
+  }
+  EXPECT_GT(errors, 100u);  // the edits do break most logs
+}
+
+TEST(LogIoRealLogs, Loop5NativeLog) {
   const fs::path path = fs::path(DPSLAM_SHARED_DATA_DIR) / "dpslam/loop5.log";
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
   EXPECT_EQ(DetectLogFormat(path), LogFormat::kNative);
@@ -584,7 +645,7 @@ TEST(RealLogs, Loop5NativeLog) {
   EXPECT_EQ(stats.no_return_readings, 6726u);
 }
 
-TEST(RealLogs, AcesGzippedCarmenLog) {
+TEST(LogIoRealLogs, AcesGzippedCarmenLog) {
   const fs::path path = fs::path(DPSLAM_SHARED_DATA_DIR) / "carmen/aces-corrected.log.gz";
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
   EXPECT_EQ(DetectLogFormat(path), LogFormat::kCarmen);
