@@ -228,6 +228,10 @@ struct Simulator::Impl {
     double command_end = 0.0;
     for (const Command& c : scenario.commands) command_end += c.duration_s;
     end_time_s = scenario.duration_s > 0.0 ? scenario.duration_s : command_end;
+    if (scenario.route && scenario.duration_s <= 0.0) {
+      // A robot that cannot reach a waypoint must not run forever.
+      end_time_s = 3.0 * ExpectedDuration(scenario) + 60.0;
+    }
   }
 
   Pose2 TruePose() const {
@@ -516,7 +520,11 @@ struct Simulator::Impl {
     scan.has_odometry = true;
     scan.logged_laser_pose = odom_pose * robot_T_laser;
     scan.stamp = Stamp();
-    scan.kind = dpslam::LaserMessageKind::kFlaser;
+    // FLASER lines cannot state their geometry; readers take 180 deg with an odd count as
+    // beams from -90 to +90 deg. Any other geometry goes out as ROBOTLASER1, which states it.
+    const bool flaser_geometry = l.fov_deg == 180.0 && l.beams % 2 == 1;
+    scan.kind = flaser_geometry ? dpslam::LaserMessageKind::kFlaser : dpslam::LaserMessageKind::kRobotLaser1;
+    scan.fov_rad = fov;
     ClosestHit hit(robot_fixture);
     const b2Vec2 origin = ToB2({world_T_laser.x, world_T_laser.y});
     for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
@@ -629,5 +637,8 @@ double Simulator::time_s() const { return impl_->time_s(); }
 dpslam::Pose2 Simulator::true_pose() const { return impl_->TruePose(); }
 dpslam::Pose2 Simulator::odometry_pose() const { return impl_->odom_pose; }
 double Simulator::distance_m() const { return impl_->distance_m; }
+bool Simulator::route_completed() const {
+  return !impl_->scenario.route || impl_->target_index >= impl_->targets.size();
+}
 
 }  // namespace dpsim
