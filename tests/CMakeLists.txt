@@ -55,3 +55,6 @@ dpslam_add_test(slam_filter_loop5_test
   SOURCES slam/filter_loop5_equivalence_test.cpp
   LIBS dpslam_reference_filter
   LABELS slow)
+dpslam_add_test(slam_config_test
+  SOURCES tools/slam_config_test.cpp
+  LIBS dpslam_slam_config)

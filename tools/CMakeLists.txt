@@ -9,12 +9,18 @@ target_link_libraries(dpslam_report
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt)
 dpslam_set_warnings(dpslam_report)
 
+# YAML -> SlamOptions (a library so that the tests can check it).
+add_library(dpslam_slam_config STATIC cli/slam_config.cpp)
+target_include_directories(dpslam_slam_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dpslam_slam_config PUBLIC dpslam::slam nlohmann_json::nlohmann_json
+                                         PRIVATE yaml-cpp)
+dpslam_set_warnings(dpslam_slam_config)
+
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
   cli/main.cpp
   cli/map_job.cpp
   cli/progress.cpp
-  cli/slam_config.cpp
   cli/verb_eval.cpp
   cli/verb_info.cpp
   cli/verb_map.cpp
@@ -23,7 +29,7 @@ add_executable(dpslam
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json yaml-cpp)
+                                     nlohmann_json::nlohmann_json dpslam_slam_config)
 dpslam_set_warnings(dpslam)
 
 if(DPSLAM_BUILD_BENCHMARKS)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "dpslam/particle_filter.hpp"
+#include "testing/filter_equivalence.hpp"
 #include "testing/synthetic_scans.hpp"
 
 namespace dpslam {
@@ -38,7 +39,7 @@ FilterRun RunFilter(const std::vector<LaserScan>& scans, std::size_t threads) {
 
 TEST(FilterDeterminismTest, OneAndTwoThreadsGiveBitIdenticalResults) {
   testing::SyntheticLogOptions log_options;
-  log_options.scans = 30;
+  log_options.scans = testing::kSanitizerBuild ? 8 : 30;
   const auto log = testing::MakeSyntheticLog(log_options);
   const FilterRun one = RunFilter(log.scans, 1);
   const FilterRun two = RunFilter(log.scans, 2);
@@ -58,7 +59,7 @@ TEST(FilterDeterminismTest, OneAndTwoThreadsGiveBitIdenticalResults) {
 
 TEST(FilterDeterminismTest, SyntheticRunTracksTheTruePath) {
   testing::SyntheticLogOptions log_options;
-  log_options.scans = 60;
+  log_options.scans = testing::kSanitizerBuild ? 15 : 60;
   const auto log = testing::MakeSyntheticLog(log_options);
   SlamOptions options;
   options.filter.particles = 10;
@@ -73,8 +74,17 @@ TEST(FilterDeterminismTest, SyntheticRunTracksTheTruePath) {
   }
   EXPECT_LT(worst, 0.25) << "the filter lost track of the synthetic robot";
   const OccupancyImage map = filter.BestMap();
-  EXPECT_GT(map.width, 300);  // the 10 m room at 35 cells per metre
-  EXPECT_GT(map.height, 200);
+  // The east wall (x = 10 m) ahead of the start is mapped occupied, the corridor before it free.
+  auto pixel = [&](double x, double y) {
+    const int col = static_cast<int>((x - map.origin_x_m) / map.resolution_m);
+    const int row = map.height - 1 - static_cast<int>((y - map.origin_y_m) / map.resolution_m);
+    return map.at(col, row);
+  };
+  int wall_hits = 0;
+  for (double x = 9.97; x <= 10.03; x += 1.0 / 35.0) wall_hits += pixel(x, 1.5) < 128 ? 1 : 0;
+  EXPECT_GE(wall_hits, 1) << "the east wall is not in the map";
+  EXPECT_EQ(pixel(5.0, 1.5), OccupancyImage::kFree);
+  EXPECT_EQ(pixel(8.0, 1.0), OccupancyImage::kFree);
 }
 
 }  // namespace

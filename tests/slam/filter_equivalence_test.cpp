@@ -23,7 +23,7 @@ class SyntheticEquivalence : public ::testing::TestWithParam<EquivalenceCase> {}
 
 TEST_P(SyntheticEquivalence, LibraryMatchesReference) {
   testing::SyntheticLogOptions log_options;
-  log_options.scans = GetParam().particles >= 50 ? 20 : 40;
+  log_options.scans = testing::kSanitizerBuild ? 8 : (GetParam().particles >= 50 ? 20 : 40);
   const auto log = testing::MakeSyntheticLog(log_options);
   std::size_t max_kept = 0;
   RunEquivalence(log.scans,

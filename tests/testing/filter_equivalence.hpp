@@ -14,6 +14,13 @@
 
 namespace dpslam::testing {
 
+// Sanitizer builds run the same tests on shorter logs (CI runs them under ASan + UBSan).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitizerBuild = true;
+#else
+inline constexpr bool kSanitizerBuild = false;
+#endif
+
 
 inline void ExpectSamePoses(const std::vector<Pose2>& a, const std::vector<Pose2>& b, const char* what,
                      std::size_t iteration) {

@@ -67,9 +67,16 @@ BENCHMARK(BM_FlatFilter)
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Take --scans=N out of argv before Google Benchmark sees it.
+  int kept = 1;
   for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--scans=", 8) == 0) g_scans = std::strtoul(argv[i] + 8, nullptr, 10);
+    if (std::strncmp(argv[i], "--scans=", 8) == 0) {
+      g_scans = std::strtoul(argv[i] + 8, nullptr, 10);
+    } else {
+      argv[kept++] = argv[i];
+    }
   }
+  argc = kept;
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

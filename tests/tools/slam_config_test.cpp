@@ -1,0 +1,57 @@
+// `dpslam map --config`: YAML -> SlamOptions, unknown keys rejected with file:line:key.
+
+#include "cli/slam_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "dpslam/error.hpp"
+
+namespace dpslam::cli {
+namespace {
+
+TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
+  SlamOptions base;
+  base.filter.seed = 99;
+  const SlamOptions o = ParseSlamConfigYaml(
+      "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\nmotion:\n  mean_d_d: 1.0\n"
+      "filter:\n  particles: 7\n  samples: 70\n  cheap_passes: false\n",
+      "test.yaml", base);
+  EXPECT_EQ(o.laser.sigma_m, 0.2);
+  EXPECT_EQ(o.laser.laser_x_m, 0.1);
+  EXPECT_EQ(o.motion.mean_d_d, 1.0);
+  EXPECT_EQ(o.filter.particles, 7u);
+  EXPECT_EQ(o.filter.samples, 70u);
+  EXPECT_FALSE(o.filter.cheap_passes);
+  EXPECT_EQ(o.filter.seed, 99u);            // kept from the base
+  EXPECT_EQ(o.laser.cells_per_m, 35.0);     // default
+  const auto json = SlamOptionsToJson(o);
+  EXPECT_EQ(json["filter"]["particles"], 7);
+  EXPECT_EQ(json["laser"]["max_range_m"], 7.95);
+}
+
+void ExpectError(const std::string& yaml, int line, const std::string& field) {
+  try {
+    ParseSlamConfigYaml(yaml, "bad.yaml");
+    FAIL() << "accepted: " << yaml;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "bad.yaml");
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+TEST(SlamConfigTest, RejectsUnknownKeysBadTypesAndBadValues) {
+  ExpectError("filter:\n  particles: 5\n  partcles: 5\n", 3, "filter.partcles");
+  ExpectError("lasr:\n  sigma_m: 1\n", 1, "lasr");
+  ExpectError("laser:\n  sigma_m: wide\n", 2, "laser.sigma_m");
+  ExpectError("filter:\n  particles: -3\n", 2, "filter.particles");
+  try {
+    ParseSlamConfigYaml("laser:\n  sigma_m: -1\n", "bad.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("laser.sigma_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace dpslam::cli
