@@ -81,7 +81,10 @@ TEST(FilterDeterminismTest, SyntheticRunTracksTheTruePath) {
     return map.at(col, row);
   };
   int wall_hits = 0;
-  for (double x = 9.97; x <= 10.03; x += 1.0 / 35.0) wall_hits += pixel(x, 1.5) < 128 ? 1 : 0;
+  // A wall cell hit a few times is darker than unknown (1 hit over the 4-cell prior: p = 0.2).
+  for (double x = 9.97; x <= 10.03; x += 1.0 / 35.0) {
+    wall_hits += pixel(x, 1.5) < OccupancyImage::kUnknown ? 1 : 0;
+  }
   EXPECT_GE(wall_hits, 1) << "the east wall is not in the map";
   EXPECT_EQ(pixel(5.0, 1.5), OccupancyImage::kFree);
   EXPECT_EQ(pixel(8.0, 1.0), OccupancyImage::kFree);
