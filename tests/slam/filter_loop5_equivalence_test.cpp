@@ -27,9 +27,9 @@ TEST_P(Loop5Equivalence, LibraryMatchesReferenceOnTheFirst100Scans) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, Loop5Equivalence,
-                         ::testing::Values(EquivalenceCase{1, 10, 1}, EquivalenceCase{5, 50, 1},
-                                           EquivalenceCase{5, 30, 2}, EquivalenceCase{50, 60, 1},
-                                           EquivalenceCase{50, 100, 3}));
+                         ::testing::Values(EquivalenceCase{1, 10, 1}, EquivalenceCase{1, 10, 2},
+                                           EquivalenceCase{5, 50, 1}, EquivalenceCase{5, 30, 2},
+                                           EquivalenceCase{50, 60, 1}, EquivalenceCase{50, 100, 3}));
 
 }  // namespace
 }  // namespace dpslam

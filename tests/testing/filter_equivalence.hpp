@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <ostream>
 #include <vector>
 
 #include "dpslam/particle_filter.hpp"
@@ -122,5 +123,10 @@ struct EquivalenceCase {
   std::size_t samples;
   std::uint64_t seed;
 };
+
+// Readable test names: "P5_S50_seed1".
+inline void PrintTo(const EquivalenceCase& c, std::ostream* os) {
+  *os << "P" << c.particles << "_S" << c.samples << "_seed" << c.seed;
+}
 
 }  // namespace dpslam::testing
