@@ -7,12 +7,20 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <ostream>
 #include <vector>
 
 #include "dpslam/particle_filter.hpp"
 #include "testing/reference_filter.hpp"
 
 namespace dpslam::testing {
+
+// Sanitizer builds run the same tests on shorter logs (CI runs them under ASan + UBSan).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitizerBuild = true;
+#else
+inline constexpr bool kSanitizerBuild = false;
+#endif
 
 
 inline void ExpectSamePoses(const std::vector<Pose2>& a, const std::vector<Pose2>& b, const char* what,
@@ -115,5 +123,10 @@ struct EquivalenceCase {
   std::size_t samples;
   std::uint64_t seed;
 };
+
+// Readable test names: "P5_S50_seed1".
+inline void PrintTo(const EquivalenceCase& c, std::ostream* os) {
+  *os << "P" << c.particles << "_S" << c.samples << "_seed" << c.seed;
+}
 
 }  // namespace dpslam::testing
