@@ -2,15 +2,13 @@
 // back by the dpslam reader: 181-beam FLASER, ODOM and TRUEPOS lines (issue 3, "Done when").
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "testing/run_dpslam.hpp"
 
 #include "dpsim/scenario.hpp"
 #include "dpsim/scenes.hpp"
@@ -21,19 +19,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using dpslam::testing::ReadText;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
@@ -41,25 +27,15 @@ fs::path TempDir(const std::string& name) {
   return dir;
 }
 
-Result RunSimulate(const std::string& arguments) {
-  const fs::path base = TempDir("dpslam_simulate_cli");
-  const std::string command = std::string("'") + DPSLAM_BINARY + "' simulate " + arguments +
-                              " >'" + base.string() + ".out' 2>'" + base.string() + ".err'";
-  const int status = std::system(command.c_str());
-  Result result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadText(base.string() + ".out");
-  result.err = ReadText(base.string() + ".err");
-  fs::remove(base.string() + ".out");
-  fs::remove(base.string() + ".err");
-  return result;
+dpslam::testing::CommandResult RunSimulate(const std::string& arguments) {
+  return dpslam::testing::RunDpslam("simulate " + arguments);
 }
 
 const fs::path kScenarios = fs::path(DPSLAM_SOURCE_DIR) / "scenarios";
 
 TEST(SimulateCli, WritesEveryFileAndHonoursSeed) {
   const fs::path out = TempDir("dpslam_simulate_out");
-  const Result r = RunSimulate("'" + (kScenarios / "tiny_room.yaml").string() + "' -o '" +
+  const dpslam::testing::CommandResult r = RunSimulate("'" + (kScenarios / "tiny_room.yaml").string() + "' -o '" +
                                out.string() + "' --seed 99");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("seed 99"), std::string::npos) << r.out;
@@ -81,7 +57,7 @@ TEST(SimulateCli, WritesEveryFileAndHonoursSeed) {
 
 TEST(SimulateCli, BadInputExitsOneBadUsageTwo) {
   const fs::path bad = fs::path(DPSLAM_TEST_DATA_DIR) / "invalid_scenarios/too_few_beams.yaml";
-  const Result r = RunSimulate("'" + bad.string() + "' -o " + TempDir("dpslam_never").string());
+  const dpslam::testing::CommandResult r = RunSimulate("'" + bad.string() + "' -o " + TempDir("dpslam_never").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("too_few_beams.yaml:4: laser.beams: must be at least 2"), std::string::npos)
       << r.err;

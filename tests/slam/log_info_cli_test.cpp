@@ -1,50 +1,26 @@
 // `dpslam info` end to end: the built program's exit codes and messages (DESIGN.md section 2).
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+
+#include "testing/run_dpslam.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using dpslam::testing::ReadText;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-Result RunInfo(const std::string& arguments) {
-  const fs::path base = fs::temp_directory_path() / ("dpslam_info_" + std::to_string(::getpid()));
-  const std::string command = std::string("'") + DPSLAM_BINARY + "' info " + arguments + " >'" +
-                              base.string() + ".out' 2>'" + base.string() + ".err'";
-  const int status = std::system(command.c_str());
-  Result result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadText(base.string() + ".out");
-  result.err = ReadText(base.string() + ".err");
-  fs::remove(base.string() + ".out");
-  fs::remove(base.string() + ".err");
-  return result;
+dpslam::testing::CommandResult RunInfo(const std::string& arguments) {
+  return dpslam::testing::RunDpslam("info " + arguments);
 }
 
 TEST(InfoCli, BadLogExitsOneWithFileLineField) {
   const fs::path bad = fs::path(DPSLAM_TEST_DATA_DIR) / "invalid/not_a_number.clf";
-  const Result r = RunInfo("'" + bad.string() + "'");
+  const dpslam::testing::CommandResult r = RunInfo("'" + bad.string() + "'");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("not_a_number.clf:2: range[2]: 'abc' is not a number"), std::string::npos)
       << r.err;
@@ -55,11 +31,11 @@ TEST(InfoCli, BadLogExitsOneWithFileLineField) {
 TEST(InfoCli, Loop5Summary) {
   const fs::path path = fs::path(DPSLAM_SHARED_DATA_DIR) / "dpslam/loop5.log";
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
-  const Result text = RunInfo("'" + path.string() + "'");
+  const dpslam::testing::CommandResult text = RunInfo("'" + path.string() + "'");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("scans:           551"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("beams per scan:  181\n"), std::string::npos) << text.out;
-  const Result json = RunInfo("--json '" + path.string() + "'");
+  const dpslam::testing::CommandResult json = RunInfo("--json '" + path.string() + "'");
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const nlohmann::json j = nlohmann::json::parse(json.out);
   EXPECT_EQ(j["scans"], 551);
@@ -72,7 +48,7 @@ TEST(InfoCli, Loop5Summary) {
 TEST(InfoCli, AcesSummary) {
   const fs::path path = fs::path(DPSLAM_SHARED_DATA_DIR) / "carmen/aces-corrected.log.gz";
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
-  const Result r = RunInfo("--json '" + path.string() + "'");
+  const dpslam::testing::CommandResult r = RunInfo("--json '" + path.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["message_counts"]["FLASER"], 440);
