@@ -10,7 +10,6 @@
 namespace dpslam {
 namespace {
 
-constexpr std::uint32_t kBuilding = 0xFFFFFFFFu;
 constexpr std::int32_t kUnset = -2;
 
 }  // namespace
@@ -31,15 +30,6 @@ AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells)
 AncestryMap::~AncestryMap() = default;
 
 // --- Grid ----------------------------------------------------------------------------------
-
-const AncestryMap::Cell* AncestryMap::FindCell(int cx, int cy) const {
-  const int tx = (cx >> kTileShift) - tile_x0_;
-  const int ty = (cy >> kTileShift) - tile_y0_;
-  if (tx < 0 || ty < 0 || tx >= tiles_w_ || ty >= tiles_h_) return nullptr;
-  const Tile* tile = tiles_[static_cast<std::size_t>(ty) * tiles_w_ + tx].get();
-  if (tile == nullptr) return nullptr;
-  return &tile->cells[(cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1))];
-}
 
 AncestryMap::Cell& AncestryMap::CellAt(int cx, int cy) {
   const int gx = cx >> kTileShift;
@@ -159,15 +149,31 @@ void AncestryMap::RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index) {
   --live_entries_;
 }
 
+// Removes every entry of node `id` from its cell (moving the cell's last entry into the hole
+// and fixing that entry's back-pointer) and empties the node's list; the node's own list needs
+// no swaps since all of it goes: one cell access per entry.
+void AncestryMap::DropAllEntries(NodeId id) {
+  std::vector<EntryRef>& refs = nodes_[id].refs;
+  for (const EntryRef& ref : refs) {
+    Cell& cell = CellAt(ref.cx, ref.cy);
+    const auto last = static_cast<std::int32_t>(cell.entries.size()) - 1;
+    if (ref.index != last) {
+      cell.entries[ref.index] = cell.entries[last];
+      const Entry& moved = cell.entries[ref.index];  // another node's (one entry per node)
+      nodes_[moved.node].refs[moved.slot].index = ref.index;
+    }
+    cell.entries.pop_back();
+  }
+  live_entries_ -= refs.size();
+  refs.clear();
+}
+
 // Paper section 3.5, first case: a node without surviving descendants is removed with its
 // entries, and so is every ancestor that this leaves childless.
 void AncestryMap::DeleteLineage(NodeId leaf) {
   NodeId n = leaf;
   while (n != kNoNode && IsAlive(n) && nodes_[n].children.empty()) {
-    while (!nodes_[n].refs.empty()) {
-      const EntryRef ref = nodes_[n].refs.back();
-      RemoveEntry(CellAt(ref.cx, ref.cy), ref.cx, ref.cy, ref.index);
-    }
+    DropAllEntries(n);
     const NodeId parent = nodes_[n].parent;
     if (parent != kNoNode) {
       auto& siblings = nodes_[parent].children;
@@ -292,22 +298,6 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
     cell.cache_tag.store(epoch_bits | row, std::memory_order_release);
     return out;
   }
-}
-
-const std::int32_t* AncestryMap::Row(const Cell& cell) const {
-  const std::uint64_t tag = cell.cache_tag.load(std::memory_order_acquire);
-  if ((tag >> 32) == epoch_) {
-    const auto row = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
-    if (row != kBuilding) return RowPointer(row);
-  }
-  return BuildRow(cell, tag);
-}
-
-const CellStats* AncestryMap::View(std::size_t particle, int cx, int cy) const {
-  const Cell* cell = FindCell(cx, cy);
-  if (cell == nullptr || cell->entries.empty()) return nullptr;
-  const std::int32_t index = Row(*cell)[particle];
-  return index < 0 ? nullptr : &cell->entries[index].stats;
 }
 
 void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit) {

@@ -72,6 +72,7 @@ class AncestryMap {
   void BeginEpoch(const std::vector<NodeId>& leaves);
   // What particle p of the current epoch sees in cell (cx, cy): nullptr when no ancestor has
   // observed it. Thread-safe; the pointer stays valid until the next structure change.
+  // Inline: this is the hot path of the likelihood (tile lookup, cache tag, row, entry).
   const CellStats* View(std::size_t particle, int cx, int cy) const;
   // Adds one trace (chord in cells, hit or not) to particle p's own entry for the cell, creating
   // it from the visible statistics (or the prior) if the particle's node has none.
@@ -122,12 +123,15 @@ class AncestryMap {
     bool alive = false;
   };
 
+  static constexpr std::uint32_t kBuilding = 0xFFFFFFFFu;  // row part of a tag being built
+
   const Cell* FindCell(int cx, int cy) const;
   Cell& CellAt(int cx, int cy);  // allocates tiles as needed
   const std::int32_t* Row(const Cell& cell) const;  // builds lazily
   std::int32_t* BuildRow(const Cell& cell, std::uint64_t tag) const;
   std::int32_t* RowPointer(std::uint32_t row) const;
   void RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index);
+  void DropAllEntries(NodeId node);
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
 
@@ -157,6 +161,35 @@ class AncestryMap {
   struct Scratch;
   std::unique_ptr<Scratch> scratch_;
 };
+
+inline const AncestryMap::Cell* AncestryMap::FindCell(int cx, int cy) const {
+  const int tx = (cx >> kTileShift) - tile_x0_;
+  const int ty = (cy >> kTileShift) - tile_y0_;
+  if (tx < 0 || ty < 0 || tx >= tiles_w_ || ty >= tiles_h_) return nullptr;
+  const Tile* tile = tiles_[static_cast<std::size_t>(ty) * tiles_w_ + tx].get();
+  if (tile == nullptr) return nullptr;
+  return &tile->cells[(cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1))];
+}
+
+inline const std::int32_t* AncestryMap::Row(const Cell& cell) const {
+  const std::uint64_t tag = cell.cache_tag.load(std::memory_order_acquire);
+  if ((tag >> 32) == epoch_) {
+    const auto row = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
+    // A finished row's chunk exists (its builder allocated it before publishing the tag).
+    if (row != kBuilding) {
+      return chunks_[row / kRowsPerChunk].load(std::memory_order_acquire) +
+             (row % kRowsPerChunk) * row_width_;
+    }
+  }
+  return BuildRow(cell, tag);
+}
+
+inline const CellStats* AncestryMap::View(std::size_t particle, int cx, int cy) const {
+  const Cell* cell = FindCell(cx, cy);
+  if (cell == nullptr || cell->entries.empty()) return nullptr;
+  const std::int32_t index = Row(*cell)[particle];
+  return index < 0 ? nullptr : &cell->entries[index].stats;
+}
 
 template <class F>
 void AncestryMap::ForEachCellOfLineage(NodeId node, F&& f) const {
