@@ -213,6 +213,7 @@ class CarmenReader final : public LogReader {
         Fail(kParamFrontLaserOffset, Quote(param.value) + " is not a number of metres");
       }
       front_laser_offset_m_ = value;
+      front_laser_offset_seen_ = true;
     }
     return param;
   }
@@ -263,6 +264,7 @@ class CarmenReader final : public LogReader {
     }
     scan.max_range_m = front_laser_max_range_m_;
     scan.robot_T_laser = Pose2{front_laser_offset_m_, 0.0, 0.0};
+    scan.has_mounting = front_laser_offset_seen_;
     scan.logged_laser_pose = PoseAt(n + 2, "x", "y", "theta");
     scan.odom_T_robot = PoseAt(n + 5, "odom_x", "odom_y", "odom_theta");
     scan.has_odometry = true;
@@ -327,6 +329,7 @@ class CarmenReader final : public LogReader {
     scan.side_safety_dist_m = Number(tail + 9, "side_safety_dist");
     scan.turn_axis = Number(tail + 10, "turn_axis");
     scan.robot_T_laser = Pose2{front_laser_offset_m_, 0.0, 0.0};
+    scan.has_mounting = front_laser_offset_seen_;
     scan.has_timestamp = true;
     scan.stamp = StampAt(tail + 11, &laser_clock_);
     CountScan(scan);
@@ -339,6 +342,7 @@ class CarmenReader final : public LogReader {
   LogReadStats stats_;
   double front_laser_max_range_m_ = kDefaultFlaserMaxRange_m;
   double front_laser_offset_m_ = 0.0;
+  bool front_laser_offset_seen_ = false;  // a robot_frontlaser_offset PARAM was read
   std::optional<double> front_laser_resolution_rad_;
   StreamClock laser_clock_;
   StreamClock odom_clock_;

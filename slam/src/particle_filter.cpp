@@ -92,13 +92,14 @@ void DpSlam::Initialise(const LaserScan& scan, const Pose2& odometry) {
   detail_.kept = {0};
   detail_.children = children_;
   map_->BeginEpoch(leaves_);
-  AddScansToMap(PrepareBeams(scan, options_.laser));
+  AddScansToMap(PrepareBeams(scan, options_.laser), LaserMounting(scan, options_.laser));
 }
 
 void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStats& stats) {
   const FilterOptions& filter = options_.filter;
   const double cpm = options_.laser.cells_per_m;
   const std::vector<Beam> beams = PrepareBeams(scan, options_.laser);
+  const Pose2 mounting = LaserMounting(scan, options_.laser);
   const OdometryIncrement increment =
       ComputeOdometryIncrement(gate_.last_processed_odometry(), odometry, cpm);
 
@@ -111,7 +112,7 @@ void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStat
   // Laser origins in cells, per proposal.
   std::vector<Pose2> lasers(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Pose2 laser = LaserPose(detail_.proposal_poses[i], options_.laser);
+    const Pose2 laser = LaserPose(detail_.proposal_poses[i], mounting);
     lasers[i] = {laser.x * cpm, laser.y * cpm, laser.theta};
   }
   const AncestryMap& map = *map_;
@@ -167,7 +168,7 @@ void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStat
   poses_ = std::move(new_poses);
   children_ = resampled.children;
   map_->BeginEpoch(leaves_);
-  AddScansToMap(beams);
+  AddScansToMap(beams, mounting);
 
   stats.proposals = n;
   stats.after_cheap = culling.after_cheap;
@@ -175,10 +176,10 @@ void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStat
   stats.best_log_weight = detail_.log_weights[best];
 }
 
-void DpSlam::AddScansToMap(const std::vector<Beam>& beams) {
+void DpSlam::AddScansToMap(const std::vector<Beam>& beams, const Pose2& mounting) {
   const double cpm = options_.laser.cells_per_m;
   for (std::size_t p = 0; p < leaves_.size(); ++p) {
-    const Pose2 laser = LaserPose(poses_[p], options_.laser);
+    const Pose2 laser = LaserPose(poses_[p], mounting);
     for (const Beam& beam : beams) {
       const double angle = laser.theta + beam.angle_rad;
       TraceBeamUpdate(model_, laser.x * cpm, laser.y * cpm, std::cos(angle), std::sin(angle),
@@ -195,10 +196,11 @@ std::vector<Pose2> DpSlam::EstimatedPoses() const {
 }
 
 OccupancyImage DpSlam::BestMap() const {
-  if (leaves_.empty()) return OccupancyFromCells([](auto&&) {}, options_.laser.cells_per_m);
+  const double cpm = options_.laser.cells_per_m;
+  const double prior = options_.laser.prior_distance_cells;
+  if (leaves_.empty()) return OccupancyFromCells([](auto&&) {}, cpm, prior);
   const AncestryMap::NodeId leaf = leaves_[best_particle_];
-  return OccupancyFromCells(
-      [&](auto&& f) { map_->ForEachCellOfLineage(leaf, f); }, options_.laser.cells_per_m);
+  return OccupancyFromCells([&](auto&& f) { map_->ForEachCellOfLineage(leaf, f); }, cpm, prior);
 }
 
 }  // namespace dpslam

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -39,7 +41,40 @@ INSTANTIATE_TEST_SUITE_P(Seeds, SyntheticEquivalence,
                          ::testing::Values(EquivalenceCase{1, 10, 1}, EquivalenceCase{1, 10, 2},
                                            EquivalenceCase{5, 50, 1}, EquivalenceCase{5, 50, 2},
                                            EquivalenceCase{5, 20, 3}, EquivalenceCase{50, 60, 1},
-                                           EquivalenceCase{50, 80, 2}));
+                                           EquivalenceCase{50, 80, 2}),
+                         testing::CaseTestName);
+
+// A log that states its laser mounting (0.25 m, as the simulator writes) while the options keep
+// the 0.40 m fallback: both filters use the log's mounting, and the library tracks the robot.
+TEST(SyntheticEquivalenceMounting, LogMountingIsUsedByBothFilters) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = testing::kSanitizerBuild ? 8 : 30;
+  log_options.laser_x_m = 0.25;
+  log_options.state_mounting = true;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  const SlamOptions options = EquivalenceOptions(5, 50, 4);
+  ASSERT_EQ(options.laser.laser_x_m, 0.40);
+  RunEquivalence(log.scans, options);
+
+  // With the mounting forced to the wrong 0.40 m the first scan's map differs: the wall ahead
+  // is mapped 0.15 m further away.
+  SlamOptions forced = options;
+  forced.laser.mounting_from_log = false;
+  DpSlam from_log(options);
+  DpSlam from_config(forced);
+  from_log.ProcessScan(log.scans[0]);
+  from_config.ProcessScan(log.scans[0]);
+  const auto hit_cells = [](const DpSlam& filter) {
+    std::vector<std::pair<int, int>> cells;
+    filter.Map().ForEachCellOfLineage(filter.ParticleNodes()[0],
+                                      [&](int cx, int cy, const CellStats& stats) {
+                                        if (stats.hits > 0.0) cells.emplace_back(cx, cy);
+                                      });
+    std::sort(cells.begin(), cells.end());
+    return cells;
+  };
+  EXPECT_NE(hit_cells(from_log), hit_cells(from_config));
+}
 
 }  // namespace
 }  // namespace dpslam

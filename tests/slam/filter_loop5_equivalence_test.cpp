@@ -29,7 +29,8 @@ TEST_P(Loop5Equivalence, LibraryMatchesReferenceOnTheFirst100Scans) {
 INSTANTIATE_TEST_SUITE_P(Seeds, Loop5Equivalence,
                          ::testing::Values(EquivalenceCase{1, 10, 1}, EquivalenceCase{1, 10, 2},
                                            EquivalenceCase{5, 50, 1}, EquivalenceCase{5, 30, 2},
-                                           EquivalenceCase{50, 60, 1}, EquivalenceCase{50, 100, 3}));
+                                           EquivalenceCase{50, 60, 1}, EquivalenceCase{50, 100, 3}),
+                         testing::CaseTestName);
 
 }  // namespace
 }  // namespace dpslam

@@ -344,12 +344,29 @@ TEST_F(LogIo, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   EXPECT_EQ(first.max_range_m, kDefaultFlaserMaxRange_m);
   EXPECT_EQ(first.CountNoReturn(), 0u);
   EXPECT_EQ(first.robot_T_laser, (Pose2{0.25, 0.0, 0.0}));
+  EXPECT_TRUE(first.has_mounting);
   EXPECT_EQ(first.logged_laser_pose, (Pose2{1.0, 2.0, 0.5}));
   EXPECT_EQ(first.odom_T_robot, (Pose2{1.5, 2.5, 0.25}));
   const auto& second = std::get<LaserScan>(records[3]);
   EXPECT_EQ(second.max_range_m, 8.0);
   EXPECT_EQ(second.CountNoReturn(), 2u);  // 8.0 is at max range, 9.0 beyond
   EXPECT_EQ(std::get<ParamRecord>(records[2]).stamp.ipc_timestamp_s, 2.0);
+}
+
+TEST_F(LogIo, ScansBeforeAnyOffsetParamDoNotClaimAMounting) {
+  const fs::path path = Write("no_offset.clf",
+                              "FLASER 3 1.0 8.0 9.0 1 2 0.5 1.5 2.5 0.25 1.0 sim 1.0\n"
+                              "ROBOTLASER1 0 -1.5 3.1 0.7 81.9 0.01 0 2 1.0 2.0 0 0.5 0.5 0 "
+                              "0.5 0.5 0 0 0 0 0 0 2.0 sim 2.0\n"
+                              "PARAM robot_frontlaser_offset 0.0 sim 3.0\n"
+                              "FLASER 3 1.0 8.0 9.0 1 2 0.5 1.5 2.5 0.25 4.0 sim 4.0\n");
+  const std::vector<LogRecord> records = ReadAll(path);
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_FALSE(std::get<LaserScan>(records[0]).has_mounting);
+  EXPECT_FALSE(std::get<LaserScan>(records[1]).has_mounting);
+  // A stated offset of zero is a statement too.
+  EXPECT_TRUE(std::get<LaserScan>(records[3]).has_mounting);
+  EXPECT_EQ(std::get<LaserScan>(records[3]).robot_T_laser, Pose2{});
 }
 
 TEST_F(LogIo, StatedLaserResolutionOverridesTheHalfCircleRule) {

@@ -203,8 +203,17 @@ TEST(PenetrationModelTest, FirstEntryStartsFromThePriorDistance) {
   CellStats next = StartingStats(&seen, 4.0);
   AddObservation(next, 1.0, false);
   EXPECT_EQ(next, (CellStats{13.0, 2.0}));
-  EXPECT_DOUBLE_EQ(OccupancyProbability(CellStats{4.0, 2.0}), 1.0 - std::exp(-0.5));
-  EXPECT_EQ(OccupancyProbability(CellStats{4.0, 0.0}), 0.0);
+}
+
+TEST(PenetrationModelTest, OccupancyUsesTheObservationsWithoutThePrior) {
+  // Two hits over 1.0 cell of observed distance (5.0 - the 4-cell prior).
+  EXPECT_DOUBLE_EQ(OccupancyProbability(CellStats{5.0, 2.0}, 4.0), 1.0 - std::exp(-2.0));
+  EXPECT_EQ(OccupancyProbability(CellStats{25.0, 0.0}, 4.0), 0.0);
+  EXPECT_EQ(OccupancyProbability(CellStats{4.0, 1.0}, 4.0), 1.0);  // a hit on a cell corner
+  // A wall cell hit once (half a cell) is occupied for map_server (>= 0.65); a cell crossed 20
+  // times and hit once is free (<= 0.196).
+  EXPECT_GE(OccupancyProbability(CellStats{4.5, 1.0}, 4.0), 0.65);
+  EXPECT_LE(OccupancyProbability(CellStats{24.5, 1.0}, 4.0), 0.196);
 }
 
 TEST(PenetrationModelTest, PrepareBeamsTurnsNoReturnsIntoMaxRangeBeams) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "dpslam/particle_filter.hpp"
@@ -124,9 +125,15 @@ struct EquivalenceCase {
   std::uint64_t seed;
 };
 
-// Readable test names: "P5_S50_seed1".
-inline void PrintTo(const EquivalenceCase& c, std::ostream* os) {
-  *os << "P" << c.particles << "_S" << c.samples << "_seed" << c.seed;
+// Readable test names: "P5_S50_seed1" (gtest output and the ctest names).
+inline std::string CaseName(const EquivalenceCase& c) {
+  return "P" + std::to_string(c.particles) + "_S" + std::to_string(c.samples) + "_seed" +
+         std::to_string(c.seed);
+}
+inline void PrintTo(const EquivalenceCase& c, std::ostream* os) { *os << CaseName(c); }
+// Name generator for INSTANTIATE_TEST_SUITE_P.
+inline std::string CaseTestName(const ::testing::TestParamInfo<EquivalenceCase>& info) {
+  return CaseName(info.param);
 }
 
 }  // namespace dpslam::testing

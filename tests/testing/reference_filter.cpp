@@ -10,9 +10,10 @@ namespace dpslam::testing {
 ReferenceFilter::ReferenceFilter(const SlamOptions& options)
     : options_((options.Validate(), options)), model_(options.laser), gate_(options.filter) {}
 
-void ReferenceFilter::AddScan(Particle& particle, const std::vector<Beam>& beams) {
+void ReferenceFilter::AddScan(Particle& particle, const std::vector<Beam>& beams,
+                              const Pose2& mounting) {
   const double cpm = options_.laser.cells_per_m;
-  const Pose2 laser = LaserPose(particle.pose, options_.laser);
+  const Pose2 laser = LaserPose(particle.pose, mounting);
   for (const Beam& beam : beams) {
     const double angle = laser.theta + beam.angle_rad;
     TraceBeamUpdate(model_, laser.x * cpm, laser.y * cpm, std::cos(angle), std::sin(angle), beam,
@@ -39,6 +40,7 @@ bool ReferenceFilter::ProcessScan(const LaserScan& scan) {
   }
   touched_.clear();
   const std::vector<Beam> beams = PrepareBeams(scan, options_.laser);
+  const Pose2 mounting = LaserMounting(scan, options_.laser);
   if (!gate_.started()) {
     particles_.assign(1, Particle{odometry, {}, {odometry}});
     children_ = {options_.filter.Samples()};
@@ -46,7 +48,7 @@ bool ReferenceFilter::ProcessScan(const LaserScan& scan) {
     detail_ = IterationDetail{};
     detail_.kept = {0};
     detail_.children = children_;
-    AddScan(particles_[0], beams);
+    AddScan(particles_[0], beams, mounting);
   } else {
     ++iteration_;
     const FilterOptions& filter = options_.filter;
@@ -68,7 +70,7 @@ bool ReferenceFilter::ProcessScan(const LaserScan& scan) {
         const auto it = map.find(key);
         return it == map.end() ? nullptr : &it->second;
       };
-      const Pose2 laser = LaserPose(detail_.proposal_poses[i], options_.laser);
+      const Pose2 laser = LaserPose(detail_.proposal_poses[i], mounting);
       const double angle = laser.theta + beams[b].angle_rad;
       const double c = std::cos(angle);
       const double s = std::sin(angle);
@@ -106,7 +108,7 @@ bool ReferenceFilter::ProcessScan(const LaserScan& scan) {
     }
     particles_ = std::move(next);
     children_ = resampled.children;
-    for (Particle& p : particles_) AddScan(p, beams);
+    for (Particle& p : particles_) AddScan(p, beams, mounting);
   }
   gate_.MarkProcessed(scan);
   gate_.MarkSeen(scan);

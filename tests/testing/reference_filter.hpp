@@ -47,7 +47,7 @@ class ReferenceFilter {
   std::vector<Pose2> EstimatedPoses() const;
 
  private:
-  void AddScan(Particle& particle, const std::vector<Beam>& beams);
+  void AddScan(Particle& particle, const std::vector<Beam>& beams, const Pose2& mounting);
 
   SlamOptions options_;
   BeamModel model_;

@@ -101,6 +101,10 @@ SyntheticLog MakeSyntheticLog(const SyntheticLogOptions& options) {
     scan.odom_T_robot = odometry;
     scan.has_odometry = true;
     scan.logged_laser_pose = odometry;
+    if (options.state_mounting) {
+      scan.robot_T_laser = Pose2{options.laser_x_m, 0.0, 0.0};
+      scan.has_mounting = true;
+    }
     const Pose2 laser = truth * Pose2{options.laser_x_m, 0.0, 0.0};
     for (int i = 0; i < 181; ++i) {
       const double angle = scan.BeamAngle(static_cast<std::size_t>(i));

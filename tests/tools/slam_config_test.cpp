@@ -13,11 +13,12 @@ TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
   SlamOptions base;
   base.filter.seed = 99;
   const SlamOptions o = ParseSlamConfigYaml(
-      "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\nmotion:\n  mean_d_d: 1.0\n"
+      "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\n  mounting_from_log: false\nmotion:\n  mean_d_d: 1.0\n"
       "filter:\n  particles: 7\n  samples: 70\n  cheap_passes: false\n",
       "test.yaml", base);
   EXPECT_EQ(o.laser.sigma_m, 0.2);
   EXPECT_EQ(o.laser.laser_x_m, 0.1);
+  EXPECT_FALSE(o.laser.mounting_from_log);
   EXPECT_EQ(o.motion.mean_d_d, 1.0);
   EXPECT_EQ(o.filter.particles, 7u);
   EXPECT_EQ(o.filter.samples, 70u);

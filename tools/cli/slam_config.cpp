@@ -64,6 +64,7 @@ const std::vector<Field>& Fields() {
         MakeField("laser", "cheap_after_cells", laser, &L::cheap_after_cells),
         MakeField("laser", "max_beams", laser, &L::max_beams),
         MakeField("laser", "beam_stride", laser, &L::beam_stride),
+        MakeField("laser", "mounting_from_log", laser, &L::mounting_from_log),
         MakeField("laser", "laser_x_m", laser, &L::laser_x_m),
         MakeField("laser", "laser_y_m", laser, &L::laser_y_m),
         MakeField("laser", "laser_yaw_rad", laser, &L::laser_yaw_rad),

@@ -1,7 +1,7 @@
 #pragma once
 // SLAM options from YAML (DESIGN.md section 2, `dpslam map --config`):
 //
-//   laser:  {cells_per_m: 35, sigma_m: 0.13, max_range_m: 7.95, laser_x_m: 0.40, ...}
+//   laser:  {cells_per_m: 35, sigma_m: 0.13, mounting_from_log: true, laser_x_m: 0.40, ...}
 //   motion: {mean_d_d: 0.9577, sigma_d_d: 0.1560, min_sigma_t_rad: 0.10, ...}
 //   filter: {particles: 50, samples: 500, culling_passes: 9, cull_threshold: 13, seed: 1, ...}
 //

@@ -54,8 +54,13 @@ class DpSlam {
   // odometry frame at the first scan); skipped scans get the last processed pose composed with
   // the odometry since.
   std::vector<Pose2> EstimatedPoses() const;
-  // The best particle's map: p_occ = 1 - exp(-hits / distance) per cell, unknown (205) where
-  // its lineage saw nothing; resolution 1 / cells_per_m.
+  // The best particle's map (resolution 1 / cells_per_m, map_server convention): a cell its
+  // lineage observed has value round(254 (1 - p)) with p = OccupancyProbability (the chance a
+  // beam crossing the cell stops there, from the observations alone), so walls are black (0),
+  // traversed space white (254); 205 (unknown) only where the lineage saw nothing (an observed
+  // cell never takes 205: it becomes 204). map.yaml keeps map_server's occupied_thresh 0.65
+  // (occupied: a crossing beam stops with p >= 0.65, rate >= 1.05 stops per cell) and
+  // free_thresh 0.196.
   OccupancyImage BestMap() const;
 
   std::size_t ScansFed() const { return book_.size(); }
@@ -74,7 +79,7 @@ class DpSlam {
  private:
   void Initialise(const LaserScan& scan, const Pose2& odometry);
   void Iterate(const LaserScan& scan, const Pose2& odometry, IterationStats& stats);
-  void AddScansToMap(const std::vector<Beam>& beams);
+  void AddScansToMap(const std::vector<Beam>& beams, const Pose2& mounting);
   template <class Body>
   void ParallelFor(std::size_t n, Body&& body);
 
@@ -95,10 +100,11 @@ class DpSlam {
   std::function<void(const std::string&)> logger_;
 };
 
-// Builds an occupancy image over the cells for which `stats_of` reports statistics.
+// Builds an occupancy image (see DpSlam::BestMap) over the cells `for_each_cell` reports:
 // `for_each_cell(f)` must call f(cx, cy, const CellStats&) once per observed cell.
 template <class ForEachCell>
-OccupancyImage OccupancyFromCells(ForEachCell&& for_each_cell, double cells_per_m);
+OccupancyImage OccupancyFromCells(ForEachCell&& for_each_cell, double cells_per_m,
+                                  double prior_distance_cells);
 
 }  // namespace dpslam
 
@@ -109,7 +115,8 @@ OccupancyImage OccupancyFromCells(ForEachCell&& for_each_cell, double cells_per_
 namespace dpslam {
 
 template <class ForEachCell>
-OccupancyImage OccupancyFromCells(ForEachCell&& for_each_cell, double cells_per_m) {
+OccupancyImage OccupancyFromCells(ForEachCell&& for_each_cell, double cells_per_m,
+                                  double prior_distance_cells) {
   int min_x = INT_MAX, min_y = INT_MAX, max_x = INT_MIN, max_y = INT_MIN;
   for_each_cell([&](int cx, int cy, const CellStats&) {
     min_x = std::min(min_x, cx);
@@ -132,11 +139,12 @@ OccupancyImage OccupancyFromCells(ForEachCell&& for_each_cell, double cells_per_
   image.pixels.assign(static_cast<std::size_t>(image.width) * image.height,
                       OccupancyImage::kUnknown);
   for_each_cell([&](int cx, int cy, const CellStats& stats) {
-    const double p = OccupancyProbability(stats);
+    const double p = OccupancyProbability(stats, prior_distance_cells);
     const int col = cx - min_x;
     const int row = max_y - cy;
-    image.pixels[static_cast<std::size_t>(row) * image.width + col] =
-        static_cast<std::uint8_t>(std::lround(254.0 * (1.0 - p)));
+    auto value = static_cast<std::uint8_t>(std::lround(254.0 * (1.0 - p)));
+    if (value == OccupancyImage::kUnknown) value = OccupancyImage::kUnknown - 1;  // observed
+    image.pixels[static_cast<std::size_t>(row) * image.width + col] = value;
   });
   return image;
 }

@@ -56,9 +56,16 @@ struct Beam {
 // "No return" readings (LaserScan::IsNoReturn, or >= max_range_m) become max-range beams.
 std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& options);
 
-// The laser's pose for a robot (pivot) pose, metres and radians.
-inline Pose2 LaserPose(const Pose2& world_T_robot, const LaserModelOptions& options) {
-  return world_T_robot * Pose2{options.laser_x_m, options.laser_y_m, options.laser_yaw_rad};
+// The laser mounting (robot_T_laser, metres and radians) the filter uses for `scan`: the log's
+// own when it states one and options.mounting_from_log is set, else laser_x_m/_y_m/_yaw_rad.
+inline Pose2 LaserMounting(const LaserScan& scan, const LaserModelOptions& options) {
+  if (options.mounting_from_log && scan.has_mounting) return scan.robot_T_laser;
+  return Pose2{options.laser_x_m, options.laser_y_m, options.laser_yaw_rad};
+}
+
+// The laser's pose for a robot (pivot) pose and a mounting robot_T_laser, metres and radians.
+inline Pose2 LaserPose(const Pose2& world_T_robot, const Pose2& robot_T_laser) {
+  return world_T_robot * robot_T_laser;
 }
 
 // Probability that a trace of `chord_cells` through a cell with statistics `stats` stops there;
@@ -192,10 +199,18 @@ void TraceBeamUpdate(const BeamModel& model, double x0, double y0, double c, dou
   });
 }
 
-// Occupancy probability of a cell for a 1-cell chord: 1 - exp(-hits / distance).
-inline double OccupancyProbability(const CellStats& stats) {
-  if (stats.hits <= 0.0 || stats.distance <= 0.0) return 0.0;
-  return 1.0 - std::exp(-stats.hits / stats.distance);
+// Occupancy for the map image (DESIGN.md section 5, penetration model): the probability that a
+// beam crossing one cell length of the cell stops there, 1 - exp(-hits / observed), with the
+// rate estimated from the lineage's own observations only: observed = distance minus the
+// `prior_distance_cells` every lineage's first entry starts with (StartingStats). The prior is
+// a pseudo-observation that keeps the filter's likelihood from trusting a wall seen once; in
+// the image it would only make every wall fainter (1 hit -> 0.2, 5 hits -> 0.5), so it is left
+// out. 0 for a cell never hit, 1 for a hit with no observed distance.
+inline double OccupancyProbability(const CellStats& stats, double prior_distance_cells) {
+  if (stats.hits <= 0.0) return 0.0;
+  const double observed = stats.distance - prior_distance_cells;
+  if (!(observed > 0.0)) return 1.0;
+  return 1.0 - std::exp(-stats.hits / observed);
 }
 
 }  // namespace dpslam

@@ -60,6 +60,9 @@ struct LaserScan {
   double angle_increment_rad = std::numbers::pi / 180.0;
   double max_range_m = 81.91;
   Pose2 robot_T_laser;        // mounting offset of the laser on the robot
+  // True when the log stated robot_T_laser (CARMEN: a `PARAM robot_frontlaser_offset` line
+  // before the scan); false when robot_T_laser is only the reader's default (identity).
+  bool has_mounting = false;
   Pose2 odom_T_robot;         // odometry pose of the robot when the scan was taken
   bool has_odometry = false;  // false when the log gives no odometry for this scan
   // The pose triple a CARMEN FLASER/ROBOTLASER1 line carries before the odometry triple (the

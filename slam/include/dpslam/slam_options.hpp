@@ -25,6 +25,11 @@ struct LaserModelOptions {
   double cheap_after_cells = 3.0;     // ... and ends this far past it
   std::size_t max_beams = 180;        // beams used per scan (the first max_beams after striding)
   std::size_t beam_stride = 1;        // use every beam_stride-th beam
+  // Laser mounting (robot_T_laser). With mounting_from_log, a scan whose log states its
+  // mounting (LaserScan::has_mounting; CARMEN `PARAM robot_frontlaser_offset`) uses the log's
+  // robot_T_laser, and laser_x_m/_y_m/_yaw_rad are only the fallback for logs that state
+  // nothing (e.g. the Duke loop5 log); set it false to force the three fields below.
+  bool mounting_from_log = true;
   double laser_x_m = 0.40;            // laser position ahead of the pivot (TURN_RADIUS)
   double laser_y_m = 0.0;             // laser position left of the pivot
   double laser_yaw_rad = 0.0;         // laser heading relative to the robot
