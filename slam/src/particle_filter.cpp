@@ -116,14 +116,30 @@ void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStat
     lasers[i] = {laser.x * cpm, laser.y * cpm, laser.theta};
   }
   const AncestryMap& map = *map_;
+  // World beam directions per (proposal, beam), computed on first use and reused by the later
+  // (full) pass of the same beam; cheap max-range beams need none. Slot (i, b) is only touched
+  // by the task scoring proposal i, so the lazy fill is race-free.
+  const std::size_t num_beams = beams.size();
+  struct Direction {
+    double c = 0.0;
+    double s = 0.0;
+    bool set = false;
+  };
+  std::vector<Direction> directions(n * num_beams);
   auto score = [&](std::size_t i, std::size_t b, bool cheap) {
+    const Beam& beam = beams[b];
+    if (cheap && beam.max_range) return 1.0;  // CheapBeamScore's value for max-range beams
     const std::size_t particle = detail_.proposal_parents[i];
     const auto lookup = [&map, particle](int cx, int cy) { return map.View(particle, cx, cy); };
-    const double angle = lasers[i].theta + beams[b].angle_rad;
-    const double c = std::cos(angle);
-    const double s = std::sin(angle);
-    return cheap ? CheapBeamScore(lookup, model_, lasers[i].x, lasers[i].y, c, s, beams[b])
-                 : FullBeamLikelihood(lookup, model_, lasers[i].x, lasers[i].y, c, s, beams[b]);
+    Direction& d = directions[i * num_beams + b];
+    if (!d.set) {
+      const double angle = lasers[i].theta + beam.angle_rad;
+      d.c = std::cos(angle);
+      d.s = std::sin(angle);
+      d.set = true;
+    }
+    return cheap ? CheapBeamScore(lookup, model_, lasers[i].x, lasers[i].y, d.c, d.s, beam)
+                 : FullBeamLikelihood(lookup, model_, lasers[i].x, lasers[i].y, d.c, d.s, beam);
   };
   auto for_each = [this](std::size_t count, const auto& body) { ParallelFor(count, body); };
   const CullingStats culling =
