@@ -136,7 +136,7 @@ void AncestryMap::RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index) {
   if (removed.slot != last_ref) {
     const EntryRef moved = owner.refs[last_ref];
     owner.refs[removed.slot] = moved;
-    CellAt(moved.cx, moved.cy).entries[moved.index].slot = removed.slot;
+    ExistingCell(moved.cx, moved.cy).entries[moved.index].slot = removed.slot;
   }
   owner.refs.pop_back();
   const auto last = static_cast<std::int32_t>(cell.entries.size()) - 1;
@@ -155,7 +155,7 @@ void AncestryMap::RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index) {
 void AncestryMap::DropAllEntries(NodeId id) {
   std::vector<EntryRef>& refs = nodes_[id].refs;
   for (const EntryRef& ref : refs) {
-    Cell& cell = CellAt(ref.cx, ref.cy);
+    Cell& cell = ExistingCell(ref.cx, ref.cy);
     const auto last = static_cast<std::int32_t>(cell.entries.size()) - 1;
     if (ref.index != last) {
       cell.entries[ref.index] = cell.entries[last];
@@ -195,7 +195,7 @@ void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
       const NodeId child_id = nodes_[parent_id].children.front();
       while (!nodes_[child_id].refs.empty()) {
         const EntryRef ref = nodes_[child_id].refs.back();
-        Cell& cell = CellAt(ref.cx, ref.cy);
+        Cell& cell = ExistingCell(ref.cx, ref.cy);
         std::int32_t parent_entry = -1;
         for (std::size_t j = 0; j < cell.entries.size(); ++j) {
           if (cell.entries[j].node == parent_id) {
@@ -301,7 +301,8 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
 }
 
 void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit) {
-  Cell& cell = CellAt(cx, cy);
+  const Cell* existing = FindCell(cx, cy);  // the common case: no growth check
+  Cell& cell = existing != nullptr ? *const_cast<Cell*>(existing) : CellAt(cx, cy);
   std::int32_t* row = const_cast<std::int32_t*>(Row(cell));
   const std::int32_t index = row[particle];
   const NodeId node = leaves_[particle];

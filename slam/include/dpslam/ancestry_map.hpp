@@ -127,6 +127,8 @@ class AncestryMap {
 
   const Cell* FindCell(int cx, int cy) const;
   Cell& CellAt(int cx, int cy);  // allocates tiles as needed
+  // A cell known to exist (it holds an entry, or a tile was allocated for it): no growth check.
+  Cell& ExistingCell(int cx, int cy) { return *const_cast<Cell*>(FindCell(cx, cy)); }
   const std::int32_t* Row(const Cell& cell) const;  // builds lazily
   std::int32_t* BuildRow(const Cell& cell, std::uint64_t tag) const;
   std::int32_t* RowPointer(std::uint32_t row) const;
