@@ -282,6 +282,11 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
     }
     const std::uint32_t row = next_row_.fetch_add(1, std::memory_order_relaxed);
     std::int32_t* out = RowPointer(row);
+    if (cell.entries.empty()) {  // a cell nobody has seen yet (Observe): every particle sees none
+      std::fill(out, out + leaves_.size(), -1);
+      cell.cache_tag.store(epoch_bits | row, std::memory_order_release);
+      return out;
+    }
     std::vector<std::int32_t>& scratch = scratch_->per_thread.local();
     if (scratch.size() < nodes_.size()) scratch.resize(nodes_.size());
     for (NodeId n : top_down_) scratch[n] = kUnset;
