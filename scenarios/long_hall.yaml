@@ -13,5 +13,16 @@ route:
   waypoints: [[8, 7], [72, 7], [72, 43], [8, 43]]
   laps: 1
   speed_mps: 0.5
-slam: {filter: {particles: 30, samples: 300}}
-expect: {ate_rmse_m: 0.30, loop_closure_error_max_m: 0.30, map_f1: 0.80, map_ghost_share: 0.05}
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/long_hall.yaml --seed 1001`
+# with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
+# laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
+slam:
+  laser: {laser_x_m: 0.25, sigma_m: 0.05}
+  motion: {mean_c_d: 1.3702e-05, mean_c_t: -0.00058464, mean_d_d: 1.0005,
+           mean_d_t: -0.23243, mean_t_d: -0.00027231, mean_t_t: 0.85033,
+           sigma_c_d: 0, sigma_c_t: 0.2458, sigma_d_d: 0.00099405,
+           sigma_d_t: 0, sigma_t_d: 0.0034652, sigma_t_t: 0.37244,
+           min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.15347, min_sigma_t_rad: 0.002}
+  filter: {particles: 30, samples: 300}
+expect: {ate_rmse_m: 0.30, loop_closure_error_max_m: 0.30, map_f1: 0.80,
+         map_ghost_share: 0.05, ate_ratio_to_odometry: 0.333}

@@ -16,5 +16,16 @@ events:
   - {kind: encoder_spike, time_s: 25, wheel: left, magnitude: 400}
   - {kind: encoder_spike, time_s: 70, wheel: right, magnitude: -300}
 event_rates: {encoder_spike_per_m: 0.05}
-slam: {filter: {particles: 30, samples: 300}}
-expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
+# with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
+# laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
+slam:
+  laser: {laser_x_m: 0.25, sigma_m: 0.05}
+  motion: {mean_c_d: 7.7761e-08, mean_c_t: -0.0010467, mean_d_d: 1.0003,
+           mean_d_t: -0.018836, mean_t_d: -0.00016265, mean_t_t: 0.98497,
+           sigma_c_d: 6.2437e-05, sigma_c_t: 0.26734, sigma_d_d: 0.0064406,
+           sigma_d_t: 0, sigma_t_d: 0.0024378, sigma_t_t: 0.030007,
+           min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002}
+  filter: {particles: 30, samples: 300}
+expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85,
+         map_ghost_share: 0.02, ate_ratio_to_odometry: 0.333}

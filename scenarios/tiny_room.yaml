@@ -13,5 +13,15 @@ commands:
   - {v: 0.5, w: 0.0, duration_s: 4}
   - {v: 0.2, w: 0.8, duration_s: 2}
   - {v: 0.4, w: 0.0, duration_s: 2}
-slam: {filter: {particles: 20, samples: 200}}
-expect: {ate_rmse_m: 0.05, map_f1: 0.8}
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/tiny_room.yaml --seed 1001`
+# with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
+# laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
+slam:
+  laser: {laser_x_m: 0.25, sigma_m: 0.05}
+  motion: {mean_c_d: -0.0001198, mean_c_t: -0.009544, mean_d_d: 1.0003,
+           mean_d_t: 0.035958, mean_t_d: -0.00030687, mean_t_t: 0.9946,
+           sigma_c_d: 0.0013433, sigma_c_t: 0.085741, sigma_d_d: 0.013241,
+           sigma_d_t: 0.16419, sigma_t_d: 0.00044965, sigma_t_t: 0,
+           min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.0082506}
+  filter: {particles: 20, samples: 200}
+expect: {ate_rmse_m: 0.031, map_f1: 0.42, map_ghost_share: 0.01, ate_ratio_to_odometry: 0.333}

@@ -45,6 +45,10 @@ dpslam_add_test(eval_metrics_test
   SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
   LIBS dpslam::eval)
 
+dpslam_add_test(eval_motion_fit_test
+  SOURCES eval/motion_fit_test.cpp
+  LIBS dpslam::eval)
+
 dpslam_add_test(eval_report_test
   SOURCES eval/report_test.cpp
   LIBS dpslam_report)
@@ -89,3 +93,31 @@ dpslam_add_test(slam_filter_loop5_test
 dpslam_add_test(slam_config_test
   SOURCES tools/slam_config_test.cpp
   LIBS dpslam_slam_config)
+
+# The scenario suite (issue 5; scenarios/README.md): `dpslam run` end to end, failing on exit 3
+# (an expect: bound missed) or any other error. Label `scenario`: the fast set, part of
+# `ctest --preset release`; label `slow`: the long runs and the scenarios that miss a goal
+# (`ctest --preset release-slow`). Each run uses both cores.
+# Slow because they miss the goal ate_ratio_to_odometry <= 0.333 (scenarios/README.md):
+# tiny_room, stress_bump, stress_encoder_spike, stress_wheel_slip; the rest for their length.
+set(DPSLAM_FAST_SCENARIOS loop_1lap stress_corrupted_scan stress_people)
+set(DPSLAM_SLOW_SCENARIOS tiny_room stress_bump stress_encoder_spike stress_wheel_slip
+    loop_5laps loop_25laps office_tour long_hall symmetric_corridors open_hall cluttered_lab
+    image_rooms)
+foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
+  set(label scenario)
+  if(scenario IN_LIST DPSLAM_SLOW_SCENARIOS)
+    set(label slow)
+  endif()
+  add_test(NAME scenario.${scenario}
+    COMMAND $<TARGET_FILE:dpslam> run scenarios/${scenario}.yaml
+            -o ${CMAKE_BINARY_DIR}/scenario_runs/${scenario} -q
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(scenario.${scenario} PROPERTIES LABELS ${label} PROCESSORS 2)
+endforeach()
+add_test(NAME scenario.determinism_tiny_room
+  COMMAND ${CMAKE_COMMAND} -DDPSLAM=$<TARGET_FILE:dpslam> -DSCENARIO=scenarios/tiny_room.yaml
+          -DOUT=${CMAKE_BINARY_DIR}/scenario_runs/determinism_tiny_room
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_determinism.cmake
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(scenario.determinism_tiny_room PROPERTIES LABELS scenario PROCESSORS 2)

@@ -26,6 +26,7 @@ add_executable(dpslam
   cli/map_job.cpp
   cli/progress.cpp
   cli/verb_eval.cpp
+  cli/verb_fit_motion.cpp
   cli/verb_info.cpp
   cli/verb_map.cpp
   cli/verb_run.cpp

@@ -67,6 +67,8 @@ TEST(EvalCliTest, FixturesGiveTheKnownNumbers) {
   // Odometry error 0.001 k at pose k = 0..180.
   EXPECT_NEAR(m["odometry_ate_max_m"].get<double>(), 0.18, 1e-9);
   EXPECT_NEAR(m["odometry_ate_rmse_m"].get<double>(), 0.01 * std::sqrt(19602.3 / 181.0), 1e-9);
+  EXPECT_NEAR(m["ate_ratio_to_odometry"].get<double>(),
+              0.05 / (0.01 * std::sqrt(19602.3 / 181.0)), 1e-9);
   EXPECT_NEAR(m["drift_per_100m_odometry"].get<double>(), 1.0, 1e-9);
   // A constant 5 cm error against s = 0.1 k: 100 * 0.05 * sum s / sum s^2.
   EXPECT_NEAR(m["drift_per_100m_slam"].get<double>(), 5.0 * 1629.0 / 19602.3, 1e-9);
@@ -108,6 +110,7 @@ TEST(EvalCliTest, KeysFollowTheInputsGiven) {
   EXPECT_FALSE(t.contains("relations_trans_mean_m"));
   EXPECT_DOUBLE_EQ(t["ate_rmse_m"].get<double>(), 0.0);
   EXPECT_TRUE(t["odometry_ate_rmse_m"].is_null());
+  EXPECT_TRUE(t["ate_ratio_to_odometry"].is_null());
   EXPECT_TRUE(t["map_f1"].is_null());
   std::filesystem::remove(truth_json);
 }

@@ -122,6 +122,14 @@ EvalResult RunEval(const EvalJobOptions& options) {
                    result.odometry_ate ? result.odometry_ate->max_m : std::nullopt);
     m.emplace_back("odometry_ate_aligned_rmse_m",
                    result.odometry_ate ? result.odometry_ate->aligned_rmse_m : std::nullopt);
+    // SLAM ATE RMSE over raw odometry's (issue 5: at most 1/3 in every scenario); null without
+    // odometry or when odometry's error is zero.
+    std::optional<double> ratio;
+    if (result.odometry_ate && result.odometry_ate->rmse_m && ate.rmse_m &&
+        *result.odometry_ate->rmse_m > 0.0) {
+      ratio = *ate.rmse_m / *result.odometry_ate->rmse_m;
+    }
+    m.emplace_back("ate_ratio_to_odometry", ratio);
   }
   if (!options.relations_path.empty()) {
     result.relations = dpeval::ComputeRelationsError(result.estimate, relations);

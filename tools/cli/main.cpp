@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   add(AddMapVerb);
   add(AddEvalVerb);
   add(AddRunVerb);
+  add(AddFitMotionVerb);
 
   try {
     app.parse(argc, argv);

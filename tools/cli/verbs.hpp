@@ -15,6 +15,7 @@ VerbMain AddSimulateVerb(CLI::App& app);
 VerbMain AddMapVerb(CLI::App& app);
 VerbMain AddEvalVerb(CLI::App& app);
 VerbMain AddRunVerb(CLI::App& app);
+VerbMain AddFitMotionVerb(CLI::App& app);
 
 // Tells that a verb is not built yet and returns kExitBadUsage.
 int NotBuiltYet(const char* verb);

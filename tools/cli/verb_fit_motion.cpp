@@ -1,0 +1,104 @@
+// `dpslam fit-motion LOG --truth TRUTH.tum [--gate-m M] [--gate-rad R] [--inflate K]`: fits the
+// DP-SLAM motion model (DESIGN.md section 5) to a log and its ground truth and prints a YAML
+// `motion:` block for a scenario's `slam:` block or `dpslam map --config`.
+
+#include <fmt/core.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/exit_codes.hpp"
+#include "cli/verbs.hpp"
+#include "dpeval/motion_fit.hpp"
+#include "dpeval/trajectory_metrics.hpp"
+#include "dpslam/error.hpp"
+#include "dpslam/log_io.hpp"
+#include "dpslam/slam_options.hpp"
+#include "dpslam/trajectory_io.hpp"
+
+namespace dpslam::cli {
+namespace {
+
+struct FitMotionArgs {
+  std::string log;
+  std::string truth;
+  FilterOptions gate;  // gate_distance_m, gate_angle_rad: the filter's defaults
+  double cells_per_m = LaserModelOptions{}.cells_per_m;
+  double inflate = 1.0;
+};
+
+int RunFitMotion(const FitMotionArgs& args) {
+  if (!(args.inflate > 0.0)) throw std::invalid_argument("--inflate must be positive");
+  if (!(args.cells_per_m > 0.0)) throw std::invalid_argument("--cells-per-m must be positive");
+  const Trajectory truth = ReadTum(args.truth);
+  std::unique_ptr<LogReader> reader = OpenLog(args.log);
+  std::vector<Pose2> odometry_poses, truth_poses;
+  std::size_t scans = 0, skipped = 0;
+  while (std::optional<LaserScan> scan = NextScan(*reader)) {
+    ++scans;
+    const std::optional<Pose2> true_pose =
+        scan->has_odometry ? dpeval::PoseAt(truth, scan->stamp.ipc_timestamp_s) : std::nullopt;
+    if (!true_pose) {
+      ++skipped;
+      continue;
+    }
+    odometry_poses.push_back(scan->odom_T_robot);
+    truth_poses.push_back(*true_pose);
+  }
+  const std::vector<dpeval::MotionPair> pairs =
+      dpeval::GatedMotionPairs(odometry_poses, truth_poses, args.gate.gate_distance_m,
+                               args.gate.gate_angle_rad, args.cells_per_m);
+  if (pairs.size() < 3) {
+    throw InputError(args.log, 0, "scans",
+                     fmt::format("only {} gated steps with odometry and truth; need 3", pairs.size()));
+  }
+  dpeval::MotionFitOptions options;
+  options.sigma_scale = args.inflate;
+  const dpeval::MotionFitResult fit = dpeval::FitMotionModel(pairs, options);
+  const MotionModelOptions& m = fit.model;
+  fmt::print("# dpslam fit-motion {} --truth {}\n", args.log, args.truth);
+  fmt::print("# {} steps from {} scans ({} without odometry or truth), gate {} m / {} rad,\n"
+             "# {} cells per m, deviations and floors x {}\n",
+             fit.pairs, scans, skipped, args.gate.gate_distance_m, args.gate.gate_angle_rad,
+             args.cells_per_m, args.inflate);
+  fmt::print("# residual RMS after the means: C {:.4g} cells, D {:.4g} cells, T {:.4g} rad;\n"
+             "# RMS of residual/sigma before scaling: C {:.3g}, D {:.3g}, T {:.3g}\n",
+             fit.residual_rms.c_cells, fit.residual_rms.d_cells, fit.residual_rms.t_rad,
+             fit.consistency.c_cells, fit.consistency.d_cells, fit.consistency.t_rad);
+  fmt::print("motion:\n");
+  const std::pair<const char*, double> keys[] = {
+      {"mean_c_d", m.mean_c_d},   {"mean_c_t", m.mean_c_t},
+      {"mean_d_d", m.mean_d_d},   {"mean_d_t", m.mean_d_t},
+      {"mean_t_d", m.mean_t_d},   {"mean_t_t", m.mean_t_t},
+      {"sigma_c_d", m.sigma_c_d}, {"sigma_c_t", m.sigma_c_t},
+      {"sigma_d_d", m.sigma_d_d}, {"sigma_d_t", m.sigma_d_t},
+      {"sigma_t_d", m.sigma_t_d}, {"sigma_t_t", m.sigma_t_t},
+      {"min_sigma_c_cells", m.min_sigma_c_cells}, {"min_sigma_d_cells", m.min_sigma_d_cells},
+      {"min_sigma_t_rad", m.min_sigma_t_rad}};
+  for (const auto& [key, value] : keys) fmt::print("  {}: {:.5g}\n", key, value);
+  return kExitOk;
+}
+
+}  // namespace
+
+VerbMain AddFitMotionVerb(CLI::App& app) {
+  auto args = std::make_shared<FitMotionArgs>();
+  CLI::App* command = app.add_subcommand(
+      "fit-motion",
+      "Fit the motion model (means linear in d and t, deviations linear in |d| and |t| with "
+      "floors) to a log and its ground truth; prints a YAML motion: block");
+  command->add_option("log", args->log, "log (CARMEN or native, .gz allowed)")->required();
+  command->add_option("--truth", args->truth, "ground-truth trajectory (TUM), e.g. truth.tum")
+      ->required();
+  command->add_option("--gate-m", args->gate.gate_distance_m,
+                      "process a scan after this much odometry motion (filter.gate_distance_m)");
+  command->add_option("--gate-rad", args->gate.gate_angle_rad,
+                      "... or this much odometry turn (filter.gate_angle_rad)");
+  command->add_option("--cells-per-m", args->cells_per_m, "grid resolution (laser.cells_per_m)");
+  command->add_option("--inflate", args->inflate,
+                      "multiply the fitted deviations and floors by this (default 1)");
+  return [args] { return RunFitMotion(*args); };
+}
+
+}  // namespace dpslam::cli
