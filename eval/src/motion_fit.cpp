@@ -51,7 +51,8 @@ std::optional<std::array<double, K>> SolveLeastSquares(
 }
 
 // y = a d + b t; a column without variation (no turns, say) gets coefficient 0.
-std::array<double, 2> FitMean(const std::vector<MotionPair>& pairs, double (*y_of)(const MotionPair&)) {
+std::array<double, 2> FitMean(const std::vector<MotionPair>& pairs,
+                              double (*y_of)(const MotionPair&)) {
   std::vector<std::array<double, 2>> both;
   std::vector<std::array<double, 1>> d_only, t_only;
   std::vector<double> y;
@@ -139,7 +140,8 @@ ComponentFit FitComponent(const std::vector<MotionPair>& pairs, double (*y_of)(c
   std::vector<double> residual, magnitude;
   double sum2 = 0.0;
   for (const MotionPair& p : pairs) {
-    const double r = y_of(p) - (mean[0] * p.odometry.distance_cells + mean[1] * p.odometry.turn_rad);
+    const double r =
+        y_of(p) - (mean[0] * p.odometry.distance_cells + mean[1] * p.odometry.turn_rad);
     residual.push_back(r);
     magnitude.push_back(std::fabs(r));
     sum2 += r * r;
@@ -152,10 +154,9 @@ ComponentFit FitComponent(const std::vector<MotionPair>& pairs, double (*y_of)(c
   fit.floor = std::max(m[2] * kSigmaPerMeanAbs, min_floor);
   double z2 = 0.0;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const double sigma =
-        std::max(fit.sigma_d * std::fabs(pairs[i].odometry.distance_cells) +
-                     fit.sigma_t * std::fabs(pairs[i].odometry.turn_rad),
-                 fit.floor);
+    const double sigma = std::max(fit.sigma_d * std::fabs(pairs[i].odometry.distance_cells) +
+                                      fit.sigma_t * std::fabs(pairs[i].odometry.turn_rad),
+                                  fit.floor);
     z2 += (residual[i] / sigma) * (residual[i] / sigma);
   }
   fit.consistency = std::sqrt(z2 / n);
@@ -189,10 +190,10 @@ std::vector<MotionPair> GatedMotionPairs(const std::vector<Pose2>& odometry,
   if (odometry.empty()) return pairs;
   std::size_t last = 0;
   for (std::size_t i = 1; i < odometry.size(); ++i) {
-    const double moved = std::hypot(odometry[i].x - odometry[last].x,
-                                    odometry[i].y - odometry[last].y);
-    const double turned = std::fabs(dpslam::AngleDifference(odometry[i].theta,
-                                                            odometry[last].theta));
+    const double moved =
+        std::hypot(odometry[i].x - odometry[last].x, odometry[i].y - odometry[last].y);
+    const double turned =
+        std::fabs(dpslam::AngleDifference(odometry[i].theta, odometry[last].theta));
     if (moved < gate_distance_m && turned < gate_angle_rad) continue;
     pairs.push_back({dpslam::ComputeOdometryIncrement(odometry[last], odometry[i], cells_per_m),
                      MotionBetween(truth[last], truth[i], cells_per_m)});

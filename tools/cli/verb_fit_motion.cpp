@@ -50,32 +50,41 @@ int RunFitMotion(const FitMotionArgs& args) {
       dpeval::GatedMotionPairs(odometry_poses, truth_poses, args.gate.gate_distance_m,
                                args.gate.gate_angle_rad, args.cells_per_m);
   if (pairs.size() < 3) {
-    throw InputError(args.log, 0, "scans",
-                     fmt::format("only {} gated steps with odometry and truth; need 3", pairs.size()));
+    throw InputError(
+        args.log, 0, "scans",
+        fmt::format("only {} gated steps with odometry and truth; need 3", pairs.size()));
   }
   dpeval::MotionFitOptions options;
   options.sigma_scale = args.inflate;
   const dpeval::MotionFitResult fit = dpeval::FitMotionModel(pairs, options);
   const MotionModelOptions& m = fit.model;
   fmt::print("# dpslam fit-motion {} --truth {}\n", args.log, args.truth);
-  fmt::print("# {} steps from {} scans ({} without odometry or truth), gate {} m / {} rad,\n"
-             "# {} cells per m, deviations and floors x {}\n",
-             fit.pairs, scans, skipped, args.gate.gate_distance_m, args.gate.gate_angle_rad,
-             args.cells_per_m, args.inflate);
-  fmt::print("# residual RMS after the means: C {:.4g} cells, D {:.4g} cells, T {:.4g} rad;\n"
-             "# RMS of residual/sigma before scaling: C {:.3g}, D {:.3g}, T {:.3g}\n",
-             fit.residual_rms.c_cells, fit.residual_rms.d_cells, fit.residual_rms.t_rad,
-             fit.consistency.c_cells, fit.consistency.d_cells, fit.consistency.t_rad);
+  fmt::print(
+      "# {} steps from {} scans ({} without odometry or truth), gate {} m / {} rad,\n"
+      "# {} cells per m, deviations and floors x {}\n",
+      fit.pairs, scans, skipped, args.gate.gate_distance_m, args.gate.gate_angle_rad,
+      args.cells_per_m, args.inflate);
+  fmt::print(
+      "# residual RMS after the means: C {:.4g} cells, D {:.4g} cells, T {:.4g} rad;\n"
+      "# RMS of residual/sigma before scaling: C {:.3g}, D {:.3g}, T {:.3g}\n",
+      fit.residual_rms.c_cells, fit.residual_rms.d_cells, fit.residual_rms.t_rad,
+      fit.consistency.c_cells, fit.consistency.d_cells, fit.consistency.t_rad);
   fmt::print("motion:\n");
-  const std::pair<const char*, double> keys[] = {
-      {"mean_c_d", m.mean_c_d},   {"mean_c_t", m.mean_c_t},
-      {"mean_d_d", m.mean_d_d},   {"mean_d_t", m.mean_d_t},
-      {"mean_t_d", m.mean_t_d},   {"mean_t_t", m.mean_t_t},
-      {"sigma_c_d", m.sigma_c_d}, {"sigma_c_t", m.sigma_c_t},
-      {"sigma_d_d", m.sigma_d_d}, {"sigma_d_t", m.sigma_d_t},
-      {"sigma_t_d", m.sigma_t_d}, {"sigma_t_t", m.sigma_t_t},
-      {"min_sigma_c_cells", m.min_sigma_c_cells}, {"min_sigma_d_cells", m.min_sigma_d_cells},
-      {"min_sigma_t_rad", m.min_sigma_t_rad}};
+  const std::pair<const char*, double> keys[] = {{"mean_c_d", m.mean_c_d},
+                                                 {"mean_c_t", m.mean_c_t},
+                                                 {"mean_d_d", m.mean_d_d},
+                                                 {"mean_d_t", m.mean_d_t},
+                                                 {"mean_t_d", m.mean_t_d},
+                                                 {"mean_t_t", m.mean_t_t},
+                                                 {"sigma_c_d", m.sigma_c_d},
+                                                 {"sigma_c_t", m.sigma_c_t},
+                                                 {"sigma_d_d", m.sigma_d_d},
+                                                 {"sigma_d_t", m.sigma_d_t},
+                                                 {"sigma_t_d", m.sigma_t_d},
+                                                 {"sigma_t_t", m.sigma_t_t},
+                                                 {"min_sigma_c_cells", m.min_sigma_c_cells},
+                                                 {"min_sigma_d_cells", m.min_sigma_d_cells},
+                                                 {"min_sigma_t_rad", m.min_sigma_t_rad}};
   for (const auto& [key, value] : keys) fmt::print("  {}: {:.5g}\n", key, value);
   return kExitOk;
 }

@@ -36,17 +36,17 @@ std::vector<MotionPair> GatedMotionPairs(const std::vector<Pose2>& odometry,
                                          double gate_angle_rad, double cells_per_m);
 
 struct MotionFitOptions {
-  double sigma_scale = 1.0;             // inflation: deviations and floors are multiplied by it
-  double min_floor_c_cells = 0.05;      // the fitted floors are at least these (before scaling)
+  double sigma_scale = 1.0;         // inflation: deviations and floors are multiplied by it
+  double min_floor_c_cells = 0.05;  // the fitted floors are at least these (before scaling)
   double min_floor_d_cells = 0.05;
   double min_floor_t_rad = 0.001;
 };
 
 struct MotionFitResult {
-  dpslam::MotionModelOptions model;     // means, deviations (scaled) and floors (scaled)
+  dpslam::MotionModelOptions model;  // means, deviations (scaled) and floors (scaled)
   std::size_t pairs = 0;
-  dpslam::MotionSample residual_rms;    // RMS of truth minus fitted mean, per component
-  dpslam::MotionSample consistency;     // RMS of residual / unscaled sigma (1 = consistent)
+  dpslam::MotionSample residual_rms;  // RMS of truth minus fitted mean, per component
+  dpslam::MotionSample consistency;   // RMS of residual / unscaled sigma (1 = consistent)
 };
 
 // Fits the model to `pairs` (at least 3). Means: per component y in {C, D, T}, least squares
