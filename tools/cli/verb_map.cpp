@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/exit_codes.hpp"
+#include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -18,8 +19,7 @@ VerbMain AddMapVerb(CLI::App& app) {
     std::string log;
     std::string output;
     std::string config;
-    std::optional<std::size_t> particles, samples, threads, max_scans;
-    std::optional<std::uint64_t> seed;
+    FilterOverrides overrides;
     bool flat = false;
     bool quiet = false;
   };
@@ -33,23 +33,16 @@ VerbMain AddMapVerb(CLI::App& app) {
   command->add_option("-o,--output", args->output, "output directory")->required();
   command->add_option("--config", args->config,
                       "SLAM options YAML (sections laser, motion, filter; unknown keys rejected)");
-  command->add_option("--particles", args->particles, "kept particles P (overrides the config)");
-  command->add_option("--samples", args->samples, "proposals per iteration S (0 = 10 P)");
+  args->overrides.AddTo(*command, "--seed");
   command->add_flag("--flat", args->flat, "flat DP-SLAM (the only mode built so far)");
-  command->add_option("--threads", args->threads, "threads (0 = all cores)");
-  command->add_option("--seed", args->seed, "random seed");
-  command->add_option("--max-scans", args->max_scans, "stop after this many scans");
   command->add_flag("-q,--quiet", args->quiet, "no progress line");
   return [args] {
     MapJobOptions job;
     job.log_path = args->log;
     job.output_dir = args->output;
     if (!args->config.empty()) job.slam = LoadSlamConfig(args->config);
-    if (args->particles) job.slam.filter.particles = *args->particles;
-    if (args->samples) job.slam.filter.samples = *args->samples;
-    if (args->threads) job.slam.filter.threads = *args->threads;
-    if (args->seed) job.slam.filter.seed = *args->seed;
-    if (args->max_scans) job.max_scans = *args->max_scans;
+    args->overrides.ApplyTo(job.slam.filter);
+    if (args->overrides.max_scans) job.max_scans = *args->overrides.max_scans;
     job.quiet = args->quiet;
     const MapJobResult result = RunMapJob(job);
     if (!args->quiet) {

@@ -19,6 +19,7 @@
 #include "cli/eval_job.hpp"
 #include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/slam_config.hpp"
@@ -46,7 +47,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     std::string scenario;
     std::string output;
     std::optional<std::uint64_t> seed;
-    std::optional<std::size_t> particles, samples, threads, max_scans;
+    FilterOverrides overrides;
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
@@ -57,10 +58,7 @@ VerbMain AddRunVerb(CLI::App& app) {
   command->add_option("scenario", args->scenario, "scenario file (scenarios/*.yaml)")->required();
   command->add_option("-o,--output", args->output, "output directory")->required();
   command->add_option("--seed", args->seed, "simulation seed (overrides the scenario's)");
-  command->add_option("--particles", args->particles, "kept particles P (overrides slam:)");
-  command->add_option("--samples", args->samples, "proposals per iteration S (0 = 10 P)");
-  command->add_option("--threads", args->threads, "threads (0 = all cores)");
-  command->add_option("--max-scans", args->max_scans, "map only the first K scans");
+  args->overrides.AddTo(*command, "--slam-seed");
   command->add_flag("-q,--quiet", args->quiet, "no progress lines and no summary");
   return [args] {
     const std::filesystem::path dir = args->output;
@@ -80,10 +78,8 @@ VerbMain AddRunVerb(CLI::App& app) {
     map.slam = ParseSlamConfigYaml(scenario.slam_config_yaml,
                                    scenario.source.empty() ? args->scenario
                                                            : scenario.source.string());
-    if (args->particles) map.slam.filter.particles = *args->particles;
-    if (args->samples) map.slam.filter.samples = *args->samples;
-    if (args->threads) map.slam.filter.threads = *args->threads;
-    if (args->max_scans) map.max_scans = *args->max_scans;
+    args->overrides.ApplyTo(map.slam.filter);
+    if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
     const MapJobResult mapped = RunMapJob(map);
 
