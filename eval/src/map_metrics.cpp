@@ -65,14 +65,36 @@ bool Contains(const OccupancyImage& image, const CellIndex& cell) {
   return cell.col >= 0 && cell.row >= 0 && cell.col < image.width && cell.row < image.height;
 }
 
+std::vector<Point2> ScanEndpoints(std::span<const LaserScan> scans,
+                                  std::span<const Pose2> map_T_robot) {
+  if (scans.size() != map_T_robot.size()) {
+    throw std::invalid_argument("ScanEndpoints: one pose per scan needed");
+  }
+  std::vector<Point2> endpoints;
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    const LaserScan& scan = scans[s];
+    const Pose2 map_T_laser = map_T_robot[s] * scan.robot_T_laser;
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (scan.IsNoReturn(i)) continue;
+      const double angle = scan.BeamAngle(i);
+      const double r = scan.ranges_m[i];
+      endpoints.push_back(map_T_laser * Point2{r * std::cos(angle), r * std::sin(angle)});
+    }
+  }
+  return endpoints;
+}
+
 MapMetrics ComputeMapMetrics(const OccupancyImage& estimate, const OccupancyImage& truth,
-                             const Pose2& truth_T_estimate, const MapMetricsOptions& options) {
+                             const Pose2& truth_T_estimate, const MapMetricsOptions& options,
+                             std::span<const Point2> seen_endpoints) {
   CheckImage(estimate, "ComputeMapMetrics: estimate");
   CheckImage(truth, "ComputeMapMetrics: truth");
   if (!(options.match_radius_cells >= 0.0) ||
-      !(options.ghost_radius_cells >= options.match_radius_cells)) {
+      !(options.ghost_radius_cells >= options.match_radius_cells) ||
+      !(options.seen_radius_cells >= 0.0)) {
     throw std::invalid_argument(
-        "MapMetricsOptions: need 0 <= match_radius_cells <= ghost_radius_cells");
+        "MapMetricsOptions: need 0 <= match_radius_cells <= ghost_radius_cells and "
+        "seen_radius_cells >= 0");
   }
   MapMetrics metrics;
   // Everything is measured on the truth raster plus a margin wider than the ghost radius, so
@@ -127,12 +149,25 @@ MapMetrics ComputeMapMetrics(const OccupancyImage& estimate, const OccupancyImag
       }
     }
   }
-  const std::vector<double> known_d2 =
-      SquaredDistanceTransform(est_known_mask, grid.width, grid.height);
+  // What the laser saw: around the true endpoints, or else near the estimate's known cells.
+  std::vector<double> seen_d2;
+  double seen_limit_d2 = match_d2;
+  if (!seen_endpoints.empty()) {
+    std::vector<std::uint8_t> endpoint_mask(cells, 0);
+    for (const Point2& p : seen_endpoints) {
+      const std::ptrdiff_t index = grid.Index(CellAt(truth, p));
+      if (index >= 0) endpoint_mask[index] = 1;
+    }
+    seen_d2 = SquaredDistanceTransform(endpoint_mask, grid.width, grid.height);
+    seen_limit_d2 = options.seen_radius_cells * options.seen_radius_cells + 1e-9;
+    metrics.seen_from_endpoints = true;
+  } else {
+    seen_d2 = SquaredDistanceTransform(est_known_mask, grid.width, grid.height);
+  }
   const std::vector<double> occupied_d2 =
       SquaredDistanceTransform(est_occupied_mask, grid.width, grid.height);
   for (std::size_t i = 0; i < cells; ++i) {
-    if (truth_mask[i] == 0 || !(known_d2[i] <= match_d2)) continue;
+    if (truth_mask[i] == 0 || !(seen_d2[i] <= seen_limit_d2)) continue;
     ++metrics.seen_truth_cells;
     if (occupied_d2[i] <= match_d2) ++metrics.recalled_cells;
   }

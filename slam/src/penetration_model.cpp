@@ -13,7 +13,8 @@ BeamModel::BeamModel(const LaserModelOptions& options)
       error_cutoff_cells(options.error_cutoff_cells),
       floor(std::exp(-options.floor_exponent / variance_cells2)),
       cheap_before_cells(options.cheap_before_cells),
-      cheap_after_cells(options.cheap_after_cells) {}
+      cheap_after_cells(options.cheap_after_cells),
+      score_at_cell_exit(options.score_at_cell_exit) {}
 
 std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& options) {
   std::vector<Beam> beams;

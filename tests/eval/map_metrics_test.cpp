@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -169,6 +170,64 @@ TEST(MapMetricsTest, RecallCountsOnlyWallsTheEstimateSaw) {
   // Recalled: all of those but the pillar's 25 cells.
   EXPECT_EQ(m.recalled_cells, seen - 25);
   EXPECT_NEAR(*m.recall, static_cast<double>(seen - 25) / static_cast<double>(seen), 1e-12);
+}
+
+// A true wall with a solid 5 x 5 pillar: the laser's endpoints (placed by the truth) lie on
+// the left wall's face only. Seen are the true cells within 1.5 cells of an endpoint, whatever
+// the estimate's coverage; beams traced through free space past the pillar do not make its
+// inside or the far walls "seen".
+TEST(MapMetricsTest, RecallFromTrueEndpointsCountsOnlyTheWallsTheLaserHit) {
+  const OccupancyImage room = Room();
+  // One endpoint on the left wall (column 0) in each row 10..69, 2 cm inside the wall cell.
+  std::vector<Point2> endpoints;
+  for (int r = 10; r < 70; ++r) {
+    const Point2 centre = CellCenter(room, 0, r);
+    endpoints.push_back({centre.x - 0.02, centre.y});
+  }
+  // The estimate maps the left wall and nothing else, and knows the whole room as free.
+  OccupancyImage estimate = FreeImage(room.width, room.height, room.resolution_m,
+                                      room.origin_x_m, room.origin_y_m);
+  for (int r = 0; r < room.height; ++r) Set(estimate, 0, r, OccupancyImage::kOccupied);
+  const MapMetrics m = ComputeMapMetrics(estimate, room, Pose2{}, {}, endpoints);
+  EXPECT_TRUE(m.seen_from_endpoints);
+  // Rows 9..70 of column 0 (the endpoints' rows plus one either side), and column 1 is free.
+  EXPECT_EQ(m.seen_truth_cells, 62u);
+  EXPECT_EQ(m.recalled_cells, 62u);
+  EXPECT_DOUBLE_EQ(*m.recall, 1.0);
+  EXPECT_DOUBLE_EQ(*m.precision, 1.0);
+  // The coverage rule counts every true cell near a known cell: all walls and the pillar.
+  const MapMetrics coverage = ComputeMapMetrics(estimate, room, Pose2{});
+  EXPECT_FALSE(coverage.seen_from_endpoints);
+  EXPECT_EQ(coverage.seen_truth_cells, coverage.truth_occupied_cells);
+  EXPECT_LT(*coverage.recall, 0.5);
+  // An estimate that misses the wall the laser hit scores recall 0 against the endpoints.
+  OccupancyImage blank = FreeImage(room.width, room.height, room.resolution_m,
+                                   room.origin_x_m, room.origin_y_m);
+  for (int c = 0; c < room.width; ++c) Set(blank, c, 0, OccupancyImage::kOccupied);
+  const MapMetrics missed = ComputeMapMetrics(blank, room, Pose2{}, {}, endpoints);
+  EXPECT_EQ(missed.seen_truth_cells, 62u);
+  EXPECT_EQ(missed.recalled_cells, 0u);
+  EXPECT_DOUBLE_EQ(*missed.recall, 0.0);
+}
+
+TEST(MapMetricsTest, ScanEndpointsPlaceReturnsByPoseAndMounting) {
+  LaserScan scan;
+  scan.ranges_m = {1.0, std::numeric_limits<double>::quiet_NaN(), 2.0};
+  scan.start_angle_rad = -std::numbers::pi / 2;
+  scan.angle_increment_rad = std::numbers::pi / 2;
+  scan.max_range_m = 8.0;
+  scan.robot_T_laser = Pose2{0.25, 0.0, 0.0};
+  const std::vector<LaserScan> scans{scan};
+  const std::vector<Pose2> poses{Pose2{1.0, 2.0, std::numbers::pi / 2}};
+  const std::vector<Point2> points = ScanEndpoints(scans, poses);
+  ASSERT_EQ(points.size(), 2u);  // the NaN reading has no endpoint
+  // The laser sits at (1, 2.25) facing +y: beam 0 points to the robot's right (world +x),
+  // beam 2 to its left (world -x).
+  EXPECT_NEAR(points[0].x, 2.0, 1e-12);
+  EXPECT_NEAR(points[0].y, 2.25, 1e-12);
+  EXPECT_NEAR(points[1].x, -1.0, 1e-12);
+  EXPECT_NEAR(points[1].y, 2.25, 1e-12);
+  EXPECT_THROW(ScanEndpoints(scans, std::vector<Pose2>{}), std::invalid_argument);
 }
 
 TEST(MapMetricsTest, DifferentResolutionAndOriginWithAlignment) {

@@ -127,11 +127,12 @@ TEST(PenetrationModelTest, BeamThroughEmptyCellsStopsAtAnOpaqueCell) {
   MapLookup lookup;
   for (int x = 1; x <= 4; ++x) lookup.cells[{x, 0}] = {10.0, 0.0};  // empty
   lookup.cells[{5, 0}] = {1.0, 1000.0};                             // fully opaque
-  // The reading ends where the ray leaves the opaque cell: error 0.
-  Beam exact{0.0, 5.5, false};
+  // The reading ends in the middle of the opaque cell's chord (4.5 to 5.5 from the start):
+  // error 0.
+  Beam exact{0.0, 5.0, false};
   EXPECT_DOUBLE_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, exact), 1.0);
   // A reading 2 cells short: the only stop is 2 cells off.
-  Beam short_beam{0.0, 3.5, false};
+  Beam short_beam{0.0, 3.0, false};
   EXPECT_DOUBLE_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, short_beam),
                    std::exp(-4.0 / (2.0 * m.variance_cells2)));
   // A max-range reading through the opaque cell: nothing passes, the stop is far off: floor.
@@ -154,25 +155,79 @@ TEST(PenetrationModelTest, ReadingThroughKnownEmptySpaceIsFloored) {
   EXPECT_LE(value, 1.0);
 }
 
-TEST(PenetrationModelTest, MaxRangeBeamThroughUnknownCellsMatchesClosedForm) {
-  const BeamModel m = DefaultModel();
-  MapLookup lookup;  // nothing seen
-  const double r = m.max_range_cells;  // 278.25 cells, from x = 0.5: cells 1..278
-  Beam beam{0.0, r, true};
-  // Cell i (1..277) has chord 1 and exit s_i = i + 0.5; cell 278 has chord 0.75, exit 278.25.
+// The closed form of a max-range beam through unseen cells from x = 0.5 (cells 1..278: chord
+// 1 up to 277, 0.75 for cell 278), each cell's stop compared with the reading at s_i.
+double MaxRangeClosedForm(const BeamModel& m, bool at_exit) {
+  const double r = m.max_range_cells;  // 278.25 cells
   const double q = 1.0 / 280.0;
   double through = 1.0, eval = 0.0;
   for (int i = 1; i <= 278; ++i) {
-    const double chord = i < 278 ? 1.0 : 0.75;
+    const double enter = i - 0.5;
     const double exit = i < 278 ? i + 0.5 : 278.25;
-    const double p = through * (1.0 - std::exp(-q * chord));
-    if (std::fabs(exit - r) < 20.0) {
-      eval += p * std::exp(-(exit - r) * (exit - r) / (2.0 * m.variance_cells2));
+    const double s_i = at_exit ? exit : 0.5 * (enter + exit);
+    const double p = through * (1.0 - std::exp(-q * (exit - enter)));
+    if (std::fabs(s_i - r) < 20.0) {
+      eval += p * std::exp(-(s_i - r) * (s_i - r) / (2.0 * m.variance_cells2));
     }
     through -= p;
   }
   EXPECT_NEAR(through, std::exp(-277.75 / 280.0), 1e-12);
-  EXPECT_NEAR(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, beam), eval + through, 1e-12);
+  return eval + through;
+}
+
+TEST(PenetrationModelTest, MaxRangeBeamThroughUnknownCellsMatchesClosedForm) {
+  const BeamModel m = DefaultModel();
+  ASSERT_FALSE(m.score_at_cell_exit);  // the default compares the chord's middle
+  MapLookup lookup;  // nothing seen
+  const Beam beam{0.0, m.max_range_cells, true};
+  EXPECT_NEAR(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, beam),
+              MaxRangeClosedForm(m, false), 1e-12);
+}
+
+TEST(PenetrationModelTest, ScoreAtCellExitMatchesTheReleasedCodesClosedForm) {
+  LaserModelOptions options;
+  options.score_at_cell_exit = true;
+  const BeamModel m(options);
+  MapLookup lookup;
+  const Beam beam{0.0, m.max_range_cells, true};
+  const double at_exit = FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, beam);
+  EXPECT_NEAR(at_exit, MaxRangeClosedForm(m, true), 1e-12);
+  EXPECT_NE(at_exit, FullBeamLikelihood(lookup, DefaultModel(), 0.5, 0.5, 1.0, 0.0, beam));
+}
+
+// A wall whose surface lies anywhere inside its cell: scored at the chord's middle, the pose
+// that explains a reading best is on average the true one; scored at the exit it is half a
+// cell closer to the wall (the bias score_at_cell_exit documents).
+TEST(PenetrationModelTest, MiddleOfChordIsUnbiasedForASurfaceInsideTheCell) {
+  for (const bool at_exit : {false, true}) {
+    LaserModelOptions options;
+    options.score_at_cell_exit = at_exit;
+    options.sigma_m = 0.5 / options.cells_per_m;  // half a cell
+    const BeamModel m(options);
+    MapLookup lookup;
+    lookup.cells[{10, 0}] = CellStats{1.0, 1000.0};  // opaque cell 10: [10, 11)
+    for (int x = 1; x < 10; ++x) lookup.cells[{x, 0}] = CellStats{100.0, 0.0};  // seen empty
+    double bias_sum = 0.0;
+    const int surfaces = 20;
+    for (int k = 0; k < surfaces; ++k) {
+      const double surface = 10.0 + (k + 0.5) / surfaces;  // where the true wall is
+      // The laser truly sits at x = 0.5; try positions around it and keep the best.
+      double best_x = 0.0, best = -1.0;
+      for (int j = -100; j <= 100; ++j) {
+        const double x0 = 0.5 + j * 0.01;
+        const Beam beam{0.0, surface - 0.5, false};
+        const double v = FullBeamLikelihood(lookup, m, x0, 0.5, 1.0, 0.0, beam);
+        if (v > best) best = v, best_x = x0;
+      }
+      bias_sum += best_x - 0.5;
+    }
+    const double mean_bias = bias_sum / surfaces;
+    if (at_exit) {
+      EXPECT_NEAR(mean_bias, 0.5, 0.05);
+    } else {
+      EXPECT_NEAR(mean_bias, 0.0, 0.05);
+    }
+  }
 }
 
 TEST(PenetrationModelTest, MapUpdateAddsChordsAndOneHitAtTheEnd) {

@@ -28,24 +28,33 @@ bool IsCountKey(const std::string& key) {
   return false;
 }
 
-// Pairs every scan of the log with the estimate's pose at its timestamp (or index, for logs
-// without timestamps: the trajectory is then stamped with scan indices) and scores crispness.
-dpeval::CrispnessResult LogCrispness(const std::filesystem::path& log_path,
-                                     const Trajectory& estimate, const OccupancyImage& map,
-                                     std::size_t& scans_without_pose) {
+std::vector<LaserScan> ReadScans(const std::filesystem::path& log_path) {
   std::unique_ptr<LogReader> reader = OpenLog(log_path);
   std::vector<LaserScan> scans;
+  while (std::optional<LaserScan> scan = NextScan(*reader)) scans.push_back(std::move(*scan));
+  return scans;
+}
+
+// The scans that `trajectory` has a pose for at their timestamp (or index, for logs without
+// timestamps: the trajectory is then stamped with scan indices), with those poses; counts the
+// others in `scans_without_pose`.
+struct PosedScans {
+  std::vector<LaserScan> scans;
   std::vector<Pose2> poses;
-  while (std::optional<LaserScan> scan = NextScan(*reader)) {
-    const std::optional<Pose2> pose = dpeval::PoseAt(estimate, scan->stamp.ipc_timestamp_s);
+};
+PosedScans PoseScans(const std::vector<LaserScan>& scans, const Trajectory& trajectory,
+                     std::size_t& scans_without_pose) {
+  PosedScans posed;
+  for (const LaserScan& scan : scans) {
+    const std::optional<Pose2> pose = dpeval::PoseAt(trajectory, scan.stamp.ipc_timestamp_s);
     if (!pose) {
       ++scans_without_pose;
       continue;
     }
-    scans.push_back(std::move(*scan));
-    poses.push_back(*pose);
+    posed.scans.push_back(scan);
+    posed.poses.push_back(*pose);
   }
-  return dpeval::ComputeCrispness(map, scans, poses);
+  return posed;
 }
 
 }  // namespace
@@ -160,10 +169,30 @@ EvalResult RunEval(const EvalJobOptions& options) {
     m.emplace_back("alignment_y_m", result.map_alignment.y);
     m.emplace_back("alignment_yaw_deg", result.map_alignment.theta * kRadToDeg);
   }
+  std::vector<LaserScan> scans;
+  if (!options.log_path.empty()) scans = ReadScans(options.log_path);
   if (have_truth || result.truth_map) {
     if (result.estimate_map && result.truth_map) {
+      // Recall counts the true walls the laser saw: the log's endpoints placed by the truth.
+      std::vector<Point2> seen_endpoints;
+      if (have_truth && !scans.empty()) {
+        std::size_t without_truth = 0;
+        const PosedScans truly = PoseScans(scans, result.truth, without_truth);
+        seen_endpoints = dpeval::ScanEndpoints(truly.scans, truly.poses);
+        if (without_truth > 0) {
+          result.warnings.push_back(fmt::format(
+              "{} scans of the log have no truth pose at their time (not used for map recall)",
+              without_truth));
+        }
+      }
+      if (seen_endpoints.empty()) {
+        result.warnings.push_back(
+            "map recall: without --log and --truth the walls the laser saw are taken to be "
+            "those near the estimate's known cells");
+      }
       result.map = dpeval::ComputeMapMetrics(*result.estimate_map, *result.truth_map,
-                                             result.map_alignment, options.map_metrics);
+                                             result.map_alignment, options.map_metrics,
+                                             seen_endpoints);
     }
     const bool map = result.map.has_value();
     m.emplace_back("map_precision", map ? result.map->precision : std::nullopt);
@@ -173,8 +202,9 @@ EvalResult RunEval(const EvalJobOptions& options) {
   }
   if (!options.log_path.empty()) {
     std::size_t scans_without_pose = 0;
+    const PosedScans estimated = PoseScans(scans, result.estimate, scans_without_pose);
     result.crispness =
-        LogCrispness(options.log_path, result.estimate, *result.estimate_map, scans_without_pose);
+        dpeval::ComputeCrispness(*result.estimate_map, estimated.scans, estimated.poses);
     if (scans_without_pose > 0) {
       result.warnings.push_back(
           fmt::format("{} scans of the log have no estimate pose at their time (skipped)",

@@ -24,7 +24,8 @@ struct EvalJobOptions {
   std::filesystem::path odometry_path;   // TUM: odometry ATE and drift (needs truth)
   std::filesystem::path map_path;        // map_server YAML of the estimated map
   std::filesystem::path truth_map_path;  // map_server YAML of the ground-truth raster
-  std::filesystem::path log_path;        // the log the map was built from: crispness on map
+  std::filesystem::path log_path;        // the log the map was built from: crispness of the
+                                         // map; with truth, the walls seen (map recall)
   dpeval::LoopClosureOptions loop_closure;
   dpeval::MapMetricsOptions map_metrics;
 };

@@ -62,6 +62,7 @@ const std::vector<Field>& Fields() {
         MakeField("laser", "floor_exponent", laser, &L::floor_exponent),
         MakeField("laser", "cheap_before_cells", laser, &L::cheap_before_cells),
         MakeField("laser", "cheap_after_cells", laser, &L::cheap_after_cells),
+        MakeField("laser", "score_at_cell_exit", laser, &L::score_at_cell_exit),
         MakeField("laser", "max_beams", laser, &L::max_beams),
         MakeField("laser", "beam_stride", laser, &L::beam_stride),
         MakeField("laser", "mounting_from_log", laser, &L::mounting_from_log),

@@ -36,7 +36,8 @@ VerbMain AddEvalVerb(CLI::App& app) {
   command->add_option("--truth-map", options->truth_map_path,
                       "ground-truth raster (map_server YAML)");
   command->add_option("--log", options->log_path,
-                      "the log the map was built from, for the crispness of --map");
+                      "the log the map was built from: the crispness of --map, and with --truth and "
+                      "--truth-map the walls the laser saw (map recall)");
   command->add_option("--json", *json_path, "write the metrics to this JSON file");
   command->add_option("--loop-radius", options->loop_closure.revisit_radius_m,
                       "loop closure: revisit radius in metres")

@@ -90,6 +90,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     eval.odometry_path = dir / "odometry.tum";
     eval.map_path = mapped.map_yaml;
     eval.truth_map_path = dir / "world.yaml";
+    eval.log_path = dir / "log.clf";  // map recall counts the walls the laser truly saw
     const EvalResult result = RunEval(eval);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);

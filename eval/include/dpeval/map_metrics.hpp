@@ -43,6 +43,10 @@ bool Contains(const OccupancyImage& image, const CellIndex& cell);
 struct MapMetricsOptions {
   double match_radius_cells = 2.0;  // precision/recall tolerance, truth cells
   double ghost_radius_cells = 6.0;  // beyond this from any true wall an estimated wall is a ghost
+  // With true endpoints (ComputeMapMetrics' `seen_endpoints`): a true occupied cell counts as
+  // seen when an endpoint lies in a cell within this distance (the 3 x 3 block around it, so
+  // that a surface on a cell boundary is seen whichever side the raster drew it on).
+  double seen_radius_cells = 1.5;
 };
 
 struct MapMetrics {
@@ -50,12 +54,13 @@ struct MapMetrics {
   std::size_t precise_cells = 0;      // ... within match_radius_cells of a true occupied cell
   std::size_t ghost_cells = 0;        // ... more than ghost_radius_cells from any
   std::size_t truth_occupied_cells = 0;
-  std::size_t seen_truth_cells = 0;   // true occupied cells with a known estimate cell nearby
+  std::size_t seen_truth_cells = 0;   // true occupied cells the laser saw (see below)
   std::size_t recalled_cells = 0;     // ... of those, with an estimated occupied cell nearby
   std::optional<double> precision;    // precise / estimate_occupied
   std::optional<double> recall;       // recalled / seen_truth
   std::optional<double> f1;           // 2 P R / (P + R)
   std::optional<double> ghost_share;  // ghost / estimate_occupied
+  bool seen_from_endpoints = false;   // "seen" from true endpoints, not the estimate's coverage
 };
 
 // Compares `estimate` with `truth` after moving the estimate's map frame into the truth's by
@@ -63,13 +68,25 @@ struct MapMetrics {
 // Resolutions and origins may differ: estimate cells are sampled at the truth resolution
 // (several samples per cell when the estimate is coarser), so neither direction leaves holes.
 // Precision: share of estimated occupied pixels within match_radius_cells of a true occupied
-// cell. Recall: among true occupied cells with a known estimate cell within match_radius_cells
-// (the laser saw them), the share with an estimated occupied cell within match_radius_cells.
+// cell. Recall: among the true occupied cells the laser saw, the share with an estimated
+// occupied cell within match_radius_cells. What the laser saw: with `seen_endpoints` (the scan
+// endpoints placed by the true trajectory, truth map frame, metres), the true occupied cells
+// within seen_radius_cells of an endpoint's cell; without them (no log or no truth
+// trajectory), the true occupied cells with a known estimate cell within match_radius_cells,
+// which also counts the backs of walls and the insides of solid objects that beams through the
+// map's free space pass by (dropped readings are traced as free space to max range).
 // Ghost share: share of estimated occupied pixels farther than ghost_radius_cells from every
 // true occupied cell (estimated cells outside the truth raster count as such when that far
 // from it). Throws std::invalid_argument for an empty image or a non-positive resolution.
 MapMetrics ComputeMapMetrics(const OccupancyImage& estimate, const OccupancyImage& truth,
-                             const Pose2& truth_T_estimate, const MapMetricsOptions& options = {});
+                             const Pose2& truth_T_estimate, const MapMetricsOptions& options = {},
+                             std::span<const Point2> seen_endpoints = {});
+
+// The endpoints of every beam with a return (LaserScan::IsNoReturn false), placed by
+// `map_T_robot` (one pose per scan, same order) and each scan's robot_T_laser, metres.
+// Throws std::invalid_argument when the spans differ in length.
+std::vector<Point2> ScanEndpoints(std::span<const LaserScan> scans,
+                                  std::span<const Pose2> map_T_robot);
 
 struct CrispnessResult {
   std::size_t endpoints = 0;        // endpoints scored

@@ -41,6 +41,7 @@ struct BeamModel {
   double floor = 0.0;  // per-beam likelihood floor
   double cheap_before_cells = 3.5;
   double cheap_after_cells = 3.0;
+  bool score_at_cell_exit = false;  // compare the reading with the exit, not the chord middle
 
   explicit BeamModel(const LaserModelOptions& options);
 };
@@ -127,7 +128,9 @@ void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Vi
 // The penetration likelihood of a trace from (x0, y0) along (c, s) over `length` cells, for a
 // reading `measured` cells from the start (DESIGN.md section 5, "Likelihood of one beam"):
 // sum of T_i P_stop,i exp(-(s_i - r)^2 / 2 sigma^2), plus T_end for a max-range reading, else
-// divided by (1 - T_end). The start point's own cell is skipped. Not floored.
+// divided by (1 - T_end). s_i is the middle of the chord through cell i, or where the ray
+// leaves it with model.score_at_cell_exit (the released code; LaserModelOptions says why the
+// default differs). The start point's own cell is skipped. Not floored.
 template <class Lookup>
 double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
                        double c, double s, double measured, double length, bool max_range) {
@@ -143,7 +146,8 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
     const double p = through * StopProbability(lookup(cx, cy), t_exit - t_enter,
                                                model.prior_rate_per_cell);
     if (p > 0.0) {
-      const double error = std::fabs(t_exit - measured);
+      const double stop_at = model.score_at_cell_exit ? t_exit : 0.5 * (t_enter + t_exit);
+      const double error = std::fabs(stop_at - measured);
       if (error < model.error_cutoff_cells) eval += p * std::exp(-(error * error) / two_var);
       through -= p;
     }

@@ -1,7 +1,8 @@
 #pragma once
 // Options of the DP-SLAM filter (DESIGN.md section 5). Defaults are the released Duke code's
 // (DP-SLAM 0.1.1): 35 cells per metre, sigma 0.13 m, max range 7.95 m, 180 beams, the laser
-// 0.40 m ahead of the pivot, 9 culling passes at 13 log units, 10 proposals per particle.
+// 0.40 m ahead of the pivot, 9 culling passes at 13 log units, 10 proposals per particle; the
+// one exception, score_at_cell_exit, says why.
 //
 // Units: options are in metres and radians unless the name says cells. Internally the models
 // work in grid cells (DESIGN.md section 5 states the motion model in cells).
@@ -23,6 +24,13 @@ struct LaserModelOptions {
   double floor_exponent = 24.0;       // per-beam floor exp(-floor_exponent / variance_cells2)
   double cheap_before_cells = 3.5;    // cheap score window starts this far before the reading
   double cheap_after_cells = 3.0;     // ... and ends this far past it
+  // Where a stop in a crossed cell is taken to be when it is compared with the reading. The
+  // released code uses the distance at which the ray leaves the cell (score_at_cell_exit); that
+  // predicts every wall half a cell beyond its surface on average, the filter pulls each pose
+  // half a cell toward the walls ahead and the map grows by it lap after lap (on loop_1lap,
+  // seed 1: ATE 0.123 m at the exit, 0.018 m at the middle). Default: the middle of the
+  // chord, which is unbiased for a surface anywhere in the cell.
+  bool score_at_cell_exit = false;
   std::size_t max_beams = 180;        // beams used per scan (the first max_beams after striding)
   std::size_t beam_stride = 1;        // use every beam_stride-th beam
   // Laser mounting (robot_T_laser). With mounting_from_log, a scan whose log states its
