@@ -33,14 +33,24 @@ MotionDistribution ComputeMotionDistribution(const MotionModelOptions& o,
       std::max(std::fabs(o.sigma_d_d * d) + std::fabs(o.sigma_d_t * t), o.min_sigma_d_cells);
   dist.sigma.t_rad =
       std::max(std::fabs(o.sigma_t_d * d) + std::fabs(o.sigma_t_t * t), o.min_sigma_t_rad);
+  dist.outlier_share = o.outlier_share;
+  dist.outlier_sigma = {o.outlier_sigma_c_cells, o.outlier_sigma_d_cells, o.outlier_sigma_t_rad};
   return dist;
 }
 
 MotionSample SampleMotion(const MotionDistribution& distribution, Random& rng) {
+  const double share = distribution.outlier_share;
+  auto draw = [&](double mean, double sigma, double outlier_sigma) {
+    if (share > 0.0 && rng.Uniform01() < share) sigma = outlier_sigma;
+    return mean + sigma * rng.Gaussian();
+  };
   MotionSample sample;
-  sample.c_cells = distribution.mean.c_cells + distribution.sigma.c_cells * rng.Gaussian();
-  sample.d_cells = distribution.mean.d_cells + distribution.sigma.d_cells * rng.Gaussian();
-  sample.t_rad = distribution.mean.t_rad + distribution.sigma.t_rad * rng.Gaussian();
+  sample.c_cells = draw(distribution.mean.c_cells, distribution.sigma.c_cells,
+                        distribution.outlier_sigma.c_cells);
+  sample.d_cells = draw(distribution.mean.d_cells, distribution.sigma.d_cells,
+                        distribution.outlier_sigma.d_cells);
+  sample.t_rad =
+      draw(distribution.mean.t_rad, distribution.sigma.t_rad, distribution.outlier_sigma.t_rad);
   return sample;
 }
 

@@ -52,6 +52,11 @@ void MotionModelOptions::Validate() const {
   RequireNonNegative(min_sigma_c_cells, "motion.min_sigma_c_cells");
   RequireNonNegative(min_sigma_d_cells, "motion.min_sigma_d_cells");
   RequireNonNegative(min_sigma_t_rad, "motion.min_sigma_t_rad");
+  Require(std::isfinite(outlier_share) && outlier_share >= 0.0 && outlier_share <= 1.0,
+          "motion.outlier_share", "must be a number in [0, 1]");
+  RequireNonNegative(outlier_sigma_c_cells, "motion.outlier_sigma_c_cells");
+  RequireNonNegative(outlier_sigma_d_cells, "motion.outlier_sigma_d_cells");
+  RequireNonNegative(outlier_sigma_t_rad, "motion.outlier_sigma_t_rad");
 }
 
 void FilterOptions::Validate() const {

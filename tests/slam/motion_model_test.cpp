@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "dpslam/random.hpp"
 
@@ -41,6 +43,71 @@ TEST(MotionModelTest, DistributionMatchesTheDukeNumbers) {
   const auto back = ComputeMotionDistribution(o, {-35.0, 0.0});
   EXPECT_DOUBLE_EQ(back.mean.d_cells, -0.9577 * 35);
   EXPECT_DOUBLE_EQ(back.sigma.d_cells, 0.1560 * 35);
+}
+
+TEST(MotionModelTest, WithoutOutliersSamplesAreThreePlainGaussians) {
+  const MotionModelOptions o;  // outlier_share 0
+  const auto dist = ComputeMotionDistribution(o, {35.0, 0.1});
+  Random a(7), b(7);
+  for (int i = 0; i < 100; ++i) {
+    const MotionSample s = SampleMotion(dist, a);
+    EXPECT_EQ(s.c_cells, dist.mean.c_cells + dist.sigma.c_cells * b.Gaussian());
+    EXPECT_EQ(s.d_cells, dist.mean.d_cells + dist.sigma.d_cells * b.Gaussian());
+    EXPECT_EQ(s.t_rad, dist.mean.t_rad + dist.sigma.t_rad * b.Gaussian());
+  }
+}
+
+// The mixture: each variable is wide with probability outlier_share. Checked by the share of
+// samples beyond 6 own deviations (about 2e-9 for the Gaussian alone) and by the spread.
+TEST(MotionModelTest, OutlierShareMixesInTheWideDeviationPerVariable) {
+  MotionModelOptions o;
+  o.outlier_share = 0.2;
+  o.outlier_sigma_c_cells = 10.0;
+  o.outlier_sigma_d_cells = 20.0;
+  o.outlier_sigma_t_rad = 1.0;
+  const auto dist = ComputeMotionDistribution(o, {35.0, 0.1});
+  EXPECT_EQ(dist.outlier_share, 0.2);
+  Random rng(11);
+  const int n = 200000;
+  int far_c = 0, far_d = 0, far_t = 0, far_all = 0;
+  double sum_t2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const MotionSample s = SampleMotion(dist, rng);
+    const bool c = std::fabs(s.c_cells - dist.mean.c_cells) > 6 * dist.sigma.c_cells;
+    const bool d = std::fabs(s.d_cells - dist.mean.d_cells) > 6 * dist.sigma.d_cells;
+    const bool t = std::fabs(s.t_rad - dist.mean.t_rad) > 6 * dist.sigma.t_rad;
+    far_c += c;
+    far_d += d;
+    far_t += t;
+    far_all += c && d && t;
+    sum_t2 += (s.t_rad - dist.mean.t_rad) * (s.t_rad - dist.mean.t_rad);
+  }
+  // P(|N(0, 10)| > 6 * 2.43) = 0.145, so the share beyond is 0.2 * 0.145 = 0.029 for C; for D
+  // P(|N(0, 20)| > 6 * 5.66) = 0.090 -> 0.018; for T P(|N(0, 1)| > 0.6) = 0.549 -> 0.110.
+  EXPECT_NEAR(far_c / static_cast<double>(n), 0.2 * std::erfc(6 * dist.sigma.c_cells / 10.0 / std::sqrt(2.0)), 0.003);
+  EXPECT_NEAR(far_d / static_cast<double>(n), 0.2 * std::erfc(6 * dist.sigma.d_cells / 20.0 / std::sqrt(2.0)), 0.003);
+  EXPECT_NEAR(far_t / static_cast<double>(n), 0.2 * std::erfc(6 * dist.sigma.t_rad / 1.0 / std::sqrt(2.0)), 0.003);
+  // Independent per variable: all three far together is the product.
+  EXPECT_NEAR(far_all / static_cast<double>(n),
+              (far_c / static_cast<double>(n)) * (far_d / static_cast<double>(n)) *
+                  (far_t / static_cast<double>(n)), 0.0005);
+  // Variance of the mixture: 0.8 sigma^2 + 0.2 outlier^2.
+  const double expected_var = 0.8 * dist.sigma.t_rad * dist.sigma.t_rad + 0.2 * 1.0;
+  EXPECT_NEAR(sum_t2 / n, expected_var, 0.01 * expected_var * 3);
+}
+
+TEST(MotionModelTest, OutlierShareOutsideZeroToOneIsRejected) {
+  MotionModelOptions o;
+  o.outlier_share = 1.5;
+  try {
+    o.Validate();
+    FAIL() << "expected a rejection";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("motion.outlier_share"), std::string::npos);
+  }
+  o.outlier_share = 0.3;
+  o.outlier_sigma_t_rad = -1.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
 TEST(MotionModelTest, ApplyMotionMovesAlongTheMeanHeading) {

@@ -1,7 +1,8 @@
 #pragma once
 // The DP-SLAM motion model (DESIGN.md section 5, "Motion model"): D along the mean heading,
 // C across it, T the turn, each Gaussian with a mean linear in the odometry distance d and
-// turn t and a deviation linear in |d| and |t| with a floor. Reverse motion (d < 0) and turns of
+// turn t and a deviation linear in |d| and |t| with a floor; optionally a wide outlier
+// component per variable for rare motion errors. Reverse motion (d < 0) and turns of
 // any size (t wrapped to [-pi, pi), no +-60 degree clipping) are handled.
 
 #include "dpslam/pose.hpp"
@@ -28,16 +29,20 @@ struct MotionSample {
   double t_rad = 0.0;
 };
 
-// Means and deviations of C, D, T for one increment.
+// Means and deviations of C, D, T for one increment, and the outlier mixture
+// (MotionModelOptions::outlier_share).
 struct MotionDistribution {
   MotionSample mean;
   MotionSample sigma;
+  double outlier_share = 0.0;
+  MotionSample outlier_sigma;
 };
 
 MotionDistribution ComputeMotionDistribution(const MotionModelOptions& options,
                                              const OdometryIncrement& increment);
 
-// Draws C, D, T (in this order, one Gaussian each) from `rng`.
+// Draws C, D, T in this order from `rng`: one Gaussian each, and with outlier_share > 0 a
+// uniform before each Gaussian that picks the outlier deviation when below the share.
 MotionSample SampleMotion(const MotionDistribution& distribution, Random& rng);
 
 // Moves a robot (pivot) pose by a sample: the heading turns by T, the pivot moves D along the

@@ -59,6 +59,15 @@ struct MotionModelOptions {
   double min_sigma_c_cells = 0.8;
   double min_sigma_d_cells = 0.8;
   double min_sigma_t_rad = 0.10;
+  // Rare motion errors (wheel slip, bumps, encoder spikes): each of C, D and T is, with
+  // probability outlier_share, drawn with the outlier deviation instead of its own (same mean),
+  // i.e. the model is a two-component mixture per variable. The laser weighs the proposals as
+  // usual: after a jump the wide ones match and win, otherwise they are culled in the cheap
+  // passes. 0 (the released code's model) draws exactly the Gaussians above.
+  double outlier_share = 0.0;
+  double outlier_sigma_c_cells = 5.0;
+  double outlier_sigma_d_cells = 5.0;
+  double outlier_sigma_t_rad = 0.15;
 
   void Validate() const;
 };
