@@ -44,6 +44,22 @@ INSTANTIATE_TEST_SUITE_P(Seeds, SyntheticEquivalence,
                                            EquivalenceCase{50, 80, 2}),
                          testing::CaseTestName);
 
+// The non-default model choices run through the same shared code in both filters: the
+// released code's exit scoring and the outlier mixture of the motion model.
+TEST(SyntheticEquivalenceModels, ExitScoringAndOutlierMixtureMatchTheReference) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = testing::kSanitizerBuild ? 8 : 30;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  SlamOptions exit_scoring = EquivalenceOptions(5, 50, 5);
+  exit_scoring.laser.score_at_cell_exit = true;
+  RunEquivalence(log.scans, exit_scoring);
+  SlamOptions mixture = EquivalenceOptions(5, 50, 6);
+  mixture.motion.outlier_share = 0.25;
+  std::size_t max_kept = 0;
+  RunEquivalence(log.scans, mixture, &max_kept);
+  EXPECT_GT(max_kept, 1u);
+}
+
 // A log that states its laser mounting (0.25 m, as the simulator writes) while the options keep
 // the 0.40 m fallback: both filters use the log's mounting, and the library tracks the robot.
 TEST(SyntheticEquivalenceMounting, LogMountingIsUsedByBothFilters) {
