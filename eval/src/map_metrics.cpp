@@ -202,26 +202,20 @@ CrispnessResult ComputeCrispness(const OccupancyImage& map, std::span<const Lase
   }
   const std::vector<double> d2 = SquaredDistanceTransform(mask, map.width, map.height);
   CrispnessResult result;
+  const std::vector<Point2> endpoints = ScanEndpoints(scans, map_T_robot);
+  std::size_t beams = 0;
+  for (const LaserScan& scan : scans) beams += scan.size();
+  result.no_return = beams - endpoints.size();
   std::vector<double> distances_m;
-  for (std::size_t s = 0; s < scans.size(); ++s) {
-    const LaserScan& scan = scans[s];
-    const Pose2 map_T_laser = map_T_robot[s] * scan.robot_T_laser;
-    for (std::size_t i = 0; i < scan.size(); ++i) {
-      if (scan.IsNoReturn(i)) {
-        ++result.no_return;
-        continue;
-      }
-      const double angle = scan.BeamAngle(i);
-      const double r = scan.ranges_m[i];
-      const CellIndex cell = CellAt(map, map_T_laser * Point2{r * std::cos(angle), r * std::sin(angle)});
-      if (!Contains(map, cell)) {
-        ++result.outside_map;
-        continue;
-      }
-      const double cell_d2 = d2[static_cast<std::size_t>(cell.row) * map.width + cell.col];
-      if (!std::isfinite(cell_d2)) continue;  // a map without occupied cells
-      distances_m.push_back(std::sqrt(cell_d2) * map.resolution_m);
+  for (const Point2& endpoint : endpoints) {
+    const CellIndex cell = CellAt(map, endpoint);
+    if (!Contains(map, cell)) {
+      ++result.outside_map;
+      continue;
     }
+    const double cell_d2 = d2[static_cast<std::size_t>(cell.row) * map.width + cell.col];
+    if (!std::isfinite(cell_d2)) continue;  // a map without occupied cells
+    distances_m.push_back(std::sqrt(cell_d2) * map.resolution_m);
   }
   result.endpoints = distances_m.size();
   if (distances_m.empty()) return result;
