@@ -18,7 +18,9 @@ events:
 event_rates: {bump_per_m: 0.02}
 # slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
-# laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
+# laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md). outlier_*: the
+# rare-event mixture of the motion model (slam/include/dpslam/slam_options.hpp): a quarter of
+# each variable's draws are 3 cells / 0.15 rad wide, so that some proposals follow a jump.
 slam:
   laser: {laser_x_m: 0.25, sigma_m: 0.05}
   motion: {mean_c_d: 7.7761e-08, mean_c_t: -0.0010467, mean_d_d: 1.0003,

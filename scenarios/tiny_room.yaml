@@ -24,4 +24,5 @@ slam:
            sigma_d_t: 0.16419, sigma_t_d: 0.00044965, sigma_t_t: 0,
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.0082506}
   filter: {particles: 20, samples: 200}
-expect: {ate_rmse_m: 0.031, map_f1: 0.42, map_ghost_share: 0.01, ate_ratio_to_odometry: 0.333}
+expect: {ate_rmse_m: 0.018, map_f1: 0.93, map_ghost_share: 0.01,
+         ate_ratio_to_odometry: 0.333}
