@@ -1,5 +1,6 @@
 #include "dpslam/filter_steps.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -42,6 +43,41 @@ void GenerateProposals(const SlamOptions& options, std::uint64_t iteration,
       parents.push_back(j);
     }
   }
+}
+
+std::size_t AppendRecoveryProposals(const SlamOptions& options, std::uint64_t iteration,
+                                    const std::vector<Pose2>& particle_poses,
+                                    const std::vector<std::size_t>& children,
+                                    const OdometryIncrement& increment,
+                                    std::vector<Pose2>& poses, std::vector<std::size_t>& parents) {
+  MotionDistribution distribution = ComputeMotionDistribution(options.motion, increment);
+  distribution.sigma = distribution.outlier_sigma;
+  distribution.outlier_share = 0.0;
+  const std::size_t factor = options.filter.recovery_factor;
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < particle_poses.size(); ++j) {
+    for (std::size_t c = 0; c < factor * children[j]; ++c, ++k) {
+      Random rng = Random::Stream(options.filter.seed, iteration, StreamPurpose::kRecovery, k);
+      const MotionSample sample = SampleMotion(distribution, rng);
+      poses.push_back(ApplyMotion(particle_poses[j], sample, options.laser.cells_per_m));
+      parents.push_back(j);
+    }
+  }
+  return k;
+}
+
+bool CollapseDetector::Collapsed(double best_log_weight) const {
+  if (drop_ <= 0.0 || recent_.size() < window_) return false;
+  std::vector<double> sorted(recent_.begin(), recent_.end());
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  return best_log_weight < *middle - drop_;
+}
+
+void CollapseDetector::Record(double best_log_weight) {
+  if (drop_ <= 0.0) return;
+  recent_.push_back(best_log_weight);
+  if (recent_.size() > window_) recent_.pop_front();
 }
 
 std::vector<double> RelativeWeights(const std::vector<double>& log_weights,

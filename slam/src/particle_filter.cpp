@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 
@@ -24,7 +25,8 @@ DpSlam::DpSlam(const SlamOptions& options)
       map_(std::make_unique<AncestryMap>(options.filter.particles,
                                          options.laser.prior_distance_cells)),
       parallel_(std::make_unique<Parallel>(options.filter.threads)),
-      gate_(options.filter) {}
+      gate_(options.filter),
+      collapse_(options.filter) {}
 
 DpSlam::~DpSlam() = default;
 
@@ -109,12 +111,15 @@ void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStat
                     detail_.proposal_parents);
   const std::size_t n = detail_.proposal_poses.size();
 
-  // Laser origins in cells, per proposal.
-  std::vector<Pose2> lasers(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Pose2 laser = LaserPose(detail_.proposal_poses[i], mounting);
-    lasers[i] = {laser.x * cpm, laser.y * cpm, laser.theta};
-  }
+  // Laser origins in cells, per proposal (extended when recovery proposals are added).
+  std::vector<Pose2> lasers;
+  auto add_lasers = [&] {
+    for (std::size_t i = lasers.size(); i < detail_.proposal_poses.size(); ++i) {
+      const Pose2 laser = LaserPose(detail_.proposal_poses[i], mounting);
+      lasers.push_back({laser.x * cpm, laser.y * cpm, laser.theta});
+    }
+  };
+  add_lasers();
   const AncestryMap& map = *map_;
   // World beam directions per (proposal, beam), computed on first use and reused by the later
   // (full) pass of the same beam; cheap max-range beams need none. Slot (i, b) is only touched
@@ -142,14 +147,35 @@ void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStat
                  : FullBeamLikelihood(lookup, model_, lasers[i].x, lasers[i].y, d.c, d.s, beam);
   };
   auto for_each = [this](std::size_t count, const auto& body) { ParallelFor(count, body); };
-  const CullingStats culling =
+  CullingStats culling =
       CullProposals(n, beams.size(), filter.culling_passes, filter.cull_threshold,
                     filter.cheap_passes, score, for_each, detail_.log_weights);
+  if (collapse_.Collapsed(*std::max_element(detail_.log_weights.begin(),
+                                            detail_.log_weights.end()))) {
+    // The scan match collapsed (a bump?): also score wide proposals (FilterOptions).
+    detail_.recovery_proposals =
+        AppendRecoveryProposals(options_, iteration_, poses_, children_, increment,
+                                detail_.proposal_poses, detail_.proposal_parents);
+    add_lasers();
+    directions.resize(detail_.proposal_poses.size() * num_beams);
+    const auto score_recovery = [&](std::size_t i, std::size_t b, bool cheap) {
+      return score(n + i, b, cheap);
+    };
+    std::vector<double> recovery_weights;
+    const CullingStats more = CullProposals(
+        detail_.recovery_proposals, beams.size(), filter.culling_passes, filter.cull_threshold,
+        filter.cheap_passes, score_recovery, for_each, recovery_weights);
+    detail_.log_weights.insert(detail_.log_weights.end(), recovery_weights.begin(),
+                               recovery_weights.end());
+    culling.after_cheap += more.after_cheap;
+    culling.after_full += more.after_full;
+  }
   detail_.after_cheap = culling.after_cheap;
   detail_.after_full = culling.after_full;
 
   std::size_t best = 0;
   const std::vector<double> weights = RelativeWeights(detail_.log_weights, best);
+  collapse_.Record(detail_.log_weights[best]);
   Random rng = Random::Stream(filter.seed, iteration_, StreamPurpose::kResample, 0);
   const ResampleResult resampled = Resample(weights, filter.Samples(), filter.particles, rng);
   detail_.kept = resampled.kept;
@@ -186,7 +212,8 @@ void DpSlam::Iterate(const LaserScan& scan, const Pose2& odometry, IterationStat
   map_->BeginEpoch(leaves_);
   AddScansToMap(beams, mounting);
 
-  stats.proposals = n;
+  stats.proposals = detail_.proposal_poses.size();
+  stats.recovery_proposals = detail_.recovery_proposals;
   stats.after_cheap = culling.after_cheap;
   stats.after_full = culling.after_full;
   stats.best_log_weight = detail_.log_weights[best];

@@ -68,6 +68,9 @@ void FilterOptions::Validate() const {
   RequirePositive(cull_threshold, "filter.cull_threshold");
   RequireNonNegative(gate_distance_m, "filter.gate_distance_m");
   RequireNonNegative(gate_angle_rad, "filter.gate_angle_rad");
+  RequireNonNegative(recovery_drop, "filter.recovery_drop");
+  Require(recovery_window > 0, "filter.recovery_window", "must be at least 1");
+  Require(recovery_factor > 0, "filter.recovery_factor", "must be at least 1");
 }
 
 void SlamOptions::Validate() const {

@@ -60,6 +60,22 @@ TEST(SyntheticEquivalenceModels, ExitScoringAndOutlierMixtureMatchTheReference) 
   EXPECT_GT(max_kept, 1u);
 }
 
+// Recovery (FilterOptions::recovery_drop) goes through the same shared steps in both filters:
+// the collapse is seen at the same iteration and the wide proposals are scored alike.
+TEST(SyntheticEquivalenceModels, RecoveryAfterABumpMatchesTheReference) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = testing::kSanitizerBuild ? 20 : 40;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  SlamOptions options = EquivalenceOptions(5, 50, 7);
+  options.motion = testing::TightMotionModel();
+  options.filter.recovery_drop = 50.0;
+  options.filter.recovery_window = 5;
+  options.filter.recovery_factor = 2;
+  std::size_t recoveries = 0;
+  RunEquivalence(testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15}), options, nullptr, &recoveries);
+  EXPECT_GE(recoveries, 1u);
+}
+
 // A log that states its laser mounting (0.25 m, as the simulator writes) while the options keep
 // the 0.40 m fallback: both filters use the log's mounting, and the library tracks the robot.
 TEST(SyntheticEquivalenceMounting, LogMountingIsUsedByBothFilters) {

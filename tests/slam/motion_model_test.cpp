@@ -129,7 +129,9 @@ TEST(MotionModelTest, ApplyMotionMovesAlongTheMeanHeading) {
 }
 
 TEST(MotionModelTest, SamplesHaveTheModelsMomentsAndStreamsAreReproducible) {
-  const MotionDistribution dist{{1.0, 30.0, 0.2}, {0.8, 2.0, 0.1}};
+  MotionDistribution dist;
+  dist.mean = {1.0, 30.0, 0.2};
+  dist.sigma = {0.8, 2.0, 0.1};
   double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
   const int n = 20000;
   for (int i = 0; i < n; ++i) {

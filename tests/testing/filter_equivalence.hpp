@@ -35,9 +35,10 @@ inline void ExpectSamePoses(const std::vector<Pose2>& a, const std::vector<Pose2
 }
 
 // Runs both filters over `scans` and compares them after every scan.
-// `max_kept` (if given) receives the largest number of particles kept in any iteration.
+// `max_kept` (if given) receives the largest number of particles kept in any iteration;
+// `recoveries` (if given) the number of iterations that drew recovery proposals.
 inline void RunEquivalence(const std::vector<LaserScan>& scans, const SlamOptions& options,
-                           std::size_t* max_kept = nullptr) {
+                           std::size_t* max_kept = nullptr, std::size_t* recoveries = nullptr) {
   DpSlam library(options);
   ReferenceFilter reference(options);
   std::size_t processed = 0;
@@ -58,6 +59,8 @@ inline void RunEquivalence(const std::vector<LaserScan>& scans, const SlamOption
     }
     ASSERT_EQ(a.after_cheap, b.after_cheap);
     ASSERT_EQ(a.after_full, b.after_full);
+    ASSERT_EQ(a.recovery_proposals, b.recovery_proposals) << "iteration " << it;
+    if (recoveries != nullptr && a.recovery_proposals > 0) ++*recoveries;
     ASSERT_EQ(a.kept, b.kept) << "iteration " << it;
     ASSERT_EQ(a.children, b.children) << "iteration " << it;
     if (max_kept != nullptr) *max_kept = std::max(*max_kept, a.kept.size());
@@ -117,6 +120,18 @@ inline SlamOptions EquivalenceOptions(std::size_t particles, std::size_t samples
   options.filter.seed = seed;
   options.filter.threads = 2;
   return options;
+}
+
+// A motion model as tight as a well-fitted one (the synthetic log's odometry is off by 3 % of
+// each increment), so that a jump of the odometry is far outside the normal proposals.
+inline MotionModelOptions TightMotionModel() {
+  MotionModelOptions m;
+  m.mean_c_d = 0.0, m.mean_c_t = 0.0, m.mean_d_d = 1.0, m.mean_d_t = 0.0;
+  m.mean_t_d = 0.0, m.mean_t_t = 1.0;
+  m.sigma_c_d = 0.05, m.sigma_c_t = 0.0, m.sigma_d_d = 0.06, m.sigma_d_t = 0.0;
+  m.sigma_t_d = 0.002, m.sigma_t_t = 0.06;
+  m.min_sigma_c_cells = 0.2, m.min_sigma_d_cells = 0.2, m.min_sigma_t_rad = 0.005;
+  return m;
 }
 
 struct EquivalenceCase {

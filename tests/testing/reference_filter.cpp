@@ -1,5 +1,6 @@
 #include "testing/reference_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "dpslam/culling.hpp"
@@ -8,7 +9,10 @@
 namespace dpslam::testing {
 
 ReferenceFilter::ReferenceFilter(const SlamOptions& options)
-    : options_((options.Validate(), options)), model_(options.laser), gate_(options.filter) {}
+    : options_((options.Validate(), options)),
+      model_(options.laser),
+      gate_(options.filter),
+      collapse_(options.filter) {}
 
 void ReferenceFilter::AddScan(Particle& particle, const std::vector<Beam>& beams,
                               const Pose2& mounting) {
@@ -82,13 +86,31 @@ bool ReferenceFilter::ProcessScan(const LaserScan& scan) {
     auto serial = [](std::size_t count, const auto& body) {
       for (std::size_t i = 0; i < count; ++i) body(i);
     };
-    const CullingStats culling =
+    CullingStats culling =
         CullProposals(n, beams.size(), filter.culling_passes, filter.cull_threshold,
                       filter.cheap_passes, score, serial, detail_.log_weights);
+    if (collapse_.Collapsed(*std::max_element(detail_.log_weights.begin(),
+                                              detail_.log_weights.end()))) {
+      detail_.recovery_proposals =
+          AppendRecoveryProposals(options_, iteration_, parent_poses, children_, increment,
+                                  detail_.proposal_poses, detail_.proposal_parents);
+      const auto score_recovery = [&](std::size_t i, std::size_t b, bool cheap) {
+        return score(n + i, b, cheap);
+      };
+      std::vector<double> recovery_weights;
+      const CullingStats more = CullProposals(
+          detail_.recovery_proposals, beams.size(), filter.culling_passes,
+          filter.cull_threshold, filter.cheap_passes, score_recovery, serial, recovery_weights);
+      detail_.log_weights.insert(detail_.log_weights.end(), recovery_weights.begin(),
+                                 recovery_weights.end());
+      culling.after_cheap += more.after_cheap;
+      culling.after_full += more.after_full;
+    }
     detail_.after_cheap = culling.after_cheap;
     detail_.after_full = culling.after_full;
     std::size_t best = 0;
     const std::vector<double> weights = RelativeWeights(detail_.log_weights, best);
+    collapse_.Record(detail_.log_weights[best]);
     Random rng = Random::Stream(filter.seed, iteration_, StreamPurpose::kResample, 0);
     const ResampleResult resampled = Resample(weights, filter.Samples(), filter.particles, rng);
     detail_.kept = resampled.kept;

@@ -52,6 +52,7 @@ class ReferenceFilter {
   SlamOptions options_;
   BeamModel model_;
   ScanGate gate_;
+  CollapseDetector collapse_;
   ScanPoseBook book_;
   std::size_t iteration_ = 0;
   std::vector<Particle> particles_;

@@ -119,4 +119,14 @@ SyntheticLog MakeSyntheticLog(const SyntheticLogOptions& options) {
   return log;
 }
 
+std::vector<LaserScan> WithOdometryJump(std::vector<LaserScan> scans, std::size_t at,
+                                        const Pose2& jump) {
+  const Pose2 odom_at = scans.at(at).odom_T_robot;
+  const Pose2 correction = odom_at * jump * odom_at.Inverse();
+  for (std::size_t i = at; i < scans.size(); ++i) {
+    scans[i].odom_T_robot = correction * scans[i].odom_T_robot;
+  }
+  return scans;
+}
+
 }  // namespace dpslam::testing

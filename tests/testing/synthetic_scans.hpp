@@ -30,6 +30,13 @@ struct SyntheticLog {
 
 SyntheticLog MakeSyntheticLog(const SyntheticLogOptions& options = {});
 
+// The log with a false jump in its odometry at scan `at`, as an encoder spike or a bump (the
+// robot moved and the odometry did not) gives: from scan `at` on, every odometry pose is moved
+// so that the odometry reports a motion by `jump` (robot frame of scan `at`) that the robot
+// did not make. The truth is unchanged.
+std::vector<LaserScan> WithOdometryJump(std::vector<LaserScan> scans, std::size_t at,
+                                        const Pose2& jump);
+
 // Range from `origin` along `angle_rad` to the first wall of the synthetic room (metres), or
 // +infinity if nothing is hit.
 double CastSyntheticRay(const Pose2& origin, double angle_rad);

@@ -145,6 +145,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     iterations.push_back({{"iteration", s.iteration},
                           {"scan", s.scan_index},
                           {"proposals", s.proposals},
+                          {"recovery_proposals", s.recovery_proposals},
                           {"after_cheap", s.after_cheap},
                           {"after_full", s.after_full},
                           {"kept_distinct", s.kept_distinct},

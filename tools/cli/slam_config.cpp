@@ -97,6 +97,9 @@ const std::vector<Field>& Fields() {
         MakeField("filter", "threads", filter, &F::threads),
         MakeField("filter", "gate_distance_m", filter, &F::gate_distance_m),
         MakeField("filter", "gate_angle_rad", filter, &F::gate_angle_rad),
+        MakeField("filter", "recovery_drop", filter, &F::recovery_drop),
+        MakeField("filter", "recovery_window", filter, &F::recovery_window),
+        MakeField("filter", "recovery_factor", filter, &F::recovery_factor),
     };
   }();
   return kFields;

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "dpslam/motion_model.hpp"
@@ -48,6 +49,7 @@ struct IterationDetail {
   std::vector<std::size_t> children;       // proposals each kept particle gets next iteration
   std::size_t after_cheap = 0;
   std::size_t after_full = 0;
+  std::size_t recovery_proposals = 0;  // the last ones of proposal_poses (FilterOptions)
 };
 
 // Proposals for one iteration: particle j gets children[j] proposals, in particle order;
@@ -57,6 +59,33 @@ void GenerateProposals(const SlamOptions& options, std::uint64_t iteration,
                        const std::vector<std::size_t>& children,
                        const OdometryIncrement& increment, std::vector<Pose2>& poses,
                        std::vector<std::size_t>& parents);
+
+// The recovery proposals (FilterOptions::recovery_drop), appended to `poses` and `parents`:
+// particle j gets recovery_factor x children[j], in particle order, each variable drawn around
+// the model's mean with its outlier deviation; the k-th uses the stream (seed, iteration,
+// kRecovery, k). Returns how many were appended.
+std::size_t AppendRecoveryProposals(const SlamOptions& options, std::uint64_t iteration,
+                                    const std::vector<Pose2>& particle_poses,
+                                    const std::vector<std::size_t>& children,
+                                    const OdometryIncrement& increment,
+                                    std::vector<Pose2>& poses, std::vector<std::size_t>& parents);
+
+// Tells when an iteration's scan match collapsed (FilterOptions::recovery_drop): its best log
+// weight lies more than recovery_drop below the median best of the last recovery_window
+// iterations. Never before a full window, never when recovery_drop is 0.
+class CollapseDetector {
+ public:
+  explicit CollapseDetector(const FilterOptions& options)
+      : drop_(options.recovery_drop), window_(options.recovery_window) {}
+  bool Collapsed(double best_log_weight) const;
+  // Records an iteration's best log weight (after any recovery).
+  void Record(double best_log_weight);
+
+ private:
+  double drop_;
+  std::size_t window_;
+  std::deque<double> recent_;
+};
 
 // exp(log_weight - best), 0 for culled proposals; `best_index` receives the first best.
 std::vector<double> RelativeWeights(const std::vector<double>& log_weights,

@@ -26,7 +26,8 @@ namespace dpslam {
 struct IterationStats {
   std::size_t iteration = 0;      // 0 = the first scan, which initialises the map
   std::size_t scan_index = 0;     // index of the scan among all scans fed
-  std::size_t proposals = 0;      // S (0 for the first scan)
+  std::size_t proposals = 0;      // S (0 for the first scan), plus any recovery proposals
+  std::size_t recovery_proposals = 0;  // drawn because the scan match collapsed
   std::size_t after_cheap = 0;    // proposals left after the cheap passes
   std::size_t after_full = 0;     // proposals left after the full passes
   std::size_t kept_distinct = 0;  // particles kept
@@ -89,6 +90,7 @@ class DpSlam {
   struct Parallel;
   std::unique_ptr<Parallel> parallel_;
   ScanGate gate_;
+  CollapseDetector collapse_;
   ScanPoseBook book_;
   std::size_t iteration_ = 0;
   std::vector<AncestryMap::NodeId> leaves_;  // particle -> ancestry leaf

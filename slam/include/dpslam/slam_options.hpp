@@ -83,6 +83,14 @@ struct FilterOptions {
   std::size_t threads = 0;            // 0 means all cores; results do not depend on it
   double gate_distance_m = 0.05;      // process a scan after this much motion ...
   double gate_angle_rad = 0.03;       // ... or this much turn since the last processed scan
+  // Recovery from rare motion errors (bumps): when the best proposal's log weight falls more
+  // than recovery_drop below the median best of the last recovery_window iterations, the
+  // iteration also draws recovery_factor x S proposals from the parents with every motion
+  // variable at its outlier deviation (MotionModelOptions::outlier_sigma_*), scores them the
+  // same way and resamples from all. 0 turns it off (the released code).
+  double recovery_drop = 0.0;
+  std::size_t recovery_window = 20;
+  std::size_t recovery_factor = 4;
 
   std::size_t Samples() const { return samples == 0 ? 10 * particles : samples; }
   void Validate() const;

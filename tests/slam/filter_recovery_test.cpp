@@ -1,0 +1,79 @@
+// Recovery from a collapsed scan match (FilterOptions::recovery_drop): the detector's rule, and
+// the filter following a false odometry jump on the synthetic log only when recovery is on.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "dpslam/filter_steps.hpp"
+#include "dpslam/particle_filter.hpp"
+#include "testing/filter_equivalence.hpp"
+#include "testing/synthetic_scans.hpp"
+
+namespace dpslam {
+namespace {
+
+TEST(CollapseDetectorTest, FiresBelowTheWindowMedianMinusTheDrop) {
+  FilterOptions options;
+  options.recovery_drop = 50.0;
+  options.recovery_window = 5;
+  CollapseDetector detector(options);
+  const double recent[] = {-30.0, -40.0, -35.0, -90.0, -20.0};  // median -35
+  for (int i = 0; i < 4; ++i) {
+    detector.Record(recent[i]);
+    EXPECT_FALSE(detector.Collapsed(-1000.0)) << "window not full after " << i + 1;
+  }
+  detector.Record(recent[4]);
+  EXPECT_FALSE(detector.Collapsed(-85.0));  // 50 below -35 is -85: not below it
+  EXPECT_TRUE(detector.Collapsed(-85.5));
+  // The window slides: after five iterations at -200 the median is -200.
+  for (int i = 0; i < 5; ++i) detector.Record(-200.0);
+  EXPECT_FALSE(detector.Collapsed(-240.0));
+  EXPECT_TRUE(detector.Collapsed(-251.0));
+}
+
+TEST(CollapseDetectorTest, ZeroDropNeverFires) {
+  FilterOptions options;  // recovery_drop 0: the released code
+  CollapseDetector detector(options);
+  for (int i = 0; i < 50; ++i) detector.Record(-10.0);
+  EXPECT_FALSE(detector.Collapsed(-1e9));
+}
+
+// Final position error of the library filter on the synthetic log with a false odometry jump
+// of 0.2 m sideways and 0.15 rad at scan 15.
+double FinalErrorAfterJump(bool recovery, std::size_t* recoveries) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = testing::kSanitizerBuild ? 30 : 45;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  const std::vector<LaserScan> scans =
+      testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15});
+  SlamOptions options = testing::EquivalenceOptions(10, 100, 3);
+  options.motion = testing::TightMotionModel();
+  if (recovery) {
+    options.filter.recovery_drop = 50.0;
+    options.filter.recovery_window = 5;
+  }
+  DpSlam filter(options);
+  for (const LaserScan& scan : scans) {
+    if (const auto stats = filter.ProcessScan(scan); stats && stats->recovery_proposals > 0) {
+      ++*recoveries;
+    }
+  }
+  const Pose2 estimate = filter.EstimatedPoses().back();
+  const Pose2 truth = log.truth.back();
+  return std::hypot(estimate.x - truth.x, estimate.y - truth.y);
+}
+
+TEST(FilterRecoveryTest, FollowsAFalseOdometryJumpOnlyWithRecovery) {
+  std::size_t without_count = 0, with_count = 0;
+  const double without = FinalErrorAfterJump(false, &without_count);
+  const double with = FinalErrorAfterJump(true, &with_count);
+  EXPECT_EQ(without_count, 0u);
+  EXPECT_GE(with_count, 1u);
+  EXPECT_LT(with, 0.05) << "with recovery";
+  EXPECT_GT(without, 0.1) << "without recovery the jump stays in the estimate";
+}
+
+}  // namespace
+}  // namespace dpslam
