@@ -21,6 +21,8 @@ event_rates: {bump_per_m: 0.02}
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md). outlier_*: the
 # rare-event mixture of the motion model (slam/include/dpslam/slam_options.hpp): a quarter of
 # each variable's draws are 3 cells / 0.15 rad wide, so that some proposals follow a jump.
+# filter.recovery_drop: a bump needs all three at once; when the best log weight collapses
+# (normally -25 to -70, about -410 at a bump) the iteration also scores 4 x S wide proposals.
 slam:
   laser: {laser_x_m: 0.25, sigma_m: 0.05}
   motion: {mean_c_d: 7.7761e-08, mean_c_t: -0.0010467, mean_d_d: 1.0003,
@@ -31,5 +33,5 @@ slam:
            outlier_share: 0.25, outlier_sigma_c_cells: 3, outlier_sigma_d_cells: 3,
            outlier_sigma_t_rad: 0.15}
   filter: {particles: 30, samples: 300, recovery_drop: 100}
-expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.85,
-         map_ghost_share: 0.02, ate_ratio_to_odometry: 0.333}
+expect: {ate_rmse_m: 0.098, loop_closure_error_max_m: 0.227, map_f1: 0.85,
+         map_ghost_share: 0.01, ate_ratio_to_odometry: 0.059}

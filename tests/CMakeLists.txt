@@ -99,12 +99,11 @@ dpslam_add_test(slam_config_test
 # (an expect: bound missed) or any other error. Label `scenario`: the fast set, part of
 # `ctest --preset release`; label `slow`: the long runs and the scenarios that miss a goal
 # (`ctest --preset release-slow`). Each run uses both cores.
-# Slow because it misses the goal ate_ratio_to_odometry <= 0.333 (scenarios/README.md):
-# stress_bump; the rest for their length.
+# Slow for their length.
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
-    stress_encoder_spike stress_wheel_slip)
-set(DPSLAM_SLOW_SCENARIOS stress_bump loop_25laps office_tour long_hall symmetric_corridors
-    open_hall cluttered_lab image_rooms)
+    stress_encoder_spike stress_wheel_slip stress_bump)
+set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall
+    cluttered_lab image_rooms)
 foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   set(label scenario)
   if(scenario IN_LIST DPSLAM_SLOW_SCENARIOS)
