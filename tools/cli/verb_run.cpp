@@ -29,6 +29,22 @@
 namespace dpslam::cli {
 namespace {
 
+// One line on the filter for the report: size, and the rare-event options when they are on.
+std::string FilterSummary(const SlamOptions& slam) {
+  std::string line = fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles,
+                                 slam.filter.Samples());
+  if (slam.motion.outlier_share > 0.0) {
+    line += fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)",
+                        slam.motion.outlier_share, slam.motion.outlier_sigma_c_cells,
+                        slam.motion.outlier_sigma_t_rad);
+  }
+  if (slam.filter.recovery_drop > 0.0) {
+    line += fmt::format("; recovery when the best log weight drops {:g} below the median",
+                        slam.filter.recovery_drop);
+  }
+  return line;
+}
+
 std::vector<std::uint8_t> ReadBytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -108,8 +124,7 @@ VerbMain AddRunVerb(CLI::App& app) {
         {"simulated", fmt::format("{:.1f} s, {:.1f} m, {} scans, {} rare events",
                                   simulated.summary.simulated_s, simulated.summary.distance_m,
                                   simulated.summary.scans, simulated.summary.events)},
-        {"filter", fmt::format("flat DP-SLAM, P = {}, S = {}", map.slam.filter.particles,
-                               map.slam.filter.Samples())},
+        {"filter", FilterSummary(map.slam)},
         {"mapping", fmt::format("{} scans ({} processed), {:.1f} ms per processed scan "
                                 "(p95 {:.1f}), {:.1f} s wall, {:.1f} s CPU",
                                 mapped.scans, mapped.iterations, mapped.ms_per_scan_mean,
