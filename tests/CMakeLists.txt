@@ -121,3 +121,10 @@ add_test(NAME scenario.determinism_tiny_room
           -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_determinism.cmake
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scenario.determinism_tiny_room PROPERTIES LABELS scenario PROCESSORS 2)
+
+# Golden digests of the flat filter's outputs (issue 9): pinned before the engine refactor.
+dpslam_add_test(slam_golden_output_test
+  SOURCES slam/golden_output_test.cpp
+  LIBS dpslam::slam)
+target_compile_definitions(slam_golden_output_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(slam_golden_output_test dpslam)
