@@ -1,23 +1,26 @@
 # dpslam::slam: the DP-SLAM library. Depends on Eigen, zlib, TBB and the standard library only
 # (DESIGN.md section 1): no Box2D, OpenCV, YAML or CLI headers, and it never prints.
 add_library(dpslam_slam
-  src/ancestry_map.cpp
-  src/atomic_file.cpp
-  src/carmen_reader.cpp
-  src/carmen_writer.cpp
+  # Core data types shared by both halves.
   src/error.cpp
-  src/filter_steps.cpp
-  src/line_reader.cpp
-  src/log_open.cpp
-  src/log_summary.cpp
-  src/motion_model.cpp
-  src/native_reader.cpp
-  src/occupancy_image.cpp
-  src/particle_filter.cpp
-  src/penetration_model.cpp
-  src/resampler.cpp
-  src/slam_options.cpp
-  src/trajectory_io.cpp
+  # Log formats and file I/O (include/dpslam/io, src/io).
+  src/io/atomic_file.cpp
+  src/io/carmen_reader.cpp
+  src/io/carmen_writer.cpp
+  src/io/line_reader.cpp
+  src/io/log_open.cpp
+  src/io/log_summary.cpp
+  src/io/native_reader.cpp
+  src/io/occupancy_image_io.cpp
+  src/io/trajectory_io.cpp
+  # The filter: models, tree, grid, cache, engine (include/dpslam/filter, src/filter).
+  src/filter/ancestry_map.cpp
+  src/filter/filter_steps.cpp
+  src/filter/motion_model.cpp
+  src/filter/particle_filter.cpp
+  src/filter/penetration_model.cpp
+  src/filter/resampler.cpp
+  src/filter/slam_options.cpp
 )
 add_library(dpslam::slam ALIAS dpslam_slam)
 target_include_directories(dpslam_slam

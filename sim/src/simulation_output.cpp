@@ -8,8 +8,9 @@
 #include <sstream>
 
 #include "dpsim/simulator.hpp"
-#include "dpslam/atomic_file.hpp"
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/atomic_file.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/io/occupancy_image_io.hpp"
 #include "format.hpp"
 
 namespace dpsim {

@@ -13,8 +13,8 @@
 #include "dpsim/scenario.hpp"
 #include "dpsim/scenes.hpp"
 #include "dpsim/simulation_output.hpp"
-#include "dpslam/log_io.hpp"
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Tests of the ancestry-tree map and observation cache (paper sections 3.1-3.5).
 
-#include "dpslam/ancestry_map.hpp"
+#include "dpslam/filter/ancestry_map.hpp"
 
 #include <gtest/gtest.h>
 

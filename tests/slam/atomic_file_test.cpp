@@ -1,4 +1,4 @@
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "dpslam/particle_filter.hpp"
+#include "dpslam/filter/particle_filter.hpp"
 #include "testing/filter_equivalence.hpp"
 #include "testing/synthetic_scans.hpp"
 

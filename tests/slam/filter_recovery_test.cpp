@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "dpslam/filter_steps.hpp"
-#include "dpslam/particle_filter.hpp"
+#include "dpslam/filter/filter_steps.hpp"
+#include "dpslam/filter/particle_filter.hpp"
 #include "testing/filter_equivalence.hpp"
 #include "testing/synthetic_scans.hpp"
 

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "dpslam/error.hpp"
-#include "dpslam/log_io.hpp"
-#include "dpslam/occupancy_image.hpp"
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/io/occupancy_image_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 
 namespace dpslam {
 namespace {

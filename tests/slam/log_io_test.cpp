@@ -1,7 +1,7 @@
 // Log readers and the CARMEN writer (DESIGN.md section 3): round trips, the FLASER beam
 // geometry, skipped messages, gzip, no-return readings, the native format, the real logs.
 
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/log_io.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,6 +1,6 @@
 // SummarizeLog, behind `dpslam info` (DESIGN.md section 2), on small logs and the real ones.
 
-#include "dpslam/log_summary.hpp"
+#include "dpslam/io/log_summary.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,6 +1,6 @@
 // Unit tests of the motion model (DESIGN.md section 5) and of the random streams.
 
-#include "dpslam/motion_model.hpp"
+#include "dpslam/filter/motion_model.hpp"
 
 #include <gtest/gtest.h>
 

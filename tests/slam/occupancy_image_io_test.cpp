@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "dpslam/error.hpp"
-#include "dpslam/occupancy_image.hpp"
+#include "dpslam/io/occupancy_image_io.hpp"
 
 namespace dpslam {
 namespace {

@@ -1,6 +1,6 @@
 // Unit tests of the laser penetration model against hand-computed values (DESIGN.md section 5).
 
-#include "dpslam/penetration_model.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Tests of the linear-time resampler with the P-distinct cap (DESIGN.md section 5).
 
-#include "dpslam/resampler.hpp"
+#include "dpslam/filter/resampler.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // TUM trajectories and relations (DESIGN.md section 3): round trips and the planar convention.
 
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 #include <random>
 #include <sstream>
 
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "dpslam/particle_filter.hpp"
+#include "dpslam/filter/particle_filter.hpp"
 #include "testing/reference_filter.hpp"
 
 namespace dpslam::testing {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dpslam/culling.hpp"
-#include "dpslam/resampler.hpp"
+#include "dpslam/filter/culling.hpp"
+#include "dpslam/filter/resampler.hpp"
 
 namespace dpslam::testing {
 

@@ -10,11 +10,11 @@
 #include <unordered_set>
 #include <vector>
 
-#include "dpslam/filter_steps.hpp"
-#include "dpslam/penetration_model.hpp"
+#include "dpslam/filter/filter_steps.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/pose.hpp"
 #include "dpslam/sensor_data.hpp"
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam::testing {
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/log_io.hpp"
 #include "dpslam/sensor_data.hpp"
 
 namespace dpslam::testing {

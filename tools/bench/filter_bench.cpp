@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "dpslam/log_io.hpp"
-#include "dpslam/particle_filter.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/filter/particle_filter.hpp"
 
 namespace {
 

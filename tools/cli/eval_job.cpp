@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "cli/map_yaml.hpp"
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/log_io.hpp"
 
 namespace dpslam::cli {
 namespace {

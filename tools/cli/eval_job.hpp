@@ -11,7 +11,7 @@
 #include "dpeval/map_metrics.hpp"
 #include "dpeval/trajectory_metrics.hpp"
 #include "dpslam/occupancy_image.hpp"
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 #include "report/html_report.hpp"
 
 namespace dpslam::cli {

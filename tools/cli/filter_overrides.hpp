@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam::cli {
 

@@ -11,12 +11,12 @@
 
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/error.hpp"
-#include "dpslam/log_io.hpp"
-#include "dpslam/occupancy_image.hpp"
-#include "dpslam/particle_filter.hpp"
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/io/occupancy_image_io.hpp"
+#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 
 namespace dpslam::cli {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam::cli {
 

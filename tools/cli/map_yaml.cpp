@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dpslam/error.hpp"
+#include "dpslam/io/occupancy_image_io.hpp"
 
 namespace dpslam::cli {
 namespace {

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam::cli {
 

@@ -11,7 +11,7 @@
 #include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/verbs.hpp"
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam::cli {
 

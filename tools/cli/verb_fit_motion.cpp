@@ -13,9 +13,9 @@
 #include "dpeval/motion_fit.hpp"
 #include "dpeval/trajectory_metrics.hpp"
 #include "dpslam/error.hpp"
-#include "dpslam/log_io.hpp"
-#include "dpslam/slam_options.hpp"
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/filter/slam_options.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 
 namespace dpslam::cli {
 namespace {

@@ -11,7 +11,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
-#include "dpslam/log_summary.hpp"
+#include "dpslam/io/log_summary.hpp"
 
 namespace dpslam::cli {
 namespace {

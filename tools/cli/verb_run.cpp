@@ -24,7 +24,7 @@
 #include "cli/simulate_job.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam::cli {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <set>
 
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam::report {
 namespace {

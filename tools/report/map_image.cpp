@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam::report {
 

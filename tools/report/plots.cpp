@@ -13,7 +13,7 @@
 #include <stdexcept>
 
 #include "dpeval/map_metrics.hpp"
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam::report {
 namespace {

@@ -9,9 +9,9 @@
 #include <cstddef>
 #include <vector>
 
-#include "dpslam/motion_model.hpp"
+#include "dpslam/filter/motion_model.hpp"
 #include "dpslam/pose.hpp"
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpeval {
 

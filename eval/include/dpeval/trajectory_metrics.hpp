@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "dpslam/pose.hpp"
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 
 namespace dpeval {
 

@@ -10,7 +10,7 @@
 
 #include "dpsim/scenario.hpp"
 #include "dpslam/occupancy_image.hpp"
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 
 namespace dpsim {
 

@@ -1,9 +1,8 @@
 #pragma once
-// Occupancy rasters in the ROS map_server convention: an 8-bit PGM plus a YAML description.
+// An occupancy raster in the ROS map_server convention (the filter's map, the simulator's truth).
+// Reading and writing it as PGM + YAML: dpslam/io/occupancy_image_io.hpp.
 
 #include <cstdint>
-#include <filesystem>
-#include <string>
 #include <vector>
 
 namespace dpslam {
@@ -28,14 +27,5 @@ struct OccupancyImage {
 
   std::uint8_t at(int col, int row) const { return pixels[static_cast<std::size_t>(row) * width + col]; }
 };
-
-// Writes `pgm_path` (binary P5) and `yaml_path` (image, resolution, origin, negate, thresholds),
-// each atomically. The YAML's `image` is the PGM's file name relative to the YAML.
-void WriteOccupancyImage(const OccupancyImage& image, const std::filesystem::path& pgm_path,
-                         const std::filesystem::path& yaml_path);
-
-// Reads a binary (P5) or ASCII (P2) PGM; metadata fields keep their defaults.
-// Throws InputError on a malformed file.
-OccupancyImage ReadPgm(const std::filesystem::path& path);
 
 }  // namespace dpslam

@@ -1,4 +1,4 @@
-#include "dpslam/filter_steps.hpp"
+#include "dpslam/filter/filter_steps.hpp"
 
 #include <algorithm>
 #include <cmath>

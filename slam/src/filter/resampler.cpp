@@ -1,4 +1,4 @@
-#include "dpslam/resampler.hpp"
+#include "dpslam/filter/resampler.hpp"
 
 #include <stdexcept>
 

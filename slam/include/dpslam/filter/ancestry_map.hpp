@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "dpslam/penetration_model.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/pose.hpp"
 
 namespace dpslam {

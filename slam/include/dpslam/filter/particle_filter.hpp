@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "dpslam/ancestry_map.hpp"
-#include "dpslam/filter_steps.hpp"
+#include "dpslam/filter/ancestry_map.hpp"
+#include "dpslam/filter/filter_steps.hpp"
 #include "dpslam/occupancy_image.hpp"
-#include "dpslam/penetration_model.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/pose.hpp"
 #include "dpslam/sensor_data.hpp"
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam {
 

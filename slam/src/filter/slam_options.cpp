@@ -1,4 +1,4 @@
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -7,7 +7,7 @@
 
 #include "dpslam/pose.hpp"
 #include "dpslam/random.hpp"
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam {
 

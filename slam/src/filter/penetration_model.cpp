@@ -1,4 +1,4 @@
-#include "dpslam/penetration_model.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 
 namespace dpslam {
 

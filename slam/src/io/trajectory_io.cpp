@@ -1,6 +1,6 @@
 // TUM trajectories and Kümmerle et al. 2009 relations (DESIGN.md section 3).
 
-#include "dpslam/trajectory_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 
 #include <cmath>
 #include <string>

@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/log_io.hpp"
 
 namespace dpslam {
 

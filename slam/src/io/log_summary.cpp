@@ -1,4 +1,4 @@
-#include "dpslam/log_summary.hpp"
+#include "dpslam/io/log_summary.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "dpslam/particle_filter.hpp"
+#include "dpslam/filter/particle_filter.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -8,8 +8,8 @@
 #include <chrono>
 #include <sstream>
 
-#include "dpslam/culling.hpp"
-#include "dpslam/resampler.hpp"
+#include "dpslam/filter/culling.hpp"
+#include "dpslam/filter/resampler.hpp"
 
 namespace dpslam {
 

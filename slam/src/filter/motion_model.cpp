@@ -1,4 +1,4 @@
-#include "dpslam/motion_model.hpp"
+#include "dpslam/filter/motion_model.hpp"
 
 #include <algorithm>
 #include <cmath>

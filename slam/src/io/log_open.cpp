@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dpslam/error.hpp"
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/log_io.hpp"
 #include "line_reader.hpp"
 #include "log_readers.hpp"
 #include "number_parsing.hpp"

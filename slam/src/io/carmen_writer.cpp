@@ -5,7 +5,7 @@
 #include <type_traits>
 #include <variant>
 
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/log_io.hpp"
 #include "number_parsing.hpp"
 
 namespace dpslam {

@@ -1,6 +1,6 @@
 // PGM + map_server YAML occupancy images (DESIGN.md section 3).
 
-#include "dpslam/occupancy_image.hpp"
+#include "dpslam/io/occupancy_image_io.hpp"
 
 #include <cctype>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "dpslam/atomic_file.hpp"
+#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/error.hpp"
 #include "number_parsing.hpp"
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "dpslam/log_io.hpp"
+#include "dpslam/io/log_io.hpp"
 
 namespace dpslam::detail {
 

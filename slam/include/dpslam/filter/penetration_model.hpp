@@ -17,7 +17,7 @@
 
 #include "dpslam/pose.hpp"
 #include "dpslam/sensor_data.hpp"
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam {
 

@@ -9,10 +9,10 @@
 #include <deque>
 #include <vector>
 
-#include "dpslam/motion_model.hpp"
+#include "dpslam/filter/motion_model.hpp"
 #include "dpslam/pose.hpp"
 #include "dpslam/sensor_data.hpp"
-#include "dpslam/slam_options.hpp"
+#include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam {
 

@@ -1,4 +1,4 @@
-#include "dpslam/ancestry_map.hpp"
+#include "dpslam/filter/ancestry_map.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 
