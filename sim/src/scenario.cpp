@@ -19,7 +19,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 RobotOptions ReadRobot(const MapReader& r) {
   r.AllowOnly({"wheel_base_m", "wheel_radius_m", "radius_m", "max_speed_mps", "max_accel_mps2",
-               "max_turn_rate_radps", "max_turn_accel_radps2", "laser_offset_m"});
+               "max_turn_rate_radps", "max_turn_accel_radps2", "laser_offset_m", "laser_offset_y_m",
+               "laser_offset_param"});
   RobotOptions o;
   o.wheel_base_m = r.PositiveDouble("wheel_base_m", o.wheel_base_m);
   o.wheel_radius_m = r.PositiveDouble("wheel_radius_m", o.wheel_radius_m);
@@ -29,6 +30,8 @@ RobotOptions ReadRobot(const MapReader& r) {
   o.max_turn_rate_radps = r.PositiveDouble("max_turn_rate_radps", o.max_turn_rate_radps);
   o.max_turn_accel_radps2 = r.PositiveDouble("max_turn_accel_radps2", o.max_turn_accel_radps2);
   o.laser_offset_m = r.Double("laser_offset_m", o.laser_offset_m);
+  o.laser_offset_y_m = r.Double("laser_offset_y_m", o.laser_offset_y_m);
+  o.laser_offset_param = r.Bool("laser_offset_param", o.laser_offset_param);
   return o;
 }
 
@@ -180,10 +183,12 @@ void ValidateScenario(const Scenario& s) {
   }
   if (!(s.map_resolution_m > 0.0)) Invalid(s, "map_resolution_m", "must be greater than 0");
   if (s.duration_s < 0.0) Invalid(s, "duration_s", "must not be negative");
-  if (s.robot.laser_offset_m >= s.robot.radius_m) {
+  if (std::hypot(s.robot.laser_offset_m, s.robot.laser_offset_y_m) >= s.robot.radius_m) {
     // A laser outside the body could poke into a wall, and a ray that starts inside a Box2D
     // shape does not see that shape.
-    Invalid(s, "robot.laser_offset_m", "must be less than robot.radius_m (the laser sits on the body)");
+    Invalid(s, s.robot.laser_offset_y_m != 0.0 ? "robot.laser_offset_y_m" : "robot.laser_offset_m",
+            "must be less than robot.radius_m (the laser sits on the body; the distance of the "
+            "laser from the pivot counts)");
   }
   if (s.robot.laser_offset_m < 0.0) Invalid(s, "robot.laser_offset_m", "must not be negative");
   if (s.odometry.ticks_per_rev < 1) Invalid(s, "odometry.ticks_per_rev", "must be at least 1");
@@ -208,6 +213,7 @@ void ValidateScenario(const Scenario& s) {
     if (s.route->speed_mps > s.robot.max_speed_mps) {
       Invalid(s, "route.speed_mps", "must not exceed robot.max_speed_mps");
     }
+    if (s.route->stuck_timeout_s < 0.0) Invalid(s, "route.stuck_timeout_s", "must not be negative");
   }
   for (const Command& c : s.commands) {
     if (!(c.duration_s > 0.0)) Invalid(s, "commands.duration_s", "must be greater than 0");
@@ -262,7 +268,7 @@ Scenario LoadScenario(const std::filesystem::path& path) {
   if (top.Has("route") && top.Has("commands")) top.Fail("commands", "give either route or commands, not both");
   if (top.Has("route")) {
     const MapReader r = top.Map("route");
-    r.AllowOnly({"waypoints", "laps", "closed", "speed_mps", "tolerance_m"});
+    r.AllowOnly({"waypoints", "laps", "closed", "speed_mps", "tolerance_m", "stuck_timeout_s"});
     Route route;
     route.waypoints = r.Points("waypoints", 2);
     route.laps = r.Int("laps", 1);
@@ -270,6 +276,7 @@ Scenario LoadScenario(const std::filesystem::path& path) {
     route.closed = r.Bool("closed", true);
     route.speed_mps = r.PositiveDouble("speed_mps", route.speed_mps);
     route.tolerance_m = r.PositiveDouble("tolerance_m", route.tolerance_m);
+    route.stuck_timeout_s = r.NonNegativeDouble("stuck_timeout_s", route.stuck_timeout_s);
     s.route = route;
   }
   for (const MapReader& c : top.MapList("commands")) {
@@ -367,7 +374,9 @@ std::string ScenarioToYaml(const Scenario& s, std::uint64_t seed) {
       << YAML::Key << "max_accel_mps2" << YAML::Value << r.max_accel_mps2
       << YAML::Key << "max_turn_rate_radps" << YAML::Value << r.max_turn_rate_radps
       << YAML::Key << "max_turn_accel_radps2" << YAML::Value << r.max_turn_accel_radps2
-      << YAML::Key << "laser_offset_m" << YAML::Value << r.laser_offset_m << YAML::EndMap;
+      << YAML::Key << "laser_offset_m" << YAML::Value << r.laser_offset_m
+      << YAML::Key << "laser_offset_y_m" << YAML::Value << r.laser_offset_y_m
+      << YAML::Key << "laser_offset_param" << YAML::Value << r.laser_offset_param << YAML::EndMap;
   const OdometryOptions& o = s.odometry;
   out << YAML::Key << "odometry" << YAML::Value << YAML::BeginMap
       << YAML::Key << "rate_hz" << YAML::Value << o.rate_hz
@@ -392,7 +401,9 @@ std::string ScenarioToYaml(const Scenario& s, std::uint64_t seed) {
     out << YAML::Key << "laps" << YAML::Value << s.route->laps
         << YAML::Key << "closed" << YAML::Value << s.route->closed
         << YAML::Key << "speed_mps" << YAML::Value << s.route->speed_mps
-        << YAML::Key << "tolerance_m" << YAML::Value << s.route->tolerance_m << YAML::EndMap;
+        << YAML::Key << "tolerance_m" << YAML::Value << s.route->tolerance_m
+        << YAML::Key << "stuck_timeout_s" << YAML::Value << s.route->stuck_timeout_s
+        << YAML::EndMap;
   }
   if (!s.commands.empty()) {
     out << YAML::Key << "commands" << YAML::Value << YAML::BeginSeq;

@@ -152,8 +152,7 @@ SimulationSummary WriteSimulation(const Scenario& scenario, std::uint64_t seed,
   SimulationSummary summary;
   dpslam::Trajectory truth;
   dpslam::Trajectory odometry;
-  std::ostringstream events;
-  events << "time_s,kind,magnitude,random,detail\n";
+  std::vector<SimEvent> events;
 
   dpslam::AtomicOutputFile log_file(out_dir / "log.clf");
   dpslam::CarmenWriter writer(log_file.stream());
@@ -172,11 +171,7 @@ SimulationSummary WriteSimulation(const Scenario& scenario, std::uint64_t seed,
     odometry.push_back({scan.stamp.ipc_timestamp_s, scan.odom_T_robot});
     ++summary.scans;
   };
-  sink.on_event = [&](const SimEvent& event) {
-    events << FormatNumber(event.time_s) << ',' << event.kind << ',' << FormatNumber(event.magnitude)
-           << ',' << (event.random ? 1 : 0) << ',' << event.detail << '\n';
-    ++summary.events;
-  };
+  sink.on_event = [&](const SimEvent& event) { events.push_back(event); };
   const double total_s = ExpectedDuration(scenario);
   std::size_t steps = 0;
   while (simulator.Step(sink)) {
@@ -197,7 +192,17 @@ SimulationSummary WriteSimulation(const Scenario& scenario, std::uint64_t seed,
   write_text("odometry.tum", [&](std::ostream& out) { dpslam::WriteTum(out, odometry); });
   write_text("truth.relations",
              [&](std::ostream& out) { dpslam::WriteRelations(out, TruthRelations(truth)); });
-  dpslam::WriteFileAtomically(out_dir / "events.csv", events.str());
+  // A contact is reported when it ends, stamped with its start: order by time.
+  std::stable_sort(events.begin(), events.end(),
+                   [](const SimEvent& a, const SimEvent& b) { return a.time_s < b.time_s; });
+  summary.events = events.size();
+  write_text("events.csv", [&](std::ostream& out) {
+    out << "time_s,kind,magnitude,random,detail\n";
+    for (const SimEvent& event : events) {
+      out << FormatNumber(event.time_s) << ',' << event.kind << ',' << FormatNumber(event.magnitude)
+          << ',' << (event.random ? 1 : 0) << ',' << event.detail << '\n';
+    }
+  });
   const Pose2 start = StartPose(scenario);
   dpslam::WriteOccupancyImage(RasteriseWorld(scenario.world, scenario.map_resolution_m, {start.x, start.y}),
                               out_dir / "world.pgm", out_dir / "world.yaml");

@@ -24,6 +24,11 @@ constexpr double kBumpDurationS = 0.1;
 constexpr double kTimeEpsilonS = 1e-9;
 constexpr const char* kHostname = "dpsim";
 constexpr std::uint16_t kPersonCategory = 0x0002;
+// A contact episode ends after this long without touching (grazing contacts flicker).
+constexpr double kContactGapS = 0.2;
+// Route::stuck_timeout_s: the robot counts as making progress once it moved or turned this much.
+constexpr double kStuckDistanceM = 0.05;
+constexpr double kStuckTurnRad = 0.2;
 
 std::string FormatFixed(double value, int digits) {
   char buffer[64];
@@ -57,6 +62,17 @@ struct Person {
   std::size_t target = 1;
   int direction = 1;  // +1 forward along the path, -1 back (back-and-forth paths)
   bool active = false;
+};
+
+// One episode of the robot touching the world (walls, boxes, circles; people never touch it).
+struct ContactEpisode {
+  bool open = false;
+  double start_s = 0.0;
+  double last_touch_s = 0.0;     // end of the last physics step in which the robot touched
+  Point2 where;                  // first contact point (world metres)
+  Pose2 truth_start;             // true pose at the start
+  double truth_path_m = 0.0;     // true path length during the episode
+  double odometry_path_m = 0.0;  // odometry path length during the episode
 };
 
 struct WheelState {
@@ -106,6 +122,10 @@ struct Simulator::Impl {
   b2Vec2 bump_velocity{0.0f, 0.0f};
   double bump_turn_radps = 0.0;
   double corrupt_share = -1.0;  // >= 0: the next scan is corrupted
+  ContactEpisode contact;
+  // Route::stuck_timeout_s: where and when the robot last made progress.
+  Pose2 progress_pose;
+  double progress_time_s = 0.0;
 
   Impl(const Scenario& s, std::uint64_t seed_in)
       : scenario(s),
@@ -131,6 +151,7 @@ struct Simulator::Impl {
                      [](const EventSpec& a, const EventSpec& b) { return a.time_s < b.time_s; });
     odom_pose = StartPose(scenario);
     last_odom_record_pose = odom_pose;
+    progress_pose = odom_pose;
   }
 
   double time_s() const { return static_cast<double>(step_index) * dt; }
@@ -264,6 +285,7 @@ struct Simulator::Impl {
       if (std::hypot(target.x - pose.x, target.y - pose.y) > route.tolerance_m) break;
       ++target_index;
     }
+    GiveUpWhenStuck(pose, route);
     if (target_index >= targets.size()) return;
     // Heading control on the true pose: the route is followed by an ideal navigator, so that a
     // drifting odometry does not steer the robot into walls.
@@ -273,6 +295,79 @@ struct Simulator::Impl {
     const double max_w = scenario.robot.max_turn_rate_radps;
     w_des = std::clamp(2.5 * error, -max_w, max_w);
     v_des = route.speed_mps * std::clamp(1.0 - std::abs(error) / (std::numbers::pi / 4.0), 0.0, 1.0);
+  }
+
+  // Route::stuck_timeout_s: skips the current waypoint when the robot made no progress for that
+  // long.
+  void GiveUpWhenStuck(const Pose2& pose, const Route& route) {
+    const double t = time_s();
+    if (std::hypot(pose.x - progress_pose.x, pose.y - progress_pose.y) >= kStuckDistanceM ||
+        std::abs(dpslam::AngleDifference(pose.theta, progress_pose.theta)) >= kStuckTurnRad) {
+      progress_pose = pose;
+      progress_time_s = t;
+      return;
+    }
+    if (route.stuck_timeout_s <= 0.0 || t - progress_time_s < route.stuck_timeout_s) return;
+    if (target_index < targets.size()) ++target_index;
+    progress_pose = pose;
+    progress_time_s = t;
+  }
+
+  // The first touching contact point of the robot, if it touches anything now.
+  bool TouchPoint(Point2& where) const {
+    for (const b2ContactEdge* edge = robot->GetContactList(); edge != nullptr; edge = edge->next) {
+      b2Contact* touch = edge->contact;
+      if (!touch->IsTouching() || !touch->IsEnabled()) continue;
+      b2WorldManifold manifold;
+      touch->GetWorldManifold(&manifold);
+      where = {manifold.points[0].x, manifold.points[0].y};
+      return true;
+    }
+    return false;
+  }
+
+  // Logs every contact of the robot with the world as one event per episode (DESIGN.md
+  // section 4): kind "contact" at the episode's start, magnitude its duration in seconds.
+  // Called after every physics step with the step's true and odometry travel.
+  void TrackContact(double truth_step_m, double odometry_step_m, const SimulationSink& sink) {
+    const double t = time_s();
+    Point2 where;
+    const bool touching = TouchPoint(where);
+    if (contact.open) {
+      contact.truth_path_m += truth_step_m;
+      contact.odometry_path_m += odometry_step_m;
+    }
+    if (touching) {
+      if (!contact.open) {
+        contact = ContactEpisode{};
+        contact.open = true;
+        contact.start_s = t - dt;
+        contact.where = where;
+        contact.truth_start = TruePose();
+        contact.truth_path_m = truth_step_m;
+        contact.odometry_path_m = odometry_step_m;
+      }
+      contact.last_touch_s = t;
+    } else if (contact.open && t - contact.last_touch_s >= kContactGapS - kTimeEpsilonS) {
+      CloseContact(sink);
+    }
+  }
+
+  void CloseContact(const SimulationSink& sink) {
+    if (!contact.open) return;
+    contact.open = false;
+    SimEvent event;
+    event.kind = "contact";
+    // Whole physics steps and millimetres: the sums of steps carry float noise.
+    event.time_s = std::round(contact.start_s / dt) * dt;
+    event.magnitude = std::round((contact.last_touch_s - contact.start_s) / dt) * dt;
+    const Pose2 now = TruePose();
+    auto mm = [](double metres) { return FormatFixed(metres, 3); };
+    event.detail = "duration_s=" + FormatFixed(event.magnitude, 3) + " x=" + mm(contact.where.x) +
+                   " y=" + mm(contact.where.y) + " truth_path_m=" + mm(contact.truth_path_m) +
+                   " odometry_path_m=" + mm(contact.odometry_path_m) + " truth_shift_m=" +
+                   mm(std::hypot(now.x - contact.truth_start.x, now.y - contact.truth_start.y));
+    Emit(event, sink);
   }
 
   bool IsOver() const {
@@ -507,7 +602,7 @@ struct Simulator::Impl {
   void EmitScan(const SimulationSink& sink) {
     const LaserOptions& l = scenario.laser;
     const Pose2 truth = TruePose();
-    const Pose2 robot_T_laser{scenario.robot.laser_offset_m, 0.0, 0.0};
+    const Pose2 robot_T_laser{scenario.robot.laser_offset_m, scenario.robot.laser_offset_y_m, 0.0};
     const Pose2 world_T_laser = truth * robot_T_laser;
     dpslam::LaserScan scan;
     scan.ranges_m.resize(static_cast<std::size_t>(l.beams));
@@ -580,6 +675,7 @@ struct Simulator::Impl {
     }
     if (IsOver()) {
       finished = true;
+      CloseContact(sink);
       return false;
     }
     Drive();
@@ -590,7 +686,10 @@ struct Simulator::Impl {
     const b2Vec2 after = robot->GetPosition();
     const double travelled = std::hypot(after.x - before.x, after.y - before.y);
     distance_m += travelled;
+    const Pose2 odom_before = odom_pose;
     IntegrateOdometry();
+    TrackContact(travelled, std::hypot(odom_pose.x - odom_before.x, odom_pose.y - odom_before.y),
+                 sink);
     RandomEvents(travelled, sink);
     return true;
   }
@@ -609,7 +708,12 @@ std::vector<dpslam::ParamRecord> Simulator::Params() const {
     params.push_back({name, value, stamp});
   };
   add("robot_front_laser_max", FormatNumber(s.laser.max_range_m));
-  add("robot_frontlaser_offset", FormatNumber(s.robot.laser_offset_m));
+  if (s.robot.laser_offset_param) {
+    add("robot_frontlaser_offset", FormatNumber(s.robot.laser_offset_m));
+    if (s.robot.laser_offset_y_m != 0.0) {
+      add("robot_frontlaser_side_offset", FormatNumber(s.robot.laser_offset_y_m));
+    }
+  }
   add("robot_frontlaser_fov_deg", FormatNumber(s.laser.fov_deg));
   add("robot_frontlaser_beams", std::to_string(s.laser.beams));
   add("robot_wheel_base", FormatNumber(s.robot.wheel_base_m));

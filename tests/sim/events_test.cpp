@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "dpsim/scenes.hpp"
@@ -182,6 +183,56 @@ TEST(People, PassThroughTheRobotWithoutPushingIt) {
   simulator.Run({});
   EXPECT_NEAR(simulator.true_pose().x, 5.0, 1e-6);
   EXPECT_NEAR(simulator.true_pose().y, 2.0, 1e-6);
+}
+
+// The value of `key=` in an event's detail.
+double DetailValue(const SimEvent& event, const std::string& key) {
+  const std::string token = key + "=";
+  const std::size_t at = (" " + event.detail).find(" " + token);
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(event.detail.substr(at + token.size()));
+}
+
+std::vector<SimEvent> Contacts(const RunResult& run) {
+  std::vector<SimEvent> contacts;
+  for (const SimEvent& e : run.events) {
+    if (e.kind == "contact") contacts.push_back(e);
+  }
+  return contacts;
+}
+
+TEST(Contacts, WedgedAgainstAWallWhileTheWheelsTurn) {
+  // From x = 2 at 0.5 m/s toward the wall at x = 4: the disc (radius 0.3) touches it after
+  // 1.7 m (3.4 s) and pushes for the remaining 2.6 s; the encoders count on.
+  Scenario scenario = CommandScenario(BoxRoomWorld(4.0, 4.0), {2.0, 2.0, 0.0}, {{0.5, 0.0, 6.0}});
+  const RunResult run = Simulate(scenario);
+  const std::vector<SimEvent> contacts = Contacts(run);
+  ASSERT_EQ(contacts.size(), 1u);
+  const SimEvent& c = contacts[0];
+  EXPECT_NEAR(c.time_s, 3.4, 0.05);
+  EXPECT_NEAR(c.magnitude, 2.6, 0.05);
+  EXPECT_DOUBLE_EQ(DetailValue(c, "duration_s"), c.magnitude);
+  EXPECT_NEAR(DetailValue(c, "x"), 4.0, 0.02);
+  EXPECT_NEAR(DetailValue(c, "y"), 2.0, 0.02);
+  EXPECT_LT(DetailValue(c, "truth_path_m"), 0.03);
+  EXPECT_LT(DetailValue(c, "truth_shift_m"), 0.03);
+  EXPECT_NEAR(DetailValue(c, "odometry_path_m"), 1.3, 0.05);
+  EXPECT_NEAR(run.truth.x, 3.7, 0.02);
+  EXPECT_NEAR(run.odometry.x, 5.0, 0.02);
+}
+
+TEST(Contacts, NoneInFreeSpace) { EXPECT_TRUE(Contacts(Simulate(Straight())).empty()); }
+
+TEST(Contacts, TwoTouchesAreTwoEpisodesInTimeOrder) {
+  // Into the wall, back off for 1 s, into it again.
+  Scenario scenario = CommandScenario(BoxRoomWorld(4.0, 4.0), {3.0, 2.0, 0.0},
+                                      {{0.5, 0.0, 2.0}, {-0.5, 0.0, 1.0}, {0.5, 0.0, 2.0}});
+  const std::vector<SimEvent> contacts = Contacts(Simulate(scenario));
+  ASSERT_EQ(contacts.size(), 2u);
+  EXPECT_NEAR(contacts[0].time_s, 1.4, 0.05);
+  EXPECT_NEAR(contacts[0].magnitude, 0.6, 0.05);
+  EXPECT_NEAR(contacts[1].time_s, 4.0, 0.05);
+  EXPECT_NEAR(contacts[1].magnitude, 1.0, 0.05);
 }
 
 }  // namespace

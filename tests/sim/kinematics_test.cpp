@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -125,6 +126,36 @@ TEST(Walls, BlockedRouteEndsWithoutCompleting) {
   free_run.Run({});
   EXPECT_TRUE(free_run.route_completed());
   EXPECT_NEAR(free_run.true_pose().x, 5.0, scenario.route->tolerance_m + 0.05);
+}
+
+TEST(Walls, StuckTimeoutGivesUpABlockedWaypoint) {
+  // As above, with a third waypoint the robot can reach: after 3 s wedged against the wall it
+  // gives up (5, 2) and drives to (1, 3).
+  Scenario scenario;
+  scenario.world = BoxRoomWorld(6.0, 4.0);
+  scenario.world.walls.push_back({{{3.0, 0.0}, {3.0, 4.0}}, false});
+  Route route;
+  route.waypoints = {{1.0, 2.0}, {5.0, 2.0}, {1.0, 3.0}};
+  route.closed = false;
+  route.stuck_timeout_s = 3.0;
+  scenario.route = route;
+  Simulator simulator(scenario, 1);
+  double stuck_since_s = -1.0;
+  double longest_stuck_s = 0.0;
+  Pose2 last = simulator.true_pose();
+  while (simulator.Step({})) {
+    const Pose2 p = simulator.true_pose();
+    const bool still = std::hypot(p.x - last.x, p.y - last.y) < 1e-4;
+    if (still && stuck_since_s < 0.0) stuck_since_s = simulator.time_s();
+    if (!still) stuck_since_s = -1.0;
+    if (still) longest_stuck_s = std::max(longest_stuck_s, simulator.time_s() - stuck_since_s);
+    last = p;
+  }
+  EXPECT_TRUE(simulator.route_completed());
+  EXPECT_LT(simulator.time_s(), 30.0);
+  EXPECT_NEAR(simulator.true_pose().x, 1.0, route.tolerance_m + 0.05);
+  EXPECT_NEAR(simulator.true_pose().y, 3.0, route.tolerance_m + 0.05);
+  EXPECT_NEAR(longest_stuck_s, 3.0, 0.2);
 }
 
 }  // namespace

@@ -90,7 +90,6 @@ TEST(ScenarioFiles, EveryShippedScenarioLoads) {
   for (const auto& file : Fixtures(kSource / "scenarios")) {
     const Scenario scenario = LoadScenario(file);
     EXPECT_FALSE(scenario.expect.empty()) << file;
-    EXPECT_FALSE(scenario.slam_config_yaml.empty()) << file;
     EXPECT_GT(ExpectedDuration(scenario), 0.0) << file;
     ++scenarios;
   }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <random>
 #include <utility>
 #include <vector>
@@ -276,14 +277,78 @@ TEST(PenetrationModelTest, PrepareBeamsTurnsNoReturnsIntoMaxRangeBeams) {
   scan.max_range_m = 8.18;
   scan.ranges_m = {1.0, 8.18, 7.96, std::nan(""), 0.0, 2.0};
   LaserModelOptions options;
-  options.max_beams = 5;
   const auto beams = PrepareBeams(scan, options);
-  ASSERT_EQ(beams.size(), 5u);
+  ASSERT_EQ(beams.size(), 6u);
   EXPECT_FALSE(beams[0].max_range);
   EXPECT_DOUBLE_EQ(beams[0].range_cells, 35.0);
   for (int i = 1; i < 5; ++i) EXPECT_TRUE(beams[i].max_range) << i;
+  EXPECT_FALSE(beams[5].max_range);
+  EXPECT_DOUBLE_EQ(beams[5].angle_rad, scan.BeamAngle(5));
+}
+
+TEST(PenetrationModelTest, PrepareBeamsThinsOverTheWholeFieldOfView) {
+  LaserScan scan;
+  scan.ranges_m.assign(361, 2.0);
+  scan.angle_increment_rad = std::numbers::pi / 360.0;
+  LaserModelOptions options;  // max_beams 181
+  const auto beams = PrepareBeams(scan, options);
+  ASSERT_EQ(beams.size(), 181u);
+  EXPECT_DOUBLE_EQ(beams.front().angle_rad, -std::numbers::pi / 2.0);
+  EXPECT_NEAR(beams.back().angle_rad, std::numbers::pi / 2.0, 1e-12);
+  for (std::size_t k = 1; k < beams.size(); ++k) {
+    EXPECT_NEAR(beams[k].angle_rad - beams[k - 1].angle_rad, std::numbers::pi / 180.0, 1e-12);
+  }
+}
+
+TEST(PenetrationModelTest, SelectBeamsKnownCounts) {
+  LaserModelOptions options;  // max_beams 181, beam_stride 1
+  struct Case {
+    std::size_t n, stride, count, last;
+    BeamSelection::Reason reason;
+  };
+  using R = BeamSelection::Reason;
+  for (const Case& c : {Case{180, 1, 180, 179, R::kAll}, Case{181, 1, 181, 180, R::kAll},
+                        Case{360, 2, 180, 358, R::kMaxBeams}, Case{361, 2, 181, 360, R::kMaxBeams},
+                        Case{541, 3, 181, 540, R::kMaxBeams}, Case{721, 4, 181, 720, R::kMaxBeams},
+                        Case{1081, 6, 181, 1080, R::kMaxBeams}, Case{1, 1, 1, 0, R::kAll}}) {
+    const BeamSelection s = SelectBeams(c.n, options);
+    EXPECT_EQ(s.first, 0u) << c.n;
+    EXPECT_EQ(s.stride, c.stride) << c.n;
+    EXPECT_EQ(s.count, c.count) << c.n;
+    EXPECT_EQ(s.last(), c.last) << c.n;
+    EXPECT_EQ(s.reason, c.reason) << c.n;
+  }
+  EXPECT_EQ(SelectBeams(0, options).count, 0u);
   options.beam_stride = 2;
-  EXPECT_EQ(PrepareBeams(scan, options).size(), 3u);
+  const BeamSelection strided = SelectBeams(181, options);
+  EXPECT_EQ(strided.stride, 2u);
+  EXPECT_EQ(strided.count, 91u);
+  EXPECT_EQ(strided.reason, BeamSelection::Reason::kStride);
+}
+
+// Property: for any count and limit, the selection starts at the first beam, keeps at most
+// max_beams, uses the smallest stride that does (so it never thins more than needed), and
+// reaches the last beam whenever the stride divides the span.
+TEST(PenetrationModelTest, SelectBeamsPropertiesOverRandomCounts) {
+  std::mt19937 prng(42);
+  for (int trial = 0; trial < 2000; ++trial) {
+    LaserModelOptions options;
+    options.max_beams = 1 + prng() % 400;
+    options.beam_stride = 1 + prng() % 3;
+    const std::size_t n = 1 + prng() % 2000;
+    const BeamSelection s = SelectBeams(n, options);
+    ASSERT_EQ(s.first, 0u);
+    ASSERT_LE(s.count, options.max_beams);
+    ASSERT_GE(s.stride, options.beam_stride);
+    ASSERT_LT(s.last(), n);
+    ASSERT_LT(n - 1 - s.last(), s.stride);  // nothing past the last used beam but a remainder
+    if ((n - 1) % s.stride == 0) {
+      ASSERT_EQ(s.last(), n - 1);
+    }
+    if (s.stride > options.beam_stride) {  // one less would leave too many beams
+      ASSERT_GT((n - 1) / (s.stride - 1) + 1, options.max_beams) << "thinned more than needed";
+    }
+  }
 }
 
 }  // namespace

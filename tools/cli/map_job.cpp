@@ -5,17 +5,18 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
-#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/log_io.hpp"
 #include "dpslam/io/occupancy_image_io.hpp"
-#include "dpslam/filter/particle_filter.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 
@@ -49,12 +50,14 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   auto reader = OpenLog(options.log_path);
   DpSlam filter(options.slam);
   std::vector<LaserScan> scans;
+  std::map<std::size_t, std::size_t> scans_by_beam_count;
   MapJobResult result;
   ProgressLine progress("map", options.max_scans, options.quiet);
   while (options.max_scans == 0 || scans.size() < options.max_scans) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;
     result.no_return_readings += scan->CountNoReturn();
+    ++scans_by_beam_count[scan->size()];
     filter.ProcessScan(*scan);
     scans.push_back(std::move(*scan));
     progress.Update(scans.size());
@@ -137,6 +140,14 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["scans_used"] = result.scans;
   json["scans_processed"] = result.iterations;
   json["no_return_readings"] = result.no_return_readings;
+  nlohmann::json beams = nlohmann::json::array();
+  for (const auto& [beam_count, scan_count] : scans_by_beam_count) {
+    nlohmann::json entry =
+        BeamSelectionToJson(SelectBeams(beam_count, options.slam.laser), options.slam.laser);
+    entry["scans"] = scan_count;
+    beams.push_back(std::move(entry));
+  }
+  json["beams"] = std::move(beams);
   json["map"] = {{"width", map.width}, {"height", map.height},
                  {"resolution_m", map.resolution_m},
                  {"origin_m", {map.origin_x_m, map.origin_y_m}}};

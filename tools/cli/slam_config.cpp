@@ -1,5 +1,6 @@
 #include "cli/slam_config.hpp"
 
+#include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -167,6 +168,39 @@ nlohmann::json SlamOptionsToJson(const SlamOptions& options) {
   nlohmann::json json = nlohmann::json::object();
   for (const Field& f : Fields()) json[f.section][f.key] = f.to_json(options);
   return json;
+}
+
+namespace {
+
+std::string BeamSelectionWhy(const BeamSelection& s, const LaserModelOptions& options) {
+  switch (s.reason) {
+    case BeamSelection::Reason::kAll:
+      return fmt::format("every beam: at most max_beams {}", options.max_beams);
+    case BeamSelection::Reason::kStride:
+      return fmt::format("laser.beam_stride {}", options.beam_stride);
+    case BeamSelection::Reason::kMaxBeams:
+      return fmt::format("more than max_beams {}: thinned evenly over the field of view",
+                         options.max_beams);
+  }
+  return "";
+}
+
+}  // namespace
+
+nlohmann::json BeamSelectionToJson(const BeamSelection& selection,
+                                   const LaserModelOptions& options) {
+  return {{"scan_beams", selection.scan_beams},
+          {"used", selection.count},
+          {"first", selection.first},
+          {"stride", selection.stride},
+          {"last", selection.last()},
+          {"reason", BeamSelectionReasonName(selection.reason)},
+          {"why", BeamSelectionWhy(selection, options)}};
+}
+
+std::string DescribeBeamSelection(const BeamSelection& s, const LaserModelOptions& options) {
+  return fmt::format("{} of {} (stride {}, beams {} to {}): {}", s.count, s.scan_beams, s.stride,
+                     s.first, s.last(), BeamSelectionWhy(s, options));
 }
 
 }  // namespace dpslam::cli

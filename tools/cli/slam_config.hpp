@@ -10,10 +10,10 @@
 // file, line and key. Keys not given keep the value of `base`.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam::cli {
@@ -27,5 +27,13 @@ SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base =
 
 // The options as JSON, with the same section and key names as the YAML.
 nlohmann::json SlamOptionsToJson(const SlamOptions& options);
+
+// Which beams of a scan the filter uses, and why (run.json, `dpslam info --json`):
+// {scan_beams, used, first, stride, last, reason, why}.
+nlohmann::json BeamSelectionToJson(const BeamSelection& selection,
+                                   const LaserModelOptions& options);
+
+// One line for people: "181 of 361 (stride 2, beams 0 to 360): more than max_beams 181, ...".
+std::string DescribeBeamSelection(const BeamSelection& selection, const LaserModelOptions& options);
 
 }  // namespace dpslam::cli

@@ -10,6 +10,7 @@
 
 #include "cli/exit_codes.hpp"
 #include "cli/progress.hpp"
+#include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/io/log_summary.hpp"
 
@@ -41,7 +42,12 @@ std::string Counts(const std::map<std::string, std::size_t>& counts) {
 
 nlohmann::json ToJson(const LogSummary& s) {
   nlohmann::json beams = nlohmann::json::object();
-  for (const auto& [n, count] : s.scans_by_beam_count) beams[std::to_string(n)] = count;
+  nlohmann::json used = nlohmann::json::array();
+  const LaserModelOptions defaults;
+  for (const auto& [n, count] : s.scans_by_beam_count) {
+    beams[std::to_string(n)] = count;
+    used.push_back(BeamSelectionToJson(SelectBeams(n, defaults), defaults));
+  }
   nlohmann::json j = {
       {"path", s.path.string()},
       {"format", LogFormatName(s.format)},
@@ -53,6 +59,7 @@ nlohmann::json ToJson(const LogSummary& s) {
       {"skipped_counts", s.stats.skipped_counts},
       {"scans", s.stats.scans},
       {"scans_by_beam_count", beams},
+      {"beams_used_by_default", used},
       {"scans_with_odometry", s.scans_with_odometry},
       {"true_poses", s.true_poses},
       {"readings", s.stats.readings},
@@ -106,6 +113,11 @@ void PrintText(const LogSummary& s) {
       }
     }
     fmt::print("beams per scan:  {}\n", beams);
+    const LaserModelOptions defaults;
+    for (const auto& [n, count] : s.scans_by_beam_count) {
+      fmt::print("beams used:      {} (default laser options)\n",
+                 DescribeBeamSelection(SelectBeams(n, defaults), defaults));
+    }
     fmt::print("field of view:   {} deg (first to last beam)\n",
                Range(s.min_fov_deg, s.max_fov_deg, "{:.2f}"));
     fmt::print("max range:       {} m\n", Range(s.min_max_range_m, s.max_max_range_m, "{:g}"));

@@ -12,11 +12,13 @@
 //   map_resolution_m: 0.028571            # ground-truth raster (default 1/35 m)
 //   start: [x, y, theta_deg]              # default: first waypoint, facing the second
 //   robot: {wheel_base_m, wheel_radius_m, radius_m, max_speed_mps, max_accel_mps2,
-//           max_turn_rate_radps, max_turn_accel_radps2, laser_offset_m}
+//           max_turn_rate_radps, max_turn_accel_radps2, laser_offset_m, laser_offset_y_m,
+//           laser_offset_param}
 //   odometry: {rate_hz, left_radius_error, right_radius_error, wheel_base_error,
 //              ticks_per_rev, noise}
 //   laser: {beams, fov_deg, max_range_m, rate_hz, range_sigma_m, spurious_rate, dropout_rate}
-//   route: {waypoints: [[x, y], ...], laps: 1, closed: true, speed_mps: 0.5, tolerance_m: 0.3}
+//   route: {waypoints: [[x, y], ...], laps: 1, closed: true, speed_mps: 0.5, tolerance_m: 0.3,
+//           stuck_timeout_s: 0}
 //   commands: [{v: 0.5, w: 0.0, duration_s: 2}]   # instead of route
 //   events: [{kind: wheel_slip, time_s: 12, wheel: left, duration_s: 0.5, magnitude: 0.5}]
 //   event_rates: {wheel_slip_per_m, bump_per_m, encoder_spike_per_m, corrupted_scan_per_m}
@@ -47,6 +49,11 @@ struct RobotOptions {
   double max_turn_rate_radps = 1.5;
   double max_turn_accel_radps2 = 4.0;
   double laser_offset_m = 0.25;      // laser ahead of the wheel axis (the pivot)
+  double laser_offset_y_m = 0.0;     // laser left of the robot's centre line
+  // Whether the log states the mounting in PARAM lines (robot_frontlaser_offset, and
+  // robot_frontlaser_side_offset when laser_offset_y_m is not 0). false: only the laser pose
+  // of each FLASER / ROBOTLASER1 line tells where the laser sits, as in many published logs.
+  bool laser_offset_param = true;
 };
 
 // Wheel encoders to odometry (DESIGN.md section 4): the odometry integrates nominal radii and
@@ -81,6 +88,11 @@ struct Route {
   bool closed = true;       // a lap returns to the first waypoint; open routes run once
   double speed_mps = 0.5;
   double tolerance_m = 0.3;  // a waypoint counts as reached within this distance
+  // A navigator's give-up rule: when the robot has neither moved kStuckDistanceM nor turned
+  // kStuckTurnRad for this long (wedged against clutter while its wheels turn), it gives up
+  // the waypoint and heads for the next one. 0: never give up (the robot stays stuck until
+  // the run is cut off).
+  double stuck_timeout_s = 0.0;
 };
 
 // One scripted command: forward speed and turn rate held for a time.

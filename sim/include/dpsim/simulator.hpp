@@ -16,11 +16,19 @@ namespace dpsim {
 
 // One injected rare event, as written to events.csv. Besides the four event kinds of
 // EventKind, a walking person entering the world is logged as kind "person" (magnitude: its
-// speed in m/s; detail: id, radius and first path point).
+// speed in m/s; detail: id, radius and first path point), and every episode of the robot
+// touching the world (a wall, box or circle, within Box2D's 1 cm contact skin; touches less
+// than 0.2 s apart are one episode) as kind "contact": time_s its start, magnitude its
+// duration in seconds, detail `duration_s`, the first contact point `x` `y` (world metres),
+// the true and the odometry path length during the contact (`truth_path_m`,
+// `odometry_path_m`: a wedged robot whose wheels keep turning has a long odometry path and a
+// short true one) and `truth_shift_m`, how far the true pose moved from start to end. A
+// contact is reported (on_event) when it ends, or when the run ends.
 struct SimEvent {
   double time_s = 0.0;
-  std::string kind;  // wheel_slip, bump, encoder_spike, corrupted_scan, person
-  double magnitude = 0.0;  // slip share, bump metres, spike ticks, corrupted share, person m/s
+  std::string kind;        // wheel_slip, bump, encoder_spike, corrupted_scan, person, contact
+  double magnitude = 0.0;  // slip share, bump metres, spike ticks, corrupted share, person m/s,
+                           // contact seconds
   std::string detail;  // "key=value" pairs separated by spaces, no commas
   bool random = false;  // drawn from event_rates rather than scheduled
 };

@@ -1,5 +1,7 @@
 #include "dpslam/filter/penetration_model.hpp"
 
+#include <algorithm>
+
 namespace dpslam {
 
 BeamModel::BeamModel(const LaserModelOptions& options)
@@ -16,11 +18,43 @@ BeamModel::BeamModel(const LaserModelOptions& options)
       cheap_after_cells(options.cheap_after_cells),
       score_at_cell_exit(options.score_at_cell_exit) {}
 
+BeamSelection SelectBeams(std::size_t scan_beams, const LaserModelOptions& options) {
+  BeamSelection selection;
+  selection.scan_beams = scan_beams;
+  if (scan_beams == 0) return selection;
+  // A stride s leaves floor((n - 1) / s) + 1 beams, at most max_beams exactly when
+  // s > (n - 1) / max_beams.
+  const std::size_t span = scan_beams - 1;
+  const std::size_t needed = span / options.max_beams + 1;
+  selection.stride = std::max<std::size_t>({options.beam_stride, needed, 1});
+  selection.count = span / selection.stride + 1;
+  if (needed > 1 && needed >= options.beam_stride) {
+    selection.reason = BeamSelection::Reason::kMaxBeams;
+  } else if (options.beam_stride > 1) {
+    selection.reason = BeamSelection::Reason::kStride;
+  }
+  return selection;
+}
+
+const char* BeamSelectionReasonName(BeamSelection::Reason reason) {
+  switch (reason) {
+    case BeamSelection::Reason::kAll:
+      return "all";
+    case BeamSelection::Reason::kStride:
+      return "beam_stride";
+    case BeamSelection::Reason::kMaxBeams:
+      return "max_beams";
+  }
+  return "all";
+}
+
 std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& options) {
+  const BeamSelection selection = SelectBeams(scan.size(), options);
   std::vector<Beam> beams;
+  beams.reserve(selection.count);
   const double max_cells = options.max_range_m * options.cells_per_m;
-  for (std::size_t i = 0; i < scan.size() && beams.size() < options.max_beams;
-       i += options.beam_stride) {
+  for (std::size_t k = 0; k < selection.count; ++k) {
+    const std::size_t i = selection.first + k * selection.stride;
     Beam beam;
     beam.angle_rad = scan.BeamAngle(i);
     const double r = scan.ranges_m[i];

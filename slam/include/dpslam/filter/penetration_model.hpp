@@ -53,8 +53,34 @@ struct Beam {
   bool max_range = false;    // no return (NaN, <= 0, or at/beyond max range): free space only
 };
 
-// Picks the beams the filter uses (beam_stride, max_beams) and converts ranges to cells.
-// "No return" readings (LaserScan::IsNoReturn, or >= max_range_m) become max-range beams.
+// Which beams of a scan the filter uses: indices first, first + stride, ... (count of them).
+struct BeamSelection {
+  enum class Reason {
+    kAll,       // the scan has at most max_beams beams and beam_stride is 1: every beam
+    kStride,    // beam_stride alone thins the scan
+    kMaxBeams,  // more beams than max_beams: the stride is chosen from the count
+  };
+  std::size_t scan_beams = 0;
+  std::size_t first = 0;
+  std::size_t stride = 1;
+  std::size_t count = 0;
+  Reason reason = Reason::kAll;
+  std::size_t last() const { return count == 0 ? 0 : first + (count - 1) * stride; }
+  bool operator==(const BeamSelection&) const = default;
+};
+
+// The beams of a scan of `scan_beams` beams the filter uses: the whole field of view at an even
+// stride, the smallest stride >= beam_stride that leaves at most max_beams beams (so
+// floor((n - 1) / max_beams) + 1 for n > max_beams), starting at the first beam. The last beam
+// is used whenever the stride divides n - 1 (181, 361, 541, 721, 1081 beams); else the last used
+// beam lies less than a stride before it (360 beams at stride 2: 0, 2, ..., 358).
+BeamSelection SelectBeams(std::size_t scan_beams, const LaserModelOptions& options);
+
+// "all", "beam_stride" or "max_beams" (run.json and `dpslam info`).
+const char* BeamSelectionReasonName(BeamSelection::Reason reason);
+
+// The beams SelectBeams picks, with ranges in cells. "No return" readings
+// (LaserScan::IsNoReturn, or >= max_range_m) become max-range beams.
 std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& options);
 
 // The laser mounting (robot_T_laser, metres and radians) the filter uses for `scan`: the log's

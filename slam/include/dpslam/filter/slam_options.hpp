@@ -31,8 +31,12 @@ struct LaserModelOptions {
   // seed 1: ATE 0.123 m at the exit, 0.018 m at the middle). Default: the middle of the
   // chord, which is unbiased for a surface anywhere in the cell.
   bool score_at_cell_exit = false;
-  std::size_t max_beams = 180;        // beams used per scan (the first max_beams after striding)
-  std::size_t beam_stride = 1;        // use every beam_stride-th beam
+  // Beams used per scan (SelectBeams): a scan with more beams than max_beams is thinned evenly
+  // over its whole field of view, with the smallest stride that leaves at most max_beams; the
+  // released code's 180 is its 181-beam scan less the last beam, so the default is 181: a
+  // 1-degree scan is used whole, a 0.5-degree one (361 beams) every second beam.
+  std::size_t max_beams = 181;
+  std::size_t beam_stride = 1;  // use at least every beam_stride-th beam
   // Laser mounting (robot_T_laser). With mounting_from_log, a scan whose log states its
   // mounting (LaserScan::has_mounting; CARMEN `PARAM robot_frontlaser_offset`) uses the log's
   // robot_T_laser, and laser_x_m/_y_m/_yaw_rad are only the fallback for logs that state
