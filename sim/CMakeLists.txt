@@ -3,6 +3,7 @@
 add_library(dpslam_sim
   src/scenario.cpp
   src/scenes.cpp
+  src/semireal.cpp
   src/simulation_output.cpp
   src/simulator.cpp
   src/version.cpp

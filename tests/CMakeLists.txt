@@ -62,7 +62,7 @@ add_dependencies(eval_cli_test dpslam)
 
 dpslam_add_test(sim_test
   SOURCES sim/kinematics_test.cpp sim/laser_test.cpp sim/odometry_test.cpp sim/events_test.cpp
-          sim/determinism_test.cpp sim/world_scenario_test.cpp
+          sim/determinism_test.cpp sim/world_scenario_test.cpp sim/semireal_test.cpp
   LIBS dpslam::sim)
 dpslam_add_test(sim_scenario_test
   SOURCES sim/simulate_scenario_test.cpp

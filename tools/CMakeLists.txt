@@ -38,6 +38,11 @@ target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpsla
                                      nlohmann_json::nlohmann_json dpslam_slam_config)
 dpslam_set_warnings(dpslam)
 
+# Semi-real logs from corrected CARMEN logs (issue 11): real scans, synthetic odometry.
+add_executable(dpslam_make_semireal semireal/make_semireal_log.cpp)
+target_link_libraries(dpslam_make_semireal PRIVATE dpslam::sim CLI11::CLI11 fmt::fmt)
+dpslam_set_warnings(dpslam_make_semireal)
+
 # Benchmarks (Google Benchmark); numbers go to BENCHMARKS.md, never into tests (DESIGN.md 7).
 if(DPSLAM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,0 +1,114 @@
+// Semi-real logs (dpsim/semireal.hpp): the synthetic odometry's biases and noise, determinism,
+// and a semi-real log of the ACES building read back.
+
+#include "dpsim/semireal.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <vector>
+
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
+
+namespace dpsim {
+namespace {
+
+// A square of 4 x 2 m legs in 0.1 m steps, turning 90 degrees in 0.3 rad steps at the corners.
+std::vector<Pose2> SquarePath() {
+  std::vector<Pose2> path{{0.0, 0.0, 0.0}};
+  for (int leg = 0; leg < 4; ++leg) {
+    for (int i = 0; i < 20; ++i) path.push_back(path.back() * Pose2{0.1, 0.0, 0.0});
+    const double quarter = std::numbers::pi / 2.0;
+    for (double turned = 0.0; turned < quarter - 1e-9; turned += 0.3) {
+      path.push_back(path.back() * Pose2{0.0, 0.0, std::min(0.3, quarter - turned)});
+    }
+  }
+  return path;
+}
+
+TEST(SyntheticOdometry, WithoutNoiseScalesEveryMotion) {
+  const std::vector<Pose2> truth = SquarePath();
+  SyntheticOdometryOptions options;
+  options.scale_error = 0.05;
+  options.turn_error = -0.03;
+  options.noise_m = 0.0;
+  options.noise_rad = 0.0;
+  const std::vector<Pose2> odometry = SyntheticOdometry(truth, options);
+  ASSERT_EQ(odometry.size(), truth.size());
+  EXPECT_EQ(odometry[0], truth[0]);
+  for (std::size_t k = 1; k < truth.size(); ++k) {
+    const Pose2 t = dpslam::Between(truth[k - 1], truth[k]);
+    const Pose2 o = dpslam::Between(odometry[k - 1], odometry[k]);
+    ASSERT_NEAR(o.x, 1.05 * t.x, 1e-9) << k;
+    ASSERT_NEAR(o.y, 1.05 * t.y, 1e-9) << k;
+    ASSERT_NEAR(o.theta, 0.97 * t.theta, 1e-9) << k;
+  }
+}
+
+TEST(SyntheticOdometry, DriftTurnsPerMetre) {
+  std::vector<Pose2> line{{0.0, 0.0, 0.0}};
+  for (int i = 0; i < 100; ++i) line.push_back(line.back() * Pose2{0.1, 0.0, 0.0});
+  SyntheticOdometryOptions options;
+  options.scale_error = 0.0;
+  options.turn_error = 0.0;
+  options.drift_rad_per_m = 0.01;
+  options.noise_m = 0.0;
+  options.noise_rad = 0.0;
+  EXPECT_NEAR(SyntheticOdometry(line, options).back().theta, 0.1, 1e-9);  // 10 m
+}
+
+TEST(SyntheticOdometry, NoiseGrowsWithTheSquareRootOfDistanceAndIsSeeded) {
+  std::vector<Pose2> line{{0.0, 0.0, 0.0}};
+  for (int i = 0; i < 4000; ++i) line.push_back(line.back() * Pose2{0.1, 0.0, 0.0});
+  SyntheticOdometryOptions options;
+  options.scale_error = 0.0;
+  options.turn_error = 0.0;
+  options.noise_m = 0.02;
+  options.noise_rad = 0.0;
+  const std::vector<Pose2> odometry = SyntheticOdometry(line, options);
+  double sum_sq = 0.0;
+  for (std::size_t k = 1; k < odometry.size(); ++k) {
+    const double error = dpslam::Between(odometry[k - 1], odometry[k]).x - 0.1;
+    sum_sq += error * error;
+  }
+  const double sigma = std::sqrt(sum_sq / 4000.0);
+  EXPECT_NEAR(sigma, 0.02 * std::sqrt(0.1), 0.1 * 0.02 * std::sqrt(0.1));
+  EXPECT_EQ(SyntheticOdometry(line, options), odometry);
+  options.seed = 2;
+  EXPECT_NE(SyntheticOdometry(line, options), odometry);
+}
+
+TEST(SemiRealLog, AcesReadsBackWithItsScansTruthAndOdometry) {
+  const std::filesystem::path aces =
+      std::filesystem::path(DPSLAM_SHARED_DATA_DIR) / "carmen/aces-corrected.log.gz";
+  if (!std::filesystem::exists(aces)) GTEST_SKIP() << "no " << aces;
+  const auto dir = std::filesystem::temp_directory_path() / "dpsim_semireal_test";
+  SemiRealOptions options;
+  const SemiRealSummary summary = WriteSemiRealLog(aces, dir, options);
+  EXPECT_EQ(summary.scans, 440u);
+  EXPECT_GT(summary.odometry_end_error_m, 0.5);  // 2 % biases over the building's loops
+  const dpslam::Trajectory truth = dpslam::ReadTum(dir / "truth.tum");
+  const dpslam::Trajectory odometry = dpslam::ReadTum(dir / "odometry.tum");
+  ASSERT_EQ(truth.size(), 440u);
+  ASSERT_EQ(odometry.size(), 440u);
+  auto reader = dpslam::OpenLog(dir / "log.clf");
+  std::size_t k = 0;
+  while (std::optional<dpslam::LaserScan> scan = dpslam::NextScan(*reader)) {
+    ASSERT_LT(k, truth.size());
+    EXPECT_EQ(scan->size(), 180u);
+    EXPECT_TRUE(scan->has_mounting);  // the input's PARAM robot_frontlaser_offset 0.0
+    EXPECT_DOUBLE_EQ(scan->stamp.ipc_timestamp_s, static_cast<double>(k));
+    EXPECT_NEAR(scan->odom_T_robot.x, odometry[k].pose.x, 1e-6);
+    EXPECT_NEAR(scan->odom_T_robot.y, odometry[k].pose.y, 1e-6);
+    ++k;
+  }
+  EXPECT_EQ(k, 440u);
+  EXPECT_NEAR(odometry[0].pose.x, truth[0].pose.x, 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dpsim
