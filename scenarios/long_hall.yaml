@@ -13,7 +13,7 @@ route:
   waypoints: [[8, 7], [72, 7], [72, 43], [8, 43]]
   laps: 1
   speed_mps: 0.5
-# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/long_hall.yaml --seed 1001`
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/long_hall.yaml --sim-seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
 slam:

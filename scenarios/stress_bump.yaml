@@ -16,7 +16,7 @@ events:
   - {kind: bump, time_s: 20, magnitude: 0.15, direction_deg: 90, turn_deg: 8}
   - {kind: bump, time_s: 60, magnitude: 0.2, direction_deg: -120, turn_deg: -5}
 event_rates: {bump_per_m: 0.02}
-# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --sim-seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md). outlier_*: the
 # rare-event mixture of the motion model (slam/include/dpslam/slam_options.hpp): a quarter of

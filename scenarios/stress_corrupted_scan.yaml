@@ -16,7 +16,7 @@ events:
   - {kind: corrupted_scan, time_s: 10, magnitude: 1.0}
   - {kind: corrupted_scan, time_s: 40, magnitude: 0.5}
 event_rates: {corrupted_scan_per_m: 0.05}
-# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --sim-seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
 slam:

@@ -16,7 +16,7 @@ events:
   - {kind: encoder_spike, time_s: 25, wheel: left, magnitude: 400}
   - {kind: encoder_spike, time_s: 70, wheel: right, magnitude: -300}
 event_rates: {encoder_spike_per_m: 0.05}
-# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --sim-seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md). outlier_*: the
 # rare-event mixture of the motion model (slam/include/dpslam/slam_options.hpp): a quarter of

@@ -18,7 +18,7 @@ people:
   - {path: [[7.5, 10.0], [7.5, 12.3]], speed_mps: 0.6, radius_m: 0.22, start_time_s: 50}
   - {path: [[15.6, 3], [15.6, 11]], speed_mps: 1.0, radius_m: 0.22, start_time_s: 5}
   - {path: [[0.35, 5.5], [0.35, 12]], speed_mps: 0.7, radius_m: 0.2}
-# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --sim-seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
 slam:

@@ -17,7 +17,7 @@ events:
   - {kind: wheel_slip, time_s: 50, wheel: right, duration_s: 0.5, magnitude: 0.8}
   - {kind: wheel_slip, time_s: 80, wheel: left, duration_s: 2.0, magnitude: 0.3}
 event_rates: {wheel_slip_per_m: 0.05}
-# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --sim-seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md). outlier_*: the
 # rare-event mixture of the motion model (slam/include/dpslam/slam_options.hpp): a quarter of

@@ -13,7 +13,7 @@ commands:
   - {v: 0.5, w: 0.0, duration_s: 4}
   - {v: 0.2, w: 0.8, duration_s: 2}
   - {v: 0.4, w: 0.0, duration_s: 2}
-# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/tiny_room.yaml --seed 1001`
+# slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/tiny_room.yaml --sim-seed 1001`
 # with --inflate 2; laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m: the simulated
 # laser's 0.015 m noise plus a cell of quantisation (scenarios/README.md).
 slam:

@@ -128,3 +128,9 @@ dpslam_add_test(slam_golden_output_test
   LIBS dpslam::slam)
 target_compile_definitions(slam_golden_output_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(slam_golden_output_test dpslam)
+
+# The command-line convention of every verb, and usage errors (tools/cli/command_line.hpp).
+dpslam_add_test(cli_convention_test
+  SOURCES tools/cli_convention_test.cpp)
+target_compile_definitions(cli_convention_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(cli_convention_test dpslam)

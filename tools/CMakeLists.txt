@@ -19,6 +19,7 @@ dpslam_set_warnings(dpslam_slam_config)
 
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
+  cli/command_line.cpp
   cli/eval_job.cpp
   cli/eval_report.cpp
   cli/main.cpp

@@ -53,7 +53,7 @@ TEST(EvalCliTest, FixturesGiveTheKnownNumbers) {
   const CommandRun run = RunDpslam("eval --estimate " + kData + "estimate.tum --truth " + kData +
                             "truth.tum --odometry " + kData + "odometry.tum --relations " + kData +
                             "perturbed.relations --map " + kData + "map.yaml --truth-map " +
-                            kData + "world.yaml --json " + json_path.string());
+                            kData + "world.yaml -o " + json_path.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("ate_rmse_m"), std::string::npos);
   EXPECT_NE(run.output.find("matched 181 truth poses (181 exact, 0 interpolated)"),
@@ -91,7 +91,7 @@ TEST(EvalCliTest, FixturesGiveTheKnownNumbers) {
 TEST(EvalCliTest, KeysFollowTheInputsGiven) {
   const std::filesystem::path relations_json = TempJson("relations");
   ASSERT_EQ(RunDpslam("eval --quiet --estimate " + kData + "truth.tum --relations " + kData +
-                      "truth.relations --json " + relations_json.string())
+                      "truth.relations -o " + relations_json.string())
                 .exit_code,
             0);
   const nlohmann::json r = ReadJson(relations_json);
@@ -103,7 +103,7 @@ TEST(EvalCliTest, KeysFollowTheInputsGiven) {
 
   const std::filesystem::path truth_json = TempJson("truth");
   ASSERT_EQ(RunDpslam("eval --quiet --estimate " + kData + "truth.tum --truth " + kData +
-                      "truth.tum --json " + truth_json.string())
+                      "truth.tum -o " + truth_json.string())
                 .exit_code,
             0);
   const nlohmann::json t = ReadJson(truth_json);
@@ -150,7 +150,7 @@ TEST(EvalCliTest, CrispnessFromANativeLog) {
   const std::filesystem::path json_path = TempJson("crisp");
   const CommandRun run = RunDpslam("eval --quiet --estimate " + kData +
                                    "crisp_estimate.tum --map " + kData + "crisp_map.yaml --log " +
-                                   kData + "crisp.log --json " + json_path.string());
+                                   kData + "crisp.log -o " + json_path.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json m = ReadJson(json_path);
   EXPECT_NEAR(m["crispness_m"].get<double>(), 0.25, 1e-9);

@@ -36,7 +36,7 @@ const fs::path kScenarios = fs::path(DPSLAM_SOURCE_DIR) / "scenarios";
 TEST(SimulateCli, WritesEveryFileAndHonoursSeed) {
   const fs::path out = TempDir("dpslam_simulate_out");
   const dpslam::testing::CommandResult r = RunSimulate("'" + (kScenarios / "tiny_room.yaml").string() + "' -o '" +
-                               out.string() + "' --seed 99");
+                               out.string() + "' --sim-seed 99");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("seed 99"), std::string::npos) << r.out;
   for (const char* name : {"log.clf", "truth.tum", "odometry.tum", "events.csv", "world.pgm",

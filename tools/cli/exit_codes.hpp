@@ -7,5 +7,13 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 1;            // a file, line or field that cannot be used
 inline constexpr int kExitBadUsage = 2;            // a command line that cannot be meant
 inline constexpr int kExitExpectationsFailed = 3;  // `run`: a scenario's expect: bound failed
+// Stopped by signal N: 128 + N (SIGINT 2 -> 130, SIGTERM 15 -> 143).
+inline constexpr int kExitSignalBase = 128;
+
+// The list that ends every verb's --help.
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 ok, 1 bad input (the message names file, line and field), 2 bad usage,\n"
+    "  3 expectations failed (run: an expect: bound missed), 130 / 143 interrupted (SIGINT /\n"
+    "  SIGTERM).\n";
 
 }  // namespace dpslam::cli

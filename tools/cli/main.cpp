@@ -3,14 +3,17 @@
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
-#include "dpslam/error.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/verbs.hpp"
+#include "dpslam/error.hpp"
 
 namespace dpslam::cli {
 
@@ -19,19 +22,72 @@ int NotBuiltYet(const char* verb) {
   return kExitBadUsage;
 }
 
+namespace {
+
+// Options that were renamed; a command line that still uses one gets the new name.
+struct RenamedOption {
+  std::string_view old_name;
+  std::string_view use_instead;
+};
+constexpr RenamedOption kRenamedOptions[] = {
+    {"--seed", "--sim-seed (the simulation) or --filter-seed (the filter)"},
+    {"--slam-seed", "--filter-seed"},
+    {"--out", "-o/--output"},
+};
+
+// Levenshtein distance, for "did you mean".
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The usage error for a first argument that is no verb, naming it and the verbs.
+int UnknownVerb(const std::string& word, const std::vector<std::string>& verbs) {
+  std::string list;
+  std::string closest;
+  std::size_t closest_distance = 3;  // suggest only near misses
+  for (const std::string& verb : verbs) {
+    list += (list.empty() ? "" : ", ") + verb;
+    const std::size_t distance = EditDistance(word, verb);
+    if (distance < closest_distance) {
+      closest_distance = distance;
+      closest = verb;
+    }
+  }
+  fmt::print(stderr, "dpslam: unknown verb '{}'{}\nverbs: {} (dpslam VERB --help)\n", word,
+             closest.empty() ? "" : fmt::format(" (did you mean '{}'?)", closest), list);
+  return kExitBadUsage;
+}
+
+}  // namespace
 }  // namespace dpslam::cli
 
 int main(int argc, char** argv) {
   using namespace dpslam::cli;
-  CLI::App app{"dpslam: DP-SLAM (Eliazar & Parr) with a Box2D simulator-in-the-loop testbed"};
+  CLI::App app{"dpslam: DP-SLAM (Eliazar & Parr) with a Box2D simulator-in-the-loop testbed",
+               "dpslam"};
   app.set_version_flag("--version", std::string("dpslam ") + DPSLAM_VERSION);
   app.require_subcommand(1);
+  app.footer(kExitCodesHelp);
 
   std::vector<std::pair<CLI::App*, VerbMain>> verbs;
+  std::vector<std::string> verb_names;
   auto add = [&](VerbMain (*add_verb)(CLI::App&)) {
     const std::size_t before = app.get_subcommands({}).size();
     VerbMain run = add_verb(app);
-    verbs.emplace_back(app.get_subcommands({})[before], std::move(run));
+    CLI::App* command = app.get_subcommands({})[before];
+    verbs.emplace_back(command, std::move(run));
+    verb_names.push_back(command->get_name());
   };
   add(AddInfoVerb);
   add(AddSimulateVerb);
@@ -40,11 +96,37 @@ int main(int argc, char** argv) {
   add(AddRunVerb);
   add(AddFitMotionVerb);
 
+  if (argc == 1) {
+    fmt::print(stderr, "{}", app.help());
+    return kExitBadUsage;
+  }
+  if (argv[1][0] != '-' &&
+      std::find(verb_names.begin(), verb_names.end(), argv[1]) == verb_names.end()) {
+    return UnknownVerb(argv[1], verb_names);
+  }
+  for (int i = 2; i < argc; ++i) {
+    for (const RenamedOption& renamed : kRenamedOptions) {
+      if (argv[i] == renamed.old_name) {
+        fmt::print(stderr, "dpslam {}: {} was renamed: use {} (dpslam {} --help)\n", argv[1],
+                   renamed.old_name, renamed.use_instead, argv[1]);
+        return kExitBadUsage;
+      }
+    }
+  }
+
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadUsage;
+    const std::string verb = argc > 1 && argv[1][0] != '-' ? argv[1] : "";
+    const std::string who = verb.empty() ? "dpslam" : "dpslam " + verb;
+    fmt::print(stderr, "{}: {}\n({} --help shows the options)\n", who, e.what(), who);
+    return kExitBadUsage;
   }
 
   try {

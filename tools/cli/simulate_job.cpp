@@ -1,21 +1,25 @@
 #include "cli/simulate_job.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "cli/progress.hpp"
 
 namespace dpslam::cli {
 
 SimulateResult RunSimulateJob(const SimulateJob& job) {
+  return RunSimulateJob(job, dpsim::LoadScenario(job.scenario_path));
+}
+
+SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario) {
   SimulateResult result;
-  result.scenario = dpsim::LoadScenario(job.scenario_path);
+  result.scenario = std::move(scenario);
   result.seed = job.seed.value_or(result.scenario.seed);
   const double expected_s = dpsim::ExpectedDuration(result.scenario);
   ProgressLine progress("simulate (s)", static_cast<std::size_t>(std::ceil(expected_s)), job.quiet);
   result.summary = dpsim::WriteSimulation(
-      result.scenario, result.seed, job.out_dir, [&](double done_s, double) {
-        progress.Update(static_cast<std::size_t>(done_s));
-      });
+      result.scenario, result.seed, job.out_dir,
+      [&](double done_s, double) { progress.Update(static_cast<std::size_t>(done_s)); });
   progress.Finish();
   return result;
 }

@@ -26,5 +26,7 @@ struct SimulateResult {
 // Runs the job, showing a progress line (simulated seconds) on a terminal unless quiet. Throws
 // dpslam::InputError for a bad scenario or world.
 SimulateResult RunSimulateJob(const SimulateJob& job);
+// The same with the scenario of job.scenario_path already loaded.
+SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario);
 
 }  // namespace dpslam::cli

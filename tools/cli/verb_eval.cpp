@@ -4,9 +4,11 @@
 #include <fmt/core.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
+#include "cli/command_line.hpp"
 #include "cli/eval_job.hpp"
 #include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
@@ -16,41 +18,54 @@
 namespace dpslam::cli {
 
 VerbMain AddEvalVerb(CLI::App& app) {
-  CLI::App* command = app.add_subcommand(
-      "eval",
+  CLI::App* command = AddVerb(
+      app, "eval",
       "Score a trajectory against ground truth (--truth) or relations (--relations), and a map "
-      "against a truth map (--map --truth-map) or its own scans (--map --log: crispness)");
+      "against a truth map (--map --truth-map) or its own scans (--map --log: crispness); "
+      "prints a table, or the metrics as JSON",
+      "dpslam eval --estimate out/x/trajectory.tum --truth out/x/truth.tum -o out/x/metrics.json");
   auto options = std::make_shared<EvalJobOptions>();
-  auto json_path = std::make_shared<std::string>();
+  auto output_path = std::make_shared<std::filesystem::path>();
+  auto json = std::make_shared<bool>(false);
   auto quiet = std::make_shared<bool>(false);
   auto report_dir = std::make_shared<std::string>();
   auto events_path = std::make_shared<std::string>();
-  command->add_option("--estimate", options->estimate_path, "estimated trajectory (TUM)")
+  const auto file = [](CLI::Option* option) { return option->type_name("FILE"); };
+  file(command->add_option("--estimate", options->estimate_path, "estimated trajectory (TUM)"))
       ->required();
-  command->add_option("--truth", options->truth_path, "true trajectory (TUM)");
-  command->add_option("--relations", options->relations_path,
-                      "relations file (Kümmerle et al. 2009: t1 t2 x y z roll pitch yaw)");
-  command->add_option("--odometry", options->odometry_path,
-                      "raw odometry trajectory (TUM), for the odometry ATE and drift");
-  command->add_option("--map", options->map_path, "estimated map (map_server YAML)");
-  command->add_option("--truth-map", options->truth_map_path,
-                      "ground-truth raster (map_server YAML)");
-  command->add_option("--log", options->log_path,
-                      "the log the map was built from: the crispness of --map, and with --truth and "
-                      "--truth-map the walls the laser saw (map recall)");
-  command->add_option("--json", *json_path, "write the metrics to this JSON file");
-  command->add_option("--loop-radius", options->loop_closure.revisit_radius_m,
-                      "loop closure: revisit radius in metres")
-      ->capture_default_str();
-  command->add_option("--loop-min-travel", options->loop_closure.min_travel_m,
-                      "loop closure: metres of travel between the two visits")
-      ->capture_default_str();
-  command->add_option("--report", *report_dir,
-                      "also write DIR/report.html and its pictures (DIR must exist)");
-  command->add_option("--events", *events_path,
-                      "the simulator's events.csv, marked on the error plot of --report");
-  command->add_flag("--quiet", *quiet, "print no table");
-  return [options, json_path, quiet, report_dir, events_path]() {
+  file(command->add_option("--truth", options->truth_path,
+                           WithDefault("true trajectory (TUM)", "none")));
+  file(command->add_option(
+      "--relations", options->relations_path,
+      WithDefault("relations file (Kümmerle et al. 2009: t1 t2 x y z roll pitch yaw)", "none")));
+  file(command->add_option(
+      "--odometry", options->odometry_path,
+      WithDefault("raw odometry trajectory (TUM), for the odometry ATE and drift", "none")));
+  file(command->add_option("--map", options->map_path,
+                           WithDefault("estimated map (map_server YAML)", "none")));
+  file(command->add_option("--truth-map", options->truth_map_path,
+                           WithDefault("ground-truth raster (map_server YAML)", "none")));
+  file(command->add_option(
+      "--log", options->log_path,
+      WithDefault("the log the map was built from: the crispness of --map, and with --truth and "
+                  "--truth-map the walls the laser saw (map recall)",
+                  "none")));
+  AddOutputFile(*command, *output_path, "write the metrics to this JSON file", "none");
+  command->add_flag("--json", *json, "print the metrics as JSON instead of the table");
+  AddNumber(*command, "--loop-radius", options->loop_closure.revisit_radius_m,
+            "loop closure: revisit radius in metres", "M", NumberAbove(0.0, false));
+  AddNumber(*command, "--loop-min-travel", options->loop_closure.min_travel_m,
+            "loop closure: metres of travel between the two visits", "M", NumberAbove(0.0, true));
+  command
+      ->add_option(
+          "--report", *report_dir,
+          WithDefault("also write DIR/report.html and its pictures (DIR must exist)", "no report"))
+      ->type_name("DIR");
+  file(command->add_option(
+      "--events", *events_path,
+      WithDefault("the simulator's events.csv, marked on the error plot of --report", "none")));
+  AddQuiet(*command, *quiet, "print no table");
+  return [options, output_path, json, quiet, report_dir, events_path]() {
     if (!events_path->empty() && report_dir->empty()) {
       fmt::print(stderr, "dpslam eval: --events needs --report\n");
       return kExitBadUsage;
@@ -63,8 +78,12 @@ VerbMain AddEvalVerb(CLI::App& app) {
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);
     }
-    if (!*quiet) fmt::print("{}", FormatMetricsTable(result));
-    if (!json_path->empty()) WriteFileAtomically(*json_path, MetricsToJson(result.metrics));
+    if (*json) {
+      fmt::print("{}", MetricsToJson(result.metrics));
+    } else if (!*quiet) {
+      fmt::print("{}", FormatMetricsTable(result));
+    }
+    if (!output_path->empty()) WriteFileAtomically(*output_path, MetricsToJson(result.metrics));
     if (!report_dir->empty()) {
       RunReportOptions report;
       report.facts.emplace_back("estimate", options->estimate_path.string());

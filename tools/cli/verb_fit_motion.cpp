@@ -1,20 +1,25 @@
-// `dpslam fit-motion LOG --truth TRUTH.tum [--gate-m M] [--gate-rad R] [--inflate K]`: fits the
-// DP-SLAM motion model (DESIGN.md section 5) to a log and its ground truth and prints a YAML
-// `motion:` block for a scenario's `slam:` block or `dpslam map --config`.
+// `dpslam fit-motion LOG --truth TRUTH.tum [--gate-m M] [--gate-rad R] [--inflate K] [-o FILE]`:
+// fits the DP-SLAM motion model (DESIGN.md section 5) to a log and its ground truth and prints a
+// YAML `motion:` block for a scenario's `slam:` block or `dpslam map --config`.
 
 #include <fmt/core.h>
 
+#include <filesystem>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/progress.hpp"
 #include "cli/verbs.hpp"
 #include "dpeval/motion_fit.hpp"
 #include "dpeval/trajectory_metrics.hpp"
 #include "dpslam/error.hpp"
-#include "dpslam/io/log_io.hpp"
 #include "dpslam/filter/slam_options.hpp"
+#include "dpslam/io/atomic_file.hpp"
+#include "dpslam/io/log_io.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 
 namespace dpslam::cli {
@@ -26,17 +31,18 @@ struct FitMotionArgs {
   FilterOptions gate;  // gate_distance_m, gate_angle_rad: the filter's defaults
   double cells_per_m = LaserModelOptions{}.cells_per_m;
   double inflate = 1.0;
+  std::filesystem::path output;  // empty: stdout
+  bool quiet = false;
 };
 
 int RunFitMotion(const FitMotionArgs& args) {
-  if (!(args.inflate > 0.0)) throw std::invalid_argument("--inflate must be positive");
-  if (!(args.cells_per_m > 0.0)) throw std::invalid_argument("--cells-per-m must be positive");
   const Trajectory truth = ReadTum(args.truth);
   std::unique_ptr<LogReader> reader = OpenLog(args.log);
   std::vector<Pose2> odometry_poses, truth_poses;
   std::size_t scans = 0, skipped = 0;
+  ProgressLine progress("fit-motion", 0, args.quiet);
   while (std::optional<LaserScan> scan = NextScan(*reader)) {
-    ++scans;
+    progress.Update(++scans);
     const std::optional<Pose2> true_pose =
         scan->has_odometry ? dpeval::PoseAt(truth, scan->stamp.ipc_timestamp_s) : std::nullopt;
     if (!true_pose) {
@@ -46,6 +52,7 @@ int RunFitMotion(const FitMotionArgs& args) {
     odometry_poses.push_back(scan->odom_T_robot);
     truth_poses.push_back(*true_pose);
   }
+  progress.Finish();
   const std::vector<dpeval::MotionPair> pairs =
       dpeval::GatedMotionPairs(odometry_poses, truth_poses, args.gate.gate_distance_m,
                                args.gate.gate_angle_rad, args.cells_per_m);
@@ -58,18 +65,20 @@ int RunFitMotion(const FitMotionArgs& args) {
   options.sigma_scale = args.inflate;
   const dpeval::MotionFitResult fit = dpeval::FitMotionModel(pairs, options);
   const MotionModelOptions& m = fit.model;
-  fmt::print("# dpslam fit-motion {} --truth {}\n", args.log, args.truth);
-  fmt::print(
-      "# {} steps from {} scans ({} without odometry or truth), gate {} m / {} rad,\n"
-      "# {} cells per m, deviations and floors x {}\n",
-      fit.pairs, scans, skipped, args.gate.gate_distance_m, args.gate.gate_angle_rad,
-      args.cells_per_m, args.inflate);
-  fmt::print(
-      "# residual RMS after the means: C {:.4g} cells, D {:.4g} cells, T {:.4g} rad;\n"
-      "# RMS of residual/sigma before scaling: C {:.3g}, D {:.3g}, T {:.3g}\n",
-      fit.residual_rms.c_cells, fit.residual_rms.d_cells, fit.residual_rms.t_rad,
-      fit.consistency.c_cells, fit.consistency.d_cells, fit.consistency.t_rad);
-  fmt::print("motion:\n");
+  std::string text;
+  const auto out = std::back_inserter(text);
+  fmt::format_to(out, "# dpslam fit-motion {} --truth {}\n", args.log, args.truth);
+  fmt::format_to(out,
+                 "# {} steps from {} scans ({} without odometry or truth), gate {} m / {} rad,\n"
+                 "# {} cells per m, deviations and floors x {}\n",
+                 fit.pairs, scans, skipped, args.gate.gate_distance_m, args.gate.gate_angle_rad,
+                 args.cells_per_m, args.inflate);
+  fmt::format_to(out,
+                 "# residual RMS after the means: C {:.4g} cells, D {:.4g} cells, T {:.4g} rad;\n"
+                 "# RMS of residual/sigma before scaling: C {:.3g}, D {:.3g}, T {:.3g}\n",
+                 fit.residual_rms.c_cells, fit.residual_rms.d_cells, fit.residual_rms.t_rad,
+                 fit.consistency.c_cells, fit.consistency.d_cells, fit.consistency.t_rad);
+  fmt::format_to(out, "motion:\n");
   const std::pair<const char*, double> keys[] = {{"mean_c_d", m.mean_c_d},
                                                  {"mean_c_t", m.mean_c_t},
                                                  {"mean_d_d", m.mean_d_d},
@@ -85,7 +94,12 @@ int RunFitMotion(const FitMotionArgs& args) {
                                                  {"min_sigma_c_cells", m.min_sigma_c_cells},
                                                  {"min_sigma_d_cells", m.min_sigma_d_cells},
                                                  {"min_sigma_t_rad", m.min_sigma_t_rad}};
-  for (const auto& [key, value] : keys) fmt::print("  {}: {:.5g}\n", key, value);
+  for (const auto& [key, value] : keys) fmt::format_to(out, "  {}: {:.5g}\n", key, value);
+  if (args.output.empty()) {
+    fmt::print("{}", text);
+  } else {
+    WriteFileAtomically(args.output, text);
+  }
   return kExitOk;
 }
 
@@ -93,20 +107,29 @@ int RunFitMotion(const FitMotionArgs& args) {
 
 VerbMain AddFitMotionVerb(CLI::App& app) {
   auto args = std::make_shared<FitMotionArgs>();
-  CLI::App* command = app.add_subcommand(
-      "fit-motion",
+  CLI::App* command = AddVerb(
+      app, "fit-motion",
       "Fit the motion model (means linear in d and t, deviations linear in |d| and |t| with "
-      "floors) to a log and its ground truth; prints a YAML motion: block");
-  command->add_option("log", args->log, "log (CARMEN or native, .gz allowed)")->required();
+      "floors) to a log and its ground truth; prints a YAML motion: block",
+      "dpslam fit-motion out/x/log.clf --truth out/x/truth.tum -o motion.yaml");
+  command->add_option("log", args->log, "log (CARMEN or native, .gz allowed)")
+      ->required()
+      ->type_name("LOG");
   command->add_option("--truth", args->truth, "ground-truth trajectory (TUM), e.g. truth.tum")
-      ->required();
-  command->add_option("--gate-m", args->gate.gate_distance_m,
-                      "process a scan after this much odometry motion (filter.gate_distance_m)");
-  command->add_option("--gate-rad", args->gate.gate_angle_rad,
-                      "... or this much odometry turn (filter.gate_angle_rad)");
-  command->add_option("--cells-per-m", args->cells_per_m, "grid resolution (laser.cells_per_m)");
-  command->add_option("--inflate", args->inflate,
-                      "multiply the fitted deviations and floors by this (default 1)");
+      ->required()
+      ->type_name("FILE");
+  AddNumber(*command, "--gate-m", args->gate.gate_distance_m,
+            "process a scan after this much odometry motion, metres", "M", NumberAbove(0.0, true),
+            "filter.gate_distance_m");
+  AddNumber(*command, "--gate-rad", args->gate.gate_angle_rad,
+            "... or this much odometry turn, radians", "RAD", NumberAbove(0.0, true),
+            "filter.gate_angle_rad");
+  AddNumber(*command, "--cells-per-m", args->cells_per_m, "grid resolution", "N",
+            NumberAbove(0.0, false), "laser.cells_per_m");
+  AddNumber(*command, "--inflate", args->inflate,
+            "multiply the fitted deviations and floors by this", "K", NumberAbove(0.0, false));
+  AddOutputFile(*command, args->output, "write the motion: block to this file", "stdout");
+  AddQuiet(*command, args->quiet, "no progress line");
   return [args] { return RunFitMotion(*args); };
 }
 

@@ -1,16 +1,20 @@
-// `dpslam info LOG [--json]`: what a log holds (DESIGN.md sections 2 and 3).
+// `dpslam info LOG [--json] [-o FILE]`: what a log holds (DESIGN.md sections 2 and 3).
 
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
+#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/log_summary.hpp"
 
 namespace dpslam::cli {
@@ -19,6 +23,7 @@ namespace {
 struct InfoOptions {
   std::string log;
   std::string format = "auto";
+  std::filesystem::path output;  // empty: stdout
   bool json = false;
   bool quiet = false;
 };
@@ -87,14 +92,18 @@ std::string Range(double lo, double hi, const char* format) {
   return a == b ? a : a + " to " + b;
 }
 
-void PrintText(const LogSummary& s) {
-  fmt::print("log:             {}\n", s.path.string());
-  fmt::print("format:          {}{}\n", LogFormatName(s.format), s.gzipped ? " (gzipped)" : "");
-  fmt::print("lines:           {} ({} comment, {} blank)\n", s.stats.lines, s.stats.comment_lines,
-             s.stats.blank_lines);
-  fmt::print("messages:        {}\n", Counts(s.stats.message_counts));
-  fmt::print("skipped:         {}\n", Counts(s.stats.skipped_counts));
-  fmt::print("scans:           {} ({} with odometry)\n", s.stats.scans, s.scans_with_odometry);
+std::string FormatText(const LogSummary& s) {
+  std::string text;
+  const auto out = std::back_inserter(text);
+  fmt::format_to(out, "log:             {}\n", s.path.string());
+  fmt::format_to(out, "format:          {}{}\n", LogFormatName(s.format),
+                 s.gzipped ? " (gzipped)" : "");
+  fmt::format_to(out, "lines:           {} ({} comment, {} blank)\n", s.stats.lines,
+                 s.stats.comment_lines, s.stats.blank_lines);
+  fmt::format_to(out, "messages:        {}\n", Counts(s.stats.message_counts));
+  fmt::format_to(out, "skipped:         {}\n", Counts(s.stats.skipped_counts));
+  fmt::format_to(out, "scans:           {} ({} with odometry)\n", s.stats.scans,
+                 s.scans_with_odometry);
   if (s.stats.scans > 0) {
     std::string beams;
     if (s.scans_by_beam_count.size() == 1) {
@@ -105,54 +114,63 @@ void PrintText(const LogSummary& s) {
         beams += fmt::format("{} ({} scans)", n, count);
       }
     }
-    fmt::print("beams per scan:  {}\n", beams);
-    fmt::print("field of view:   {} deg (first to last beam)\n",
-               Range(s.min_fov_deg, s.max_fov_deg, "{:.2f}"));
-    fmt::print("max range:       {} m\n", Range(s.min_max_range_m, s.max_max_range_m, "{:g}"));
-    fmt::print("readings:        {}, no return {} ({:.2f} %: NaN, inf, <= 0 or >= max range)\n",
-               s.stats.readings, s.stats.no_return_readings, 100.0 * s.no_return_share());
+    fmt::format_to(out, "beams per scan:  {}\n", beams);
+    fmt::format_to(out, "field of view:   {} deg (first to last beam)\n",
+                   Range(s.min_fov_deg, s.max_fov_deg, "{:.2f}"));
+    fmt::format_to(out, "max range:       {} m\n",
+                   Range(s.min_max_range_m, s.max_max_range_m, "{:g}"));
+    fmt::format_to(out,
+                   "readings:        {}, no return {} ({:.2f} %: NaN, inf, <= 0 or >= max range)\n",
+                   s.stats.readings, s.stats.no_return_readings, 100.0 * s.no_return_share());
   }
   if (s.has_timestamps) {
-    fmt::print("duration:        {:.3f} s (ipc timestamps {:.6f} to {:.6f})\n", s.duration_s(),
-               s.first_timestamp_s, s.last_timestamp_s);
+    fmt::format_to(out, "duration:        {:.3f} s (ipc timestamps {:.6f} to {:.6f})\n",
+                   s.duration_s(), s.first_timestamp_s, s.last_timestamp_s);
   } else {
-    fmt::print("duration:        no timestamps\n");
+    fmt::format_to(out, "duration:        no timestamps\n");
   }
-  if (s.true_poses > 0) fmt::print("true poses:      {}\n", s.true_poses);
+  if (s.true_poses > 0) fmt::format_to(out, "true poses:      {}\n", s.true_poses);
   if (s.odometry_poses > 0) {
-    fmt::print("odometry path:   {:.2f} m (from the {}, {} poses)\n", s.odometry_path_m,
-               OdometrySourceName(s.odometry_source), s.odometry_poses);
-    fmt::print(
-        "odometry box:    x {:.2f} to {:.2f} m, y {:.2f} to {:.2f} m ({:.2f} m x {:.2f} m)\n",
+    fmt::format_to(out, "odometry path:   {:.2f} m (from the {}, {} poses)\n", s.odometry_path_m,
+                   OdometrySourceName(s.odometry_source), s.odometry_poses);
+    fmt::format_to(
+        out, "odometry box:    x {:.2f} to {:.2f} m, y {:.2f} to {:.2f} m ({:.2f} m x {:.2f} m)\n",
         s.odometry_min_x_m, s.odometry_max_x_m, s.odometry_min_y_m, s.odometry_max_y_m,
         s.odometry_max_x_m - s.odometry_min_x_m, s.odometry_max_y_m - s.odometry_min_y_m);
   } else {
-    fmt::print("odometry:        none\n");
+    fmt::format_to(out, "odometry:        none\n");
   }
+  return text;
 }
 
 }  // namespace
 
 VerbMain AddInfoVerb(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
-  CLI::App* command = app.add_subcommand(
-      "info", "Summarise a log: message counts, scans, beams, range, duration, odometry path");
+  CLI::App* command = AddVerb(
+      app, "info", "Summarise a log: message counts, scans, beams, range, duration, odometry path",
+      "dpslam info ../shared/data/dpslam/loop5.log --json -o loop5_info.json");
   command->add_option("LOG", options->log, "CARMEN (.clf/.log, maybe gzipped) or DP-SLAM log")
       ->required();
-  command->add_option("--format", options->format, "Log format (default: detect from content)")
-      ->check(CLI::IsMember({"auto", "carmen", "native"}));
-  command->add_flag("--json", options->json, "Print the summary as JSON");
-  command->add_flag("--quiet", options->quiet, "No progress line");
+  command
+      ->add_option("--format", options->format,
+                   WithDefault("log format: auto, carmen or native", "auto, from the content"))
+      ->type_name("FORMAT")
+      ->check(CLI::IsMember({"auto", "carmen", "native"}).description(""));
+  command->add_flag("--json", options->json, "print the summary as JSON");
+  AddOutputFile(*command, options->output, "write the summary to this file", "stdout");
+  AddQuiet(*command, options->quiet, "no progress line");
   return [options] {
     ProgressLine progress("info", 0, options->quiet);
     const LogSummary summary =
         SummarizeLog(options->log, ParseFormat(options->format),
                      [&progress](std::size_t scans) { progress.Update(scans); });
     progress.Finish();
-    if (options->json) {
-      fmt::print("{}\n", ToJson(summary).dump(2));
+    const std::string text = options->json ? ToJson(summary).dump(2) + "\n" : FormatText(summary);
+    if (options->output.empty()) {
+      fmt::print("{}", text);
     } else {
-      PrintText(summary);
+      WriteFileAtomically(options->output, text);
     }
     return kExitOk;
   };

@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "cli/command_line.hpp"
 #include "cli/eval_job.hpp"
 #include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
@@ -31,12 +32,12 @@ namespace {
 
 // One line on the filter for the report: size, and the rare-event options when they are on.
 std::string FilterSummary(const SlamOptions& slam) {
-  std::string line = fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles,
-                                 slam.filter.Samples());
+  std::string line =
+      fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles, slam.filter.Samples());
   if (slam.motion.outlier_share > 0.0) {
-    line += fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)",
-                        slam.motion.outlier_share, slam.motion.outlier_sigma_c_cells,
-                        slam.motion.outlier_sigma_t_rad);
+    line +=
+        fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)", slam.motion.outlier_share,
+                    slam.motion.outlier_sigma_c_cells, slam.motion.outlier_sigma_t_rad);
   }
   if (slam.filter.recovery_drop > 0.0) {
     line += fmt::format("; recovery when the best log weight drops {:g} below the median",
@@ -52,8 +53,8 @@ std::vector<std::uint8_t> ReadBytes(const std::filesystem::path& path) {
 
 std::string FormatBound(const report::BoundCheck& check) {
   const std::string value = check.value ? fmt::format("{:.4g}", *check.value) : "missing";
-  return fmt::format("{} = {} (bound {} {:.4g})", check.metric, value, check.lower ? ">=" : "<=",
-                     check.bound);
+  return fmt::format("{} = {} (bound {} {:.4g})", check.metric, value,
+                     check.lower ? ">=" : "<=", check.bound);
 }
 
 }  // namespace
@@ -61,40 +62,48 @@ std::string FormatBound(const report::BoundCheck& check) {
 VerbMain AddRunVerb(CLI::App& app) {
   struct Args {
     std::string scenario;
-    std::string output;
-    std::optional<std::uint64_t> seed;
+    std::filesystem::path output;
+    std::optional<std::uint64_t> sim_seed;
     FilterOverrides overrides;
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* command = app.add_subcommand(
-      "run",
+  CLI::App* command = AddVerb(
+      app, "run",
       "Simulate a scenario, map its log with DP-SLAM, score the result against ground truth and "
-      "write DIR/report.html and DIR/metrics.json; exit 3 when an expect: bound fails");
-  command->add_option("scenario", args->scenario, "scenario file (scenarios/*.yaml)")->required();
-  command->add_option("-o,--output", args->output, "output directory")->required();
-  command->add_option("--seed", args->seed, "simulation seed (overrides the scenario's)");
-  args->overrides.AddTo(*command, "--slam-seed");
-  command->add_flag("-q,--quiet", args->quiet, "no progress lines and no summary");
+      "write DIR/report.html and DIR/metrics.json; exit 3 when an expect: bound fails",
+      "dpslam run scenarios/loop_5laps.yaml -o out/loop_5laps --sim-seed 2 --filter-seed 3");
+  command->add_option("scenario", args->scenario, "scenario file (scenarios/*.yaml)")
+      ->required()
+      ->type_name("SCENARIO.yaml");
+  AddOutputFolder(*command, args->output, "output folder");
+  AddSimSeed(*command, args->sim_seed);
+  args->overrides.AddTo(*command, "the scenario's slam: block");
+  AddQuiet(*command, args->quiet, "no progress lines and no summary");
   return [args] {
+    // The scenario and its filter options are checked before anything is simulated.
+    dpsim::Scenario scenario = dpsim::LoadScenario(args->scenario);
     const std::filesystem::path dir = args->output;
-    std::filesystem::create_directories(dir);
-
-    SimulateJob simulate;
-    simulate.scenario_path = args->scenario;
-    simulate.out_dir = dir;
-    simulate.seed = args->seed;
-    simulate.quiet = args->quiet;
-    const SimulateResult simulated = RunSimulateJob(simulate);
-    const dpsim::Scenario& scenario = simulated.scenario;
-
     MapJobOptions map;
     map.log_path = dir / "log.clf";
     map.output_dir = dir;
-    map.slam = ParseSlamConfigYaml(scenario.slam_config_yaml,
-                                   scenario.source.empty() ? args->scenario
-                                                           : scenario.source.string());
+    map.slam =
+        ParseSlamConfigYaml(scenario.slam_config_yaml,
+                            scenario.source.empty() ? args->scenario : scenario.source.string());
     args->overrides.ApplyTo(map.slam.filter);
+    if (const std::string problem = args->overrides.UsageProblem(map.slam); !problem.empty()) {
+      fmt::print(stderr, "dpslam run: {}\n", problem);
+      return kExitBadUsage;
+    }
+
+    std::filesystem::create_directories(dir);
+    SimulateJob simulate;
+    simulate.scenario_path = args->scenario;
+    simulate.out_dir = dir;
+    simulate.seed = args->sim_seed;
+    simulate.quiet = args->quiet;
+    const SimulateResult simulated = RunSimulateJob(simulate, std::move(scenario));
+
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
     const MapJobResult mapped = RunMapJob(map);
@@ -114,13 +123,14 @@ VerbMain AddRunVerb(CLI::App& app) {
     WriteFileAtomically(dir / "metrics.json", MetricsToJson(result.metrics));
 
     RunReportOptions report;
-    report.scenario_name = scenario.name;
-    report.expect = scenario.expect;
+    report.scenario_name = simulated.scenario.name;
+    report.expect = simulated.scenario.expect;
     report.events = ReadEventsCsv(dir / "events.csv");
     report.map_png = ReadBytes(dir / "map.png");
     report.facts = {
         {"scenario", args->scenario},
-        {"seed", std::to_string(simulated.seed)},
+        {"sim seed", std::to_string(simulated.seed)},
+        {"filter seed", std::to_string(map.slam.filter.seed)},
         {"simulated", fmt::format("{:.1f} s, {:.1f} m, {} scans, {} rare events",
                                   simulated.summary.simulated_s, simulated.summary.distance_m,
                                   simulated.summary.scans, simulated.summary.events)},
@@ -133,11 +143,12 @@ VerbMain AddRunVerb(CLI::App& app) {
     const report::ReportInputs inputs = MakeRunReport(result, report);
     report::WriteReportFiles(dir, inputs);
 
-    const std::vector<report::BoundCheck> checks = report::CheckBounds(result.metrics,
-                                                                       scenario.expect);
+    const std::vector<report::BoundCheck> checks =
+        report::CheckBounds(result.metrics, simulated.scenario.expect);
     const bool pass = report::AllPass(checks);
     if (!args->quiet) {
-      fmt::print("dpslam run {}: {}\n", scenario.name, pass ? "all bounds met" : "BOUNDS FAILED");
+      fmt::print("dpslam run {}: {}\n", simulated.scenario.name,
+                 pass ? "all bounds met" : "BOUNDS FAILED");
       fmt::print("  map:     {}\n", (dir / "map.png").string());
       fmt::print("  metrics: {}\n", (dir / "metrics.json").string());
       fmt::print("  report:  {}\n", (dir / "report.html").string());
