@@ -17,7 +17,9 @@ add_library(dpslam_slam
   src/filter/ancestry_map.cpp
   src/filter/filter_steps.cpp
   src/filter/motion_model.cpp
-  src/filter/particle_filter.cpp
+  src/filter/culling.cpp
+  src/filter/flat_filter.cpp
+  src/filter/parallel.cpp
   src/filter/penetration_model.cpp
   src/filter/resampler.cpp
   src/filter/slam_options.cpp

@@ -73,7 +73,6 @@ add_dependencies(sim_scenario_test dpslam)
 
 # The DP-SLAM filter (slam helper).
 add_library(dpslam_reference_filter STATIC
-  testing/reference_filter.cpp
   testing/synthetic_scans.cpp)
 target_link_libraries(dpslam_reference_filter PUBLIC dpslam::slam dpslam_testing)
 dpslam_set_warnings(dpslam_reference_filter)

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "testing/filter_equivalence.hpp"
 #include "testing/synthetic_scans.hpp"
 
@@ -24,7 +24,7 @@ FilterRun RunFilter(const std::vector<LaserScan>& scans, std::size_t threads) {
   options.filter.samples = 100;
   options.filter.seed = 11;
   options.filter.threads = threads;
-  DpSlam filter(options);
+  FlatFilter filter(options);
   FilterRun run;
   for (const LaserScan& scan : scans) {
     if (filter.ProcessScan(scan)) {
@@ -64,7 +64,7 @@ TEST(FilterDeterminismTest, SyntheticRunTracksTheTruePath) {
   SlamOptions options;
   options.filter.particles = 10;
   options.filter.samples = 100;
-  DpSlam filter(options);
+  FlatFilter filter(options);
   for (const LaserScan& scan : log.scans) filter.ProcessScan(scan);
   const auto poses = filter.EstimatedPoses();
   ASSERT_EQ(poses.size(), log.truth.size());

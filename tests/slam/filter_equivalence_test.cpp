@@ -92,11 +92,11 @@ TEST(SyntheticEquivalenceMounting, LogMountingIsUsedByBothFilters) {
   // is mapped 0.15 m further away.
   SlamOptions forced = options;
   forced.laser.mounting_from_log = false;
-  DpSlam from_log(options);
-  DpSlam from_config(forced);
+  FlatFilter from_log(options);
+  FlatFilter from_config(forced);
   from_log.ProcessScan(log.scans[0]);
   from_config.ProcessScan(log.scans[0]);
-  const auto hit_cells = [](const DpSlam& filter) {
+  const auto hit_cells = [](const FlatFilter& filter) {
     std::vector<std::pair<int, int>> cells;
     filter.Map().ForEachCellOfLineage(filter.ParticleNodes()[0],
                                       [&](int cx, int cy, const CellStats& stats) {

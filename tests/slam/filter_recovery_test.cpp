@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dpslam/filter/filter_steps.hpp"
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "testing/filter_equivalence.hpp"
 #include "testing/synthetic_scans.hpp"
 
@@ -15,10 +15,7 @@ namespace dpslam {
 namespace {
 
 TEST(CollapseDetectorTest, FiresBelowTheWindowMedianMinusTheDrop) {
-  FilterOptions options;
-  options.recovery_drop = 50.0;
-  options.recovery_window = 5;
-  CollapseDetector detector(options);
+  CollapseDetector detector(/*recovery_drop=*/50.0, /*recovery_window=*/5);
   const double recent[] = {-30.0, -40.0, -35.0, -90.0, -20.0};  // median -35
   for (int i = 0; i < 4; ++i) {
     detector.Record(recent[i]);
@@ -34,8 +31,7 @@ TEST(CollapseDetectorTest, FiresBelowTheWindowMedianMinusTheDrop) {
 }
 
 TEST(CollapseDetectorTest, ZeroDropNeverFires) {
-  FilterOptions options;  // recovery_drop 0: the released code
-  CollapseDetector detector(options);
+  CollapseDetector detector(/*recovery_drop=*/0.0, /*recovery_window=*/20);  // the released code
   for (int i = 0; i < 50; ++i) detector.Record(-10.0);
   EXPECT_FALSE(detector.Collapsed(-1e9));
 }
@@ -54,7 +50,7 @@ double FinalErrorAfterJump(bool recovery, std::size_t* recoveries) {
     options.filter.recovery_drop = 50.0;
     options.filter.recovery_window = 5;
   }
-  DpSlam filter(options);
+  FlatFilter filter(options);
   for (const LaserScan& scan : scans) {
     if (const auto stats = filter.ProcessScan(scan); stats && stats->recovery_proposals > 0) {
       ++*recoveries;

@@ -135,7 +135,7 @@ TEST(MotionModelTest, SamplesHaveTheModelsMomentsAndStreamsAreReproducible) {
   double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
   const int n = 20000;
   for (int i = 0; i < n; ++i) {
-    Random rng = Random::Stream(5, 1, StreamPurpose::kTest, static_cast<std::uint64_t>(i));
+    Random rng = Random::Stream(5, 0, 1, StreamPurpose::kTest, static_cast<std::uint64_t>(i));
     const MotionSample s = SampleMotion(dist, rng);
     const double v[3] = {s.c_cells, s.d_cells, s.t_rad};
     for (int k = 0; k < 3; ++k) {
@@ -150,9 +150,9 @@ TEST(MotionModelTest, SamplesHaveTheModelsMomentsAndStreamsAreReproducible) {
     EXPECT_NEAR(mean, means[k], 4.0 * sigmas[k] / std::sqrt(n)) << k;
     EXPECT_NEAR(sd, sigmas[k], 0.03 * sigmas[k]) << k;
   }
-  Random a = Random::Stream(9, 3, StreamPurpose::kMotion, 7);
-  Random b = Random::Stream(9, 3, StreamPurpose::kMotion, 7);
-  Random c = Random::Stream(9, 3, StreamPurpose::kMotion, 8);
+  Random a = Random::Stream(9, 0, 3, StreamPurpose::kMotion, 7);
+  Random b = Random::Stream(9, 0, 3, StreamPurpose::kMotion, 7);
+  Random c = Random::Stream(9, 0, 3, StreamPurpose::kMotion, 8);
   const auto va = a.NextU64();
   EXPECT_EQ(va, b.NextU64());
   EXPECT_NE(va, c.NextU64());

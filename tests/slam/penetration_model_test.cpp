@@ -279,9 +279,9 @@ TEST(PenetrationModelTest, PrepareBeamsTurnsNoReturnsIntoMaxRangeBeams) {
   options.max_beams = 5;
   const auto beams = PrepareBeams(scan, options);
   ASSERT_EQ(beams.size(), 5u);
-  EXPECT_FALSE(beams[0].max_range);
+  EXPECT_FALSE(beams[0].no_return);
   EXPECT_DOUBLE_EQ(beams[0].range_cells, 35.0);
-  for (int i = 1; i < 5; ++i) EXPECT_TRUE(beams[i].max_range) << i;
+  for (int i = 1; i < 5; ++i) EXPECT_TRUE(beams[i].no_return) << i;
   options.beam_stride = 2;
   EXPECT_EQ(PrepareBeams(scan, options).size(), 3u);
 }

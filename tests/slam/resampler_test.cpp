@@ -28,9 +28,9 @@ TEST(ResamplerTest, SystematicCountsAreWithinOneOfTheExpectation) {
       if (j > 0) {
         EXPECT_LT(r.kept[j - 1], r.kept[j]);
       }
-      counts[r.kept[j]] = r.children[j];
-      EXPECT_GE(r.children[j], 1u);
-      sum += r.children[j];
+      counts[r.kept[j]] = r.draws[j];
+      EXPECT_GE(r.draws[j], 1u);
+      sum += r.draws[j];
     }
     EXPECT_EQ(sum, s);
     for (std::size_t i = 0; i < w.size(); ++i) {
@@ -48,7 +48,7 @@ TEST(ResamplerTest, CapKeepsExactlyPDistinctAndAllDraws) {
   Random rng(3);
   const ResampleResult r = Resample(w, 100, 10, rng);
   EXPECT_EQ(r.kept.size(), 10u);
-  EXPECT_EQ(std::accumulate(r.children.begin(), r.children.end(), std::size_t{0}), 100u);
+  EXPECT_EQ(std::accumulate(r.draws.begin(), r.draws.end(), std::size_t{0}), 100u);
 }
 
 TEST(ResamplerTest, SingleSurvivorTakesEveryDraw) {
@@ -57,7 +57,7 @@ TEST(ResamplerTest, SingleSurvivorTakesEveryDraw) {
   const ResampleResult r = Resample(w, 40, 5, rng);
   ASSERT_EQ(r.kept.size(), 1u);
   EXPECT_EQ(r.kept[0], 2u);
-  EXPECT_EQ(r.children[0], 40u);
+  EXPECT_EQ(r.draws[0], 40u);
 }
 
 TEST(ResamplerTest, RejectsBadArguments) {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "testing/reference_filter.hpp"
 
 namespace dpslam::testing {
@@ -39,12 +39,13 @@ inline void ExpectSamePoses(const std::vector<Pose2>& a, const std::vector<Pose2
 // `recoveries` (if given) the number of iterations that drew recovery proposals.
 inline void RunEquivalence(const std::vector<LaserScan>& scans, const SlamOptions& options,
                            std::size_t* max_kept = nullptr, std::size_t* recoveries = nullptr) {
-  DpSlam library(options);
+  FlatFilter library(options);
   ReferenceFilter reference(options);
   std::size_t processed = 0;
   for (const LaserScan& scan : scans) {
+    reference.Map().ClearTouched();
     const bool lib_processed = library.ProcessScan(scan).has_value();
-    ASSERT_EQ(lib_processed, reference.ProcessScan(scan));
+    ASSERT_EQ(lib_processed, reference.ProcessScan(scan).has_value());
     if (!lib_processed) continue;
     ++processed;
     const IterationDetail& a = library.LastDetail();
@@ -62,27 +63,26 @@ inline void RunEquivalence(const std::vector<LaserScan>& scans, const SlamOption
     ASSERT_EQ(a.recovery_proposals, b.recovery_proposals) << "iteration " << it;
     if (recoveries != nullptr && a.recovery_proposals > 0) ++*recoveries;
     ASSERT_EQ(a.kept, b.kept) << "iteration " << it;
-    ASSERT_EQ(a.children, b.children) << "iteration " << it;
+    ASSERT_EQ(a.draws, b.draws) << "iteration " << it;
     if (max_kept != nullptr) *max_kept = std::max(*max_kept, a.kept.size());
     ASSERT_EQ(library.BestParticle(), reference.BestParticle());
 
-    const auto& particles = reference.particles();
+    const CopyMapBackend& copies = reference.Map();
     const auto& leaves = library.ParticleNodes();
-    ASSERT_EQ(leaves.size(), particles.size());
-    std::vector<Pose2> ref_poses;
-    for (const auto& p : particles) ref_poses.push_back(p.pose);
-    ExpectSamePoses(library.ParticlePoses(), ref_poses, "particle", it);
+    const std::size_t particles = reference.ParticleNodes().size();
+    ASSERT_EQ(leaves.size(), particles);
+    ExpectSamePoses(library.ParticlePoses(), reference.ParticlePoses(), "particle", it);
     ASSERT_EQ(library.Map().CheckInvariants(leaves), "") << "iteration " << it;
 
     // Every cell any particle read or changed: the cached view, the tree walk and the copy
     // agree for every particle.
-    for (const std::uint64_t key : reference.TouchedCells()) {
+    for (const std::uint64_t key : copies.TouchedCells()) {
       const int cx = KeyX(key), cy = KeyY(key);
-      for (std::size_t p = 0; p < particles.size(); ++p) {
-        const auto found = particles[p].map.find(key);
+      for (std::size_t p = 0; p < particles; ++p) {
+        const auto found = copies.MapOf(p).find(key);
         const CellStats* cached = library.Map().View(p, cx, cy);
         const auto walked = library.Map().SlowView(leaves[p], cx, cy);
-        if (found == particles[p].map.end()) {
+        if (found == copies.MapOf(p).end()) {
           ASSERT_EQ(cached, nullptr) << "cell " << cx << "," << cy << " particle " << p;
           ASSERT_FALSE(walked.has_value());
         } else {
@@ -98,18 +98,23 @@ inline void RunEquivalence(const std::vector<LaserScan>& scans, const SlamOption
   ExpectSamePoses(library.EstimatedPoses(), reference.EstimatedPoses(), "trajectory", 0);
   ASSERT_EQ(library.EstimatedPoses().size(), scans.size());
   // The whole map of every particle, once at the end.
-  const auto& particles = reference.particles();
-  for (std::size_t p = 0; p < particles.size(); ++p) {
+  for (std::size_t p = 0; p < reference.ParticleNodes().size(); ++p) {
+    const CopyMapBackend::CellMap& copy = reference.Map().MapOf(p);
     std::size_t cells = 0;
     library.Map().ForEachCellOfLineage(
         library.ParticleNodes()[p], [&](int cx, int cy, const CellStats& stats) {
           ++cells;
-          const auto found = particles[p].map.find(CellKey(cx, cy));
-          ASSERT_NE(found, particles[p].map.end());
+          const auto found = copy.find(CellKey(cx, cy));
+          ASSERT_NE(found, copy.end());
           ASSERT_EQ(stats, found->second);
         });
-    ASSERT_EQ(cells, particles[p].map.size()) << "particle " << p;
+    ASSERT_EQ(cells, copy.size()) << "particle " << p;
   }
+  // The map images agree too (the same OccupancyFromCells over either backend).
+  const OccupancyImage a = library.BestMap(), b = reference.BestMap();
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  ASSERT_EQ(a.pixels, b.pixels);
 }
 
 inline SlamOptions EquivalenceOptions(std::size_t particles, std::size_t samples,

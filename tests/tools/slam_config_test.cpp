@@ -14,7 +14,7 @@ TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
   base.filter.seed = 99;
   const SlamOptions o = ParseSlamConfigYaml(
       "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\n  mounting_from_log: false\nmotion:\n  mean_d_d: 1.0\n"
-      "filter:\n  particles: 7\n  samples: 70\n  cheap_passes: false\n",
+      "filter:\n  particles: 7\n  samples: 70\n  cheap_score_first: false\n",
       "test.yaml", base);
   EXPECT_EQ(o.laser.sigma_m, 0.2);
   EXPECT_EQ(o.laser.laser_x_m, 0.1);
@@ -22,7 +22,7 @@ TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
   EXPECT_EQ(o.motion.mean_d_d, 1.0);
   EXPECT_EQ(o.filter.particles, 7u);
   EXPECT_EQ(o.filter.samples, 70u);
-  EXPECT_FALSE(o.filter.cheap_passes);
+  EXPECT_FALSE(o.filter.cheap_score_first);
   EXPECT_EQ(o.filter.seed, 99u);            // kept from the base
   EXPECT_EQ(o.laser.cells_per_m, 35.0);     // default
   const auto json = SlamOptionsToJson(o);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "dpslam/io/log_io.hpp"
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 
 namespace {
 
@@ -43,7 +43,7 @@ void BM_FlatFilter(benchmark::State& state) {
   std::size_t processed = 0;
   std::size_t entries = 0;
   for (auto _ : state) {
-    dpslam::DpSlam filter(options);
+    dpslam::FlatFilter filter(options);
     for (const auto& scan : scans) filter.ProcessScan(scan);
     for (const auto& s : filter.Statistics()) total_ms += s.ms;
     processed += filter.Statistics().size();

@@ -15,7 +15,7 @@
 #include "dpslam/error.hpp"
 #include "dpslam/io/log_io.hpp"
 #include "dpslam/io/occupancy_image_io.hpp"
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 
@@ -47,7 +47,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   const double cpu_start = CpuSeconds();
 
   auto reader = OpenLog(options.log_path);
-  DpSlam filter(options.slam);
+  FlatFilter filter(options.slam);
   std::vector<LaserScan> scans;
   MapJobResult result;
   ProgressLine progress("map", options.max_scans, options.quiet);

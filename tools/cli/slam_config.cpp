@@ -92,7 +92,7 @@ const std::vector<Field>& Fields() {
         MakeField("filter", "samples", filter, &F::samples),
         MakeField("filter", "culling_passes", filter, &F::culling_passes),
         MakeField("filter", "cull_threshold", filter, &F::cull_threshold),
-        MakeField("filter", "cheap_passes", filter, &F::cheap_passes),
+        MakeField("filter", "cheap_score_first", filter, &F::cheap_score_first),
         MakeField("filter", "seed", filter, &F::seed),
         MakeField("filter", "threads", filter, &F::threads),
         MakeField("filter", "gate_distance_m", filter, &F::gate_distance_m),

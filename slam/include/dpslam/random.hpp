@@ -1,7 +1,7 @@
 #pragma once
 // Reproducible random numbers: a xoshiro256** engine seeded through splitmix64, with our own
 // uniform and Gaussian samplers (no std:: distributions), and streams derived from
-// (seed, iteration, purpose, index) so that results do not depend on the thread count.
+// (seed, level, iteration, purpose, index) so that results do not depend on the thread count.
 
 #include <cmath>
 #include <cstdint>
@@ -30,12 +30,17 @@ class Random {
     }
   }
 
-  // The stream for one (seed, iteration, purpose, index): independent of evaluation order.
-  static Random Stream(std::uint64_t seed, std::uint64_t iteration, StreamPurpose purpose,
-                       std::uint64_t index) {
+  // The stream for one (seed, level, iteration, purpose, index): independent of evaluation
+  // order. `level` is the filter level that draws (0 = the scan level, 1 = the first level of
+  // the hierarchy above it, ...), so that two levels with one seed never draw the same numbers;
+  // it is folded into the purpose word, which level 0 leaves as it is.
+  static Random Stream(std::uint64_t seed, std::uint32_t level, std::uint64_t iteration,
+                       StreamPurpose purpose, std::uint64_t index) {
+    const std::uint64_t purpose_word =
+        static_cast<std::uint64_t>(purpose) | (static_cast<std::uint64_t>(level) << 32);
     std::uint64_t key = SplitMix64(seed);
     key = SplitMix64(key ^ iteration);
-    key = SplitMix64(key ^ static_cast<std::uint64_t>(purpose));
+    key = SplitMix64(key ^ purpose_word);
     key = SplitMix64(key ^ index);
     return Random(key);
   }

@@ -26,46 +26,6 @@ void ScanGate::MarkProcessed(const LaserScan& scan) {
 
 void ScanGate::MarkSeen(const LaserScan& scan) { last_seen_ = OdometryOf(scan); }
 
-void GenerateProposals(const SlamOptions& options, std::uint64_t iteration,
-                       const std::vector<Pose2>& particle_poses,
-                       const std::vector<std::size_t>& children,
-                       const OdometryIncrement& increment, std::vector<Pose2>& poses,
-                       std::vector<std::size_t>& parents) {
-  const MotionDistribution distribution = ComputeMotionDistribution(options.motion, increment);
-  poses.clear();
-  parents.clear();
-  std::size_t k = 0;
-  for (std::size_t j = 0; j < particle_poses.size(); ++j) {
-    for (std::size_t c = 0; c < children[j]; ++c, ++k) {
-      Random rng = Random::Stream(options.filter.seed, iteration, StreamPurpose::kMotion, k);
-      const MotionSample sample = SampleMotion(distribution, rng);
-      poses.push_back(ApplyMotion(particle_poses[j], sample, options.laser.cells_per_m));
-      parents.push_back(j);
-    }
-  }
-}
-
-std::size_t AppendRecoveryProposals(const SlamOptions& options, std::uint64_t iteration,
-                                    const std::vector<Pose2>& particle_poses,
-                                    const std::vector<std::size_t>& children,
-                                    const OdometryIncrement& increment,
-                                    std::vector<Pose2>& poses, std::vector<std::size_t>& parents) {
-  MotionDistribution distribution = ComputeMotionDistribution(options.motion, increment);
-  distribution.sigma = distribution.outlier_sigma;
-  distribution.outlier_share = 0.0;
-  const std::size_t factor = options.filter.recovery_factor;
-  std::size_t k = 0;
-  for (std::size_t j = 0; j < particle_poses.size(); ++j) {
-    for (std::size_t c = 0; c < factor * children[j]; ++c, ++k) {
-      Random rng = Random::Stream(options.filter.seed, iteration, StreamPurpose::kRecovery, k);
-      const MotionSample sample = SampleMotion(distribution, rng);
-      poses.push_back(ApplyMotion(particle_poses[j], sample, options.laser.cells_per_m));
-      parents.push_back(j);
-    }
-  }
-  return k;
-}
-
 bool CollapseDetector::Collapsed(double best_log_weight) const {
   if (drop_ <= 0.0 || recent_.size() < window_) return false;
   std::vector<double> sorted(recent_.begin(), recent_.end());

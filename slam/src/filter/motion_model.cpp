@@ -64,4 +64,11 @@ Pose2 ApplyMotion(const Pose2& world_T_robot, const MotionSample& motion, double
           WrapAngle(world_T_robot.theta + motion.t_rad)};
 }
 
+MotionDistribution RecoveryDistribution(const MotionDistribution& distribution) {
+  MotionDistribution wide = distribution;
+  wide.sigma = distribution.outlier_sigma;
+  wide.outlier_share = 0.0;
+  return wide;
+}
+
 }  // namespace dpslam

@@ -26,7 +26,7 @@ std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& o
     const double r = scan.ranges_m[i];
     if (scan.IsNoReturn(i) || r >= options.max_range_m) {
       beam.range_cells = max_cells;
-      beam.max_range = true;
+      beam.no_return = true;
     } else {
       beam.range_cells = r * options.cells_per_m;
     }

@@ -79,7 +79,7 @@ ResampleResult Resample(std::span<const double> weights, std::size_t num_draws,
   for (std::size_t i = 0; i < counts.size(); ++i) {
     if (counts[i] > 0) {
       result.kept.push_back(i);
-      result.children.push_back(counts[i]);
+      result.draws.push_back(counts[i]);
     }
   }
   return result;

@@ -34,6 +34,8 @@ class AncestryMap {
  public:
   using NodeId = std::int32_t;
   static constexpr NodeId kNoNode = -1;
+  // View is safe to call from several threads at once (FilterEngine's MapBackend).
+  static constexpr bool kConcurrentViews = true;
 
   // `max_particles` bounds the particles of any epoch (the width of a cache row);
   // `prior_distance_cells` is the distance a lineage's first entry for a cell starts with.

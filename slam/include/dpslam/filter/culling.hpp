@@ -1,16 +1,39 @@
 #pragma once
-// Particle culling (paper section 7; DESIGN.md section 5): the beams are split into k
-// interleaved subsets (beam j is in subset j mod k) and proposals are scored in k passes; after
-// each pass every proposal more than `threshold` log units below the best is dropped. The cheap
-// window score runs its k passes first; the survivors are then reset and scored with the full
-// likelihood in k passes, with the same culling.
+// Particle culling (paper section 7; DESIGN.md section 5): proposals are scored in passes, each
+// over a subset of the step's beams, and after each pass every proposal more than `threshold`
+// log units below the best is dropped. The scan level splits one scan's beams into k interleaved
+// subsets (beam j in subset j mod k) and first runs its passes with the cheap window score,
+// which only filters: the survivors are reset and scored again with the full likelihood. A level
+// of the hierarchy scores a segment one scan per pass, full score only.
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
 namespace dpslam {
+
+// One beam of a step's observation: scan `scan` of the step, beam `beam` of that scan.
+struct BeamRef {
+  std::uint32_t scan = 0;
+  std::uint32_t beam = 0;
+};
+
+// The order in which a step's beams are scored, and where culling happens.
+struct CullingPlan {
+  // Run all passes with the cheap window score first, then reset the survivors' weights and run
+  // them again with the full score (the released code's QuickScore prepass).
+  bool cheap_first = false;
+  // Culling follows each pass; a beam appears in exactly one pass.
+  std::vector<std::vector<BeamRef>> passes;
+
+  // One scan of `num_beams` beams in `subsets` interleaved passes (subset p holds beams p,
+  // p + subsets, ...); passes without beams are left out.
+  static CullingPlan Interleaved(std::size_t num_beams, std::size_t subsets, bool cheap_first);
+  // A segment: pass s holds every beam of scan s, in order.
+  static CullingPlan PerScan(const std::vector<std::size_t>& beams_per_scan);
+};
 
 struct CullingStats {
   std::size_t proposals = 0;
@@ -18,47 +41,49 @@ struct CullingStats {
   std::size_t after_full = 0;   // survivors of the full passes
 };
 
-// Scores `num_proposals` proposals over `num_beams` beams. `score(i, beam, cheap)` returns the
-// (floored, positive) likelihood of one beam for proposal i; `for_each(n, body)` runs body(i)
-// for i in [0, n), possibly in parallel (each i writes only its own slot). On return
-// `log_weights[i]` is the sum of log full scores, or -infinity for a culled proposal. The result
-// does not depend on how for_each schedules the work.
+// Drops every weight more than `threshold` below the best of `log_weights` (a weight exactly
+// `threshold` below survives) and returns how many are left.
+inline std::size_t CullBelowBest(std::vector<double>& log_weights, double threshold) {
+  constexpr double kCulled = -std::numeric_limits<double>::infinity();
+  double best = kCulled;
+  for (double w : log_weights) best = w > best ? w : best;
+  std::size_t alive = 0;
+  for (double& w : log_weights) {
+    if (w < best - threshold) w = kCulled;
+    alive += w != kCulled ? 1 : 0;
+  }
+  return alive;
+}
+
+// Scores `num_proposals` proposals by `plan`. `score(i, BeamRef, cheap)` returns the (floored,
+// positive) likelihood of one beam for proposal i; `for_each(n, body)` runs body(i) for i in
+// [0, n), possibly in parallel (each i writes only its own slot). On return `log_weights[i]` is
+// the sum of the logs of proposal i's full scores in plan order, or -infinity for a culled
+// proposal. The result does not depend on how for_each schedules the work.
 template <class Score, class ForEach>
-CullingStats CullProposals(std::size_t num_proposals, std::size_t num_beams, std::size_t passes,
-                           double threshold, bool cheap_passes, Score&& score,
-                           ForEach&& for_each, std::vector<double>& log_weights) {
+CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, double threshold,
+                           Score&& score, ForEach&& for_each, std::vector<double>& log_weights) {
   constexpr double kCulled = -std::numeric_limits<double>::infinity();
   CullingStats stats;
   stats.proposals = num_proposals;
   log_weights.assign(num_proposals, 0.0);
-  if (passes == 0) passes = 1;
+  std::size_t alive = num_proposals;
 
   auto run_passes = [&](bool cheap) {
-    for (std::size_t pass = 0; pass < passes; ++pass) {
+    for (const std::vector<BeamRef>& pass : plan.passes) {
       for_each(num_proposals, [&](std::size_t i) {
         if (log_weights[i] == kCulled) return;
         double sum = log_weights[i];
-        for (std::size_t beam = pass; beam < num_beams; beam += passes) {
-          sum += std::log(score(i, beam, cheap));
-        }
+        for (const BeamRef& beam : pass) sum += std::log(score(i, beam, cheap));
         log_weights[i] = sum;
       });
-      double best = kCulled;
-      for (double w : log_weights) best = w > best ? w : best;
-      for (double& w : log_weights) {
-        if (w < best - threshold) w = kCulled;
-      }
+      alive = CullBelowBest(log_weights, threshold);
     }
   };
-  auto count_alive = [&] {
-    std::size_t n = 0;
-    for (double w : log_weights) n += w != kCulled ? 1 : 0;
-    return n;
-  };
 
-  if (cheap_passes) {
+  if (plan.cheap_first) {
     run_passes(true);
-    stats.after_cheap = count_alive();
+    stats.after_cheap = alive;
     for (double& w : log_weights) {
       if (w != kCulled) w = 0.0;  // the cheap score is a filter only, not part of the weight
     }
@@ -66,7 +91,7 @@ CullingStats CullProposals(std::size_t num_proposals, std::size_t num_beams, std
     stats.after_cheap = num_proposals;
   }
   run_passes(false);
-  stats.after_full = count_alive();
+  stats.after_full = alive;
   return stats;
 }
 

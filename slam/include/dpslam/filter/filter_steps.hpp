@@ -1,8 +1,7 @@
 #pragma once
-// The steps of one DP-SLAM iteration that do not depend on how maps are stored, shared by the
-// library filter (DpSlam) and the reference filter of the tests: the scan gate, proposal
-// generation with one random stream per proposal, weight normalisation, and the bookkeeping
-// that gives every scan fed a pose (DESIGN.md section 5).
+// Small pieces of the DP-SLAM filters around the engine (filter_engine.hpp): the scan gate, the
+// collapse detector of the recovery step, weight normalisation, and the bookkeeping that gives
+// every scan fed a pose (DESIGN.md section 5).
 
 #include <cstddef>
 #include <cstdint>
@@ -39,44 +38,13 @@ class ScanGate {
   Pose2 last_seen_;
 };
 
-// What one iteration did, in enough detail to compare two filters exactly.
-struct IterationDetail {
-  std::size_t iteration = 0;               // 0 = first scan (map initialised, no proposals)
-  std::vector<Pose2> proposal_poses;       // robot (pivot) poses, metres
-  std::vector<std::size_t> proposal_parents;  // particle index each proposal came from
-  std::vector<double> log_weights;         // -infinity for culled proposals
-  std::vector<std::size_t> kept;           // resampled proposals (increasing)
-  std::vector<std::size_t> children;       // proposals each kept particle gets next iteration
-  std::size_t after_cheap = 0;
-  std::size_t after_full = 0;
-  std::size_t recovery_proposals = 0;  // the last ones of proposal_poses (FilterOptions)
-};
-
-// Proposals for one iteration: particle j gets children[j] proposals, in particle order;
-// proposal k uses the stream (seed, iteration, kMotion, k).
-void GenerateProposals(const SlamOptions& options, std::uint64_t iteration,
-                       const std::vector<Pose2>& particle_poses,
-                       const std::vector<std::size_t>& children,
-                       const OdometryIncrement& increment, std::vector<Pose2>& poses,
-                       std::vector<std::size_t>& parents);
-
-// The recovery proposals (FilterOptions::recovery_drop), appended to `poses` and `parents`:
-// particle j gets recovery_factor x children[j], in particle order, each variable drawn around
-// the model's mean with its outlier deviation; the k-th uses the stream (seed, iteration,
-// kRecovery, k). Returns how many were appended.
-std::size_t AppendRecoveryProposals(const SlamOptions& options, std::uint64_t iteration,
-                                    const std::vector<Pose2>& particle_poses,
-                                    const std::vector<std::size_t>& children,
-                                    const OdometryIncrement& increment,
-                                    std::vector<Pose2>& poses, std::vector<std::size_t>& parents);
-
 // Tells when an iteration's scan match collapsed (FilterOptions::recovery_drop): its best log
 // weight lies more than recovery_drop below the median best of the last recovery_window
 // iterations. Never before a full window, never when recovery_drop is 0.
 class CollapseDetector {
  public:
-  explicit CollapseDetector(const FilterOptions& options)
-      : drop_(options.recovery_drop), window_(options.recovery_window) {}
+  CollapseDetector(double recovery_drop, std::size_t recovery_window)
+      : drop_(recovery_drop), window_(recovery_window) {}
   bool Collapsed(double best_log_weight) const;
   // Records an iteration's best log weight (after any recovery).
   void Record(double best_log_weight);

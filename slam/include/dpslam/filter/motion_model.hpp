@@ -49,4 +49,18 @@ MotionSample SampleMotion(const MotionDistribution& distribution, Random& rng);
 // mean heading theta + T/2 and C to its left. Metres and radians in and out.
 Pose2 ApplyMotion(const Pose2& world_T_robot, const MotionSample& motion, double cells_per_m);
 
+// The scan level's proposal sampler (FilterEngine): one motion drawn from `distribution` and
+// applied to the parent's pose.
+struct MotionSampler {
+  MotionDistribution distribution;
+  double cells_per_m = 35.0;
+  Pose2 operator()(const Pose2& parent, Random& rng) const {
+    return ApplyMotion(parent, SampleMotion(distribution, rng), cells_per_m);
+  }
+};
+
+// The recovery proposals' distribution (FilterOptions::recovery_drop): the same means, every
+// variable at its outlier deviation, no mixture.
+MotionDistribution RecoveryDistribution(const MotionDistribution& distribution);
+
 }  // namespace dpslam

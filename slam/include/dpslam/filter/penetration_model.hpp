@@ -50,7 +50,7 @@ struct BeamModel {
 struct Beam {
   double angle_rad = 0.0;
   double range_cells = 0.0;  // capped at the model's max range
-  bool max_range = false;    // no return (NaN, <= 0, or at/beyond max range): free space only
+  bool no_return = false;    // no return (NaN, <= 0, or at/beyond max range): free space only
 };
 
 // Picks the beams the filter uses (beam_stride, max_beams) and converts ranges to cells.
@@ -133,7 +133,7 @@ void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Vi
 // default differs). The start point's own cell is skipped. Not floored.
 template <class Lookup>
 double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
-                       double c, double s, double measured, double length, bool max_range) {
+                       double c, double s, double measured, double length, bool no_return) {
   double eval = 0.0;
   double through = 1.0;  // T: probability the trace got this far
   bool first = true;
@@ -153,7 +153,7 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
     }
     return true;
   });
-  if (max_range) return eval + through;
+  if (no_return) return eval + through;
   if (through == 1.0) return 0.0;
   return eval / (1.0 - through);
 }
@@ -164,10 +164,10 @@ template <class Lookup>
 double FullBeamLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
                           double c, double s, const Beam& beam) {
   const double length =
-      beam.max_range ? model.max_range_cells
+      beam.no_return ? model.max_range_cells
                      : std::min(beam.range_cells + model.trace_past_cells, model.max_range_cells);
   const double value =
-      TraceLikelihood(lookup, model, x0, y0, c, s, beam.range_cells, length, beam.max_range);
+      TraceLikelihood(lookup, model, x0, y0, c, s, beam.range_cells, length, beam.no_return);
   return std::max(model.floor, value);
 }
 
@@ -176,7 +176,7 @@ double FullBeamLikelihood(const Lookup& lookup, const BeamModel& model, double x
 template <class Lookup>
 double CheapBeamScore(const Lookup& lookup, const BeamModel& model, double x0, double y0,
                       double c, double s, const Beam& beam) {
-  if (beam.max_range) return 1.0;
+  if (beam.no_return) return 1.0;
   const double offset = std::max(0.0, beam.range_cells - model.cheap_before_cells);
   const double measured = beam.range_cells - offset;
   const double value = TraceLikelihood(lookup, model, x0 + c * offset, y0 + s * offset, c, s,
@@ -198,7 +198,7 @@ void TraceBeamUpdate(const BeamModel& model, double x0, double y0, double c, dou
       return true;
     }
     const bool last = t_exit >= length;
-    observe(cx, cy, t_exit - t_enter, !beam.max_range && last);
+    observe(cx, cy, t_exit - t_enter, !beam.no_return && last);
     return true;
   });
 }

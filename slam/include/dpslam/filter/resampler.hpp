@@ -22,7 +22,7 @@ namespace dpslam {
 
 struct ResampleResult {
   std::vector<std::size_t> kept;      // proposal indices, increasing
-  std::vector<std::size_t> children;  // draws per kept proposal, each >= 1, summing to S
+  std::vector<std::size_t> draws;  // draws per kept proposal, each >= 1, summing to S
 };
 
 // `weights` are non-negative and not all zero (need not be normalised); `num_draws` = S > 0,

@@ -78,7 +78,7 @@ struct FilterOptions {
   std::size_t samples = 0;            // S, proposals per iteration; 0 means 10 P
   std::size_t culling_passes = 9;     // k interleaved beam subsets
   double cull_threshold = 13.0;       // drop proposals this far (log units) below the best
-  bool cheap_passes = true;           // run the k passes with the cheap window score first
+  bool cheap_score_first = true;      // run the k passes with the cheap window score first
   std::uint64_t seed = 1;             // one seed drives every random stream
   std::size_t threads = 0;            // 0 means all cores; results do not depend on it
   double gate_distance_m = 0.05;      // process a scan after this much motion ...
