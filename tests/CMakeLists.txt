@@ -78,6 +78,7 @@ target_link_libraries(dpslam_reference_filter PUBLIC dpslam::slam dpslam_testing
 dpslam_set_warnings(dpslam_reference_filter)
 dpslam_add_test(slam_model_test
   SOURCES slam/penetration_model_test.cpp slam/motion_model_test.cpp slam/resampler_test.cpp
+          slam/culling_test.cpp slam/filter_steps_test.cpp
   LIBS dpslam::slam)
 dpslam_add_test(slam_ancestry_map_test
   SOURCES slam/ancestry_map_test.cpp

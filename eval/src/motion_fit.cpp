@@ -1,5 +1,7 @@
 #include "dpeval/motion_fit.hpp"
 
+#include "dpslam/filter/filter_steps.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -169,17 +171,6 @@ ComponentFit FitComponent(const std::vector<MotionPair>& pairs, double (*y_of)(c
 
 }  // namespace
 
-dpslam::MotionSample MotionBetween(const Pose2& from, const Pose2& to, double cells_per_m) {
-  dpslam::MotionSample motion;
-  motion.t_rad = dpslam::AngleDifference(to.theta, from.theta);
-  const double heading = from.theta + 0.5 * motion.t_rad;
-  const double dx = to.x - from.x;
-  const double dy = to.y - from.y;
-  motion.d_cells = (dx * std::cos(heading) + dy * std::sin(heading)) * cells_per_m;
-  motion.c_cells = (-dx * std::sin(heading) + dy * std::cos(heading)) * cells_per_m;
-  return motion;
-}
-
 std::vector<MotionPair> GatedMotionPairs(const std::vector<Pose2>& odometry,
                                          const std::vector<Pose2>& truth, double gate_distance_m,
                                          double gate_angle_rad, double cells_per_m) {
@@ -190,13 +181,9 @@ std::vector<MotionPair> GatedMotionPairs(const std::vector<Pose2>& odometry,
   if (odometry.empty()) return pairs;
   std::size_t last = 0;
   for (std::size_t i = 1; i < odometry.size(); ++i) {
-    const double moved =
-        std::hypot(odometry[i].x - odometry[last].x, odometry[i].y - odometry[last].y);
-    const double turned =
-        std::fabs(dpslam::AngleDifference(odometry[i].theta, odometry[last].theta));
-    if (moved < gate_distance_m && turned < gate_angle_rad) continue;
+    if (!dpslam::PastGate(odometry[last], odometry[i], gate_distance_m, gate_angle_rad)) continue;
     pairs.push_back({dpslam::ComputeOdometryIncrement(odometry[last], odometry[i], cells_per_m),
-                     MotionBetween(truth[last], truth[i], cells_per_m)});
+                     dpslam::MotionBetween(truth[last], truth[i], cells_per_m)});
     last = i;
   }
   return pairs;

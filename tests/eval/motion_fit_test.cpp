@@ -61,7 +61,7 @@ TEST(MotionFitTest, MotionBetweenInvertsApplyMotion) {
     const Pose2 from{xy(prng), xy(prng), angle(prng)};
     const dpslam::MotionSample motion{step(prng), step(prng), turn(prng)};
     const Pose2 to = dpslam::ApplyMotion(from, motion, kCellsPerM);
-    const dpslam::MotionSample back = dpeval::MotionBetween(from, to, kCellsPerM);
+    const dpslam::MotionSample back = dpslam::MotionBetween(from, to, kCellsPerM);
     EXPECT_NEAR(back.c_cells, motion.c_cells, 1e-9);
     EXPECT_NEAR(back.d_cells, motion.d_cells, 1e-9);
     EXPECT_NEAR(back.t_rad, motion.t_rad, 1e-12);

@@ -23,9 +23,6 @@ struct MotionPair {
   dpslam::MotionSample truth;          // C, D (cells) and T (rad) of the true motion
 };
 
-// The true motion from pivot pose `from` to `to` (metres, radians) as the model's C, D, T: the
-// inverse of dpslam::ApplyMotion (D along the mean heading from.theta + T/2, C to its left).
-dpslam::MotionSample MotionBetween(const Pose2& from, const Pose2& to, double cells_per_m);
 
 // Pairs for the scans a filter would process with this gate (dpslam::ScanGate's rule: the first
 // scan, then each scan after gate_distance_m of odometry motion or gate_angle_rad of odometry

@@ -11,12 +11,16 @@ Pose2 ScanGate::OdometryOf(const LaserScan& scan) const {
   return scan.has_odometry ? scan.odom_T_robot : last_seen_;
 }
 
+bool PastGate(const Pose2& last_processed, const Pose2& now, double gate_distance_m,
+              double gate_angle_rad) {
+  const double moved = std::hypot(now.x - last_processed.x, now.y - last_processed.y);
+  const double turned = std::fabs(AngleDifference(now.theta, last_processed.theta));
+  return moved >= gate_distance_m || turned >= gate_angle_rad;
+}
+
 bool ScanGate::ShouldProcess(const LaserScan& scan) const {
-  if (!started_) return true;
-  const Pose2 odom = OdometryOf(scan);
-  const double moved = std::hypot(odom.x - last_processed_.x, odom.y - last_processed_.y);
-  const double turned = std::fabs(AngleDifference(odom.theta, last_processed_.theta));
-  return moved >= options_.gate_distance_m || turned >= options_.gate_angle_rad;
+  return !started_ || PastGate(last_processed_, OdometryOf(scan), options_.gate_distance_m,
+                               options_.gate_angle_rad);
 }
 
 void ScanGate::MarkProcessed(const LaserScan& scan) {

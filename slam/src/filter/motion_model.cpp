@@ -64,6 +64,17 @@ Pose2 ApplyMotion(const Pose2& world_T_robot, const MotionSample& motion, double
           WrapAngle(world_T_robot.theta + motion.t_rad)};
 }
 
+MotionSample MotionBetween(const Pose2& from, const Pose2& to, double cells_per_m) {
+  MotionSample motion;
+  motion.t_rad = AngleDifference(to.theta, from.theta);
+  const double heading = from.theta + 0.5 * motion.t_rad;
+  const double dx = to.x - from.x;
+  const double dy = to.y - from.y;
+  motion.d_cells = (dx * std::cos(heading) + dy * std::sin(heading)) * cells_per_m;
+  motion.c_cells = (-dx * std::sin(heading) + dy * std::cos(heading)) * cells_per_m;
+  return motion;
+}
+
 MotionDistribution RecoveryDistribution(const MotionDistribution& distribution) {
   MotionDistribution wide = distribution;
   wide.sigma = distribution.outlier_sigma;

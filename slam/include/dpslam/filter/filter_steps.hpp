@@ -15,6 +15,11 @@
 
 namespace dpslam {
 
+// The gate rule (DESIGN.md section 5): a scan at odometry pose `now` is processed when the robot
+// moved at least gate_distance_m or turned at least gate_angle_rad since `last_processed`.
+bool PastGate(const Pose2& last_processed, const Pose2& now, double gate_distance_m,
+              double gate_angle_rad);
+
 // Decides which scans are processed: the first one, then any after gate_distance_m of travel or
 // gate_angle_rad of turn (odometry) since the last processed scan.
 class ScanGate {

@@ -49,6 +49,10 @@ MotionSample SampleMotion(const MotionDistribution& distribution, Random& rng);
 // mean heading theta + T/2 and C to its left. Metres and radians in and out.
 Pose2 ApplyMotion(const Pose2& world_T_robot, const MotionSample& motion, double cells_per_m);
 
+// The inverse of ApplyMotion: the C, D, T (cells, radians) that move `from` to `to` (metres,
+// radians), D along and C across the mean heading from.theta + T/2.
+MotionSample MotionBetween(const Pose2& from, const Pose2& to, double cells_per_m);
+
 // The scan level's proposal sampler (FilterEngine): one motion drawn from `distribution` and
 // applied to the parent's pose.
 struct MotionSampler {
