@@ -73,12 +73,12 @@ add_dependencies(sim_scenario_test dpslam)
 
 # The DP-SLAM filter (slam helper).
 add_library(dpslam_reference_filter STATIC
-  testing/reference_filter.cpp
   testing/synthetic_scans.cpp)
 target_link_libraries(dpslam_reference_filter PUBLIC dpslam::slam dpslam_testing)
 dpslam_set_warnings(dpslam_reference_filter)
 dpslam_add_test(slam_model_test
   SOURCES slam/penetration_model_test.cpp slam/motion_model_test.cpp slam/resampler_test.cpp
+          slam/culling_test.cpp slam/filter_steps_test.cpp
   LIBS dpslam::slam)
 dpslam_add_test(slam_ancestry_map_test
   SOURCES slam/ancestry_map_test.cpp
@@ -129,3 +129,9 @@ dpslam_add_test(slam_golden_output_test
   LIBS dpslam::slam)
 target_compile_definitions(slam_golden_output_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(slam_golden_output_test dpslam)
+
+# The command-line convention of every verb, and usage errors (tools/cli/command_line.hpp).
+dpslam_add_test(cli_convention_test
+  SOURCES tools/cli_convention_test.cpp)
+target_compile_definitions(cli_convention_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(cli_convention_test dpslam)

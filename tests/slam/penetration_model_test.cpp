@@ -279,10 +279,10 @@ TEST(PenetrationModelTest, PrepareBeamsTurnsNoReturnsIntoMaxRangeBeams) {
   LaserModelOptions options;
   const auto beams = PrepareBeams(scan, options);
   ASSERT_EQ(beams.size(), 6u);
-  EXPECT_FALSE(beams[0].max_range);
+  EXPECT_FALSE(beams[0].no_return);
   EXPECT_DOUBLE_EQ(beams[0].range_cells, 35.0);
-  for (int i = 1; i < 5; ++i) EXPECT_TRUE(beams[i].max_range) << i;
-  EXPECT_FALSE(beams[5].max_range);
+  for (int i = 1; i < 5; ++i) EXPECT_TRUE(beams[i].no_return) << i;
+  EXPECT_FALSE(beams[5].no_return);
   EXPECT_DOUBLE_EQ(beams[5].angle_rad, scan.BeamAngle(5));
 }
 

@@ -13,10 +13,10 @@
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
 #include "dpslam/error.hpp"
-#include "dpslam/filter/particle_filter.hpp"
 #include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/log_io.hpp"
 #include "dpslam/io/occupancy_image_io.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 
@@ -48,7 +48,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   const double cpu_start = CpuSeconds();
 
   auto reader = OpenLog(options.log_path);
-  DpSlam filter(options.slam);
+  FlatFilter filter(options.slam);
   std::vector<LaserScan> scans;
   std::map<std::size_t, std::size_t> scans_by_beam_count;
   MapJobResult result;

@@ -1,6 +1,6 @@
 // dpslam_make_semireal: a semi-real log from a corrected CARMEN log (issue 11; dpsim/semireal.hpp).
 //
-//   dpslam_make_semireal ../shared/data/carmen/aces-corrected.log.gz -o out/aces_semireal \
+//   dpslam_make_semireal ../shared/data/carmen/aces-corrected.log.gz -o out/aces_semireal
 //       [--seed 1] [--scale-error 0.02] [--turn-error -0.02] [--drift-rad-per-m 0]
 //       [--noise-m 0.005] [--noise-rad 0.005] [--period-s 1]
 //
