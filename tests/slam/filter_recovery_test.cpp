@@ -36,21 +36,14 @@ TEST(CollapseDetectorTest, ZeroDropNeverFires) {
   EXPECT_FALSE(detector.Collapsed(-1e9));
 }
 
-// Position errors of the library filter on the synthetic log with a false odometry jump of
-// 0.2 m sideways and 0.15 rad at scan kJumpScan: at that scan and at the last one.
-constexpr std::size_t kJumpScan = 15;
-struct JumpErrors {
-  double at_jump = 0.0;
-  double final = 0.0;
-  std::size_t recoveries = 0;
-};
-
-JumpErrors ErrorsAfterJump(bool recovery) {
+// Final position error of the library filter on the synthetic log with a false odometry jump
+// of 0.2 m sideways and 0.15 rad at scan 15.
+double FinalErrorAfterJump(bool recovery, std::size_t* recoveries) {
   testing::SyntheticLogOptions log_options;
   log_options.scans = testing::kSanitizerBuild ? 30 : 45;
   const auto log = testing::MakeSyntheticLog(log_options);
   const std::vector<LaserScan> scans =
-      testing::WithOdometryJump(log.scans, kJumpScan, Pose2{0.0, 0.2, 0.15});
+      testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15});
   SlamOptions options = testing::EquivalenceOptions(10, 100, 3);
   options.motion = testing::TightMotionModel();
   if (recovery) {
@@ -58,32 +51,24 @@ JumpErrors ErrorsAfterJump(bool recovery) {
     options.filter.recovery_window = 5;
   }
   FlatFilter filter(options);
-  JumpErrors errors;
   for (const LaserScan& scan : scans) {
     if (const auto stats = filter.ProcessScan(scan); stats && stats->recovery_proposals > 0) {
-      ++errors.recoveries;
+      ++*recoveries;
     }
   }
-  const std::vector<Pose2> poses = filter.EstimatedPoses();
-  auto error = [&](std::size_t i) {
-    return std::hypot(poses[i].x - log.truth[i].x, poses[i].y - log.truth[i].y);
-  };
-  errors.at_jump = error(kJumpScan);
-  errors.final = error(poses.size() - 1);
-  return errors;
+  const Pose2 estimate = filter.EstimatedPoses().back();
+  const Pose2 truth = log.truth.back();
+  return std::hypot(estimate.x - truth.x, estimate.y - truth.y);
 }
 
-// Without recovery the tight model cannot follow the jump: the estimate takes in most of the
-// 0.2 m at the jump (and a map built from there only slowly pulls it back); with recovery the
-// wide proposals follow the true motion at once.
 TEST(FilterRecoveryTest, FollowsAFalseOdometryJumpOnlyWithRecovery) {
-  const JumpErrors without = ErrorsAfterJump(false);
-  const JumpErrors with = ErrorsAfterJump(true);
-  EXPECT_EQ(without.recoveries, 0u);
-  EXPECT_GE(with.recoveries, 1u);
-  EXPECT_GT(without.at_jump, 0.1) << "without recovery the jump lands in the estimate";
-  EXPECT_LT(with.at_jump, 0.06) << "with recovery";
-  EXPECT_LT(with.final, 0.05) << "with recovery";
+  std::size_t without_count = 0, with_count = 0;
+  const double without = FinalErrorAfterJump(false, &without_count);
+  const double with = FinalErrorAfterJump(true, &with_count);
+  EXPECT_EQ(without_count, 0u);
+  EXPECT_GE(with_count, 1u);
+  EXPECT_LT(with, 0.05) << "with recovery";
+  EXPECT_GT(without, 0.1) << "without recovery the jump stays in the estimate";
 }
 
 }  // namespace

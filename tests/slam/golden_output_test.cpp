@@ -55,9 +55,9 @@ TEST(GoldenOutput, Loop5First100ScansFlatDefaultFilter) {
   const auto result = RunDpslam("map '" + testing::Loop5Path().string() + "' -o '" +
                                 dir.string() + "' --flat --max-scans 100 -q");
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  ExpectDigest(dir, "trajectory.tum", 0x97e32d02607b4fefULL);
-  ExpectDigest(dir, "map.pgm", 0xdf9624f47458e5c4ULL);
-  ExpectDigest(dir, "map.yaml", 0x5900a96cad889b6fULL);
+  ExpectDigest(dir, "trajectory.tum", 0xfd45287bb124f4f4ULL);
+  ExpectDigest(dir, "map.pgm", 0xa98a9e0cd1dd75b0ULL);
+  ExpectDigest(dir, "map.yaml", 0x7236276be1654234ULL);
   std::filesystem::remove_all(dir);
 }
 
@@ -65,9 +65,9 @@ TEST(GoldenOutput, TinyRoomScenarioFlat) {
   const auto dir = FreshDir("tiny_room");
   const auto result = RunDpslam("run scenarios/tiny_room.yaml -o '" + dir.string() + "' -q");
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  ExpectDigest(dir, "trajectory.tum", 0xd4f582d2edbeef04ULL);
-  ExpectDigest(dir, "map.pgm", 0xeec759ee097ed10eULL);
-  ExpectDigest(dir, "map.yaml", 0x39b7765a9a4aee6eULL);
+  ExpectDigest(dir, "trajectory.tum", 0x3403362ddd57ed6dULL);
+  ExpectDigest(dir, "map.pgm", 0x0b2fa3e914126cb8ULL);
+  ExpectDigest(dir, "map.yaml", 0x96348a9bc9d979d3ULL);
   std::filesystem::remove_all(dir);
 }
 

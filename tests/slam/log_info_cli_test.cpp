@@ -58,7 +58,7 @@ TEST(InfoCli, AcesSummary) {
 }
 
 TEST(InfoCli, SaysWhichBeamsTheFilterUses) {
-  // Two FLASER lines of 361 beams (0.5 degrees): the default max_beams 181 takes every second
+  // Two FLASER lines of 361 beams (0.5 degrees): the default max_beams 180 takes every second
   // beam over the whole field of view.
   const fs::path path = fs::temp_directory_path() / "dpslam_info_361_beams.clf";
   {
@@ -71,8 +71,8 @@ TEST(InfoCli, SaysWhichBeamsTheFilterUses) {
   }
   const dpslam::testing::CommandResult text = RunInfo("'" + path.string() + "'");
   ASSERT_EQ(text.exit_code, 0) << text.err;
-  EXPECT_NE(text.out.find("beams used:      181 of 361 (stride 2, beams 0 to 360): more than "
-                          "max_beams 181"),
+  EXPECT_NE(text.out.find("beams used:      180 of 361 (stride 2, beams 0 to 358): more than "
+                          "max_beams 180"),
             std::string::npos)
       << text.out;
   const dpslam::testing::CommandResult json = RunInfo("--json '" + path.string() + "'");
@@ -80,9 +80,9 @@ TEST(InfoCli, SaysWhichBeamsTheFilterUses) {
   const nlohmann::json used = nlohmann::json::parse(json.out)["beams_used_by_default"];
   ASSERT_EQ(used.size(), 1u);
   EXPECT_EQ(used[0]["scan_beams"], 361);
-  EXPECT_EQ(used[0]["used"], 181);
+  EXPECT_EQ(used[0]["used"], 180);
   EXPECT_EQ(used[0]["stride"], 2);
-  EXPECT_EQ(used[0]["last"], 360);
+  EXPECT_EQ(used[0]["last"], 358);
   EXPECT_EQ(used[0]["reason"], "max_beams");
   fs::remove(path);
 }

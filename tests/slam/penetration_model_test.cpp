@@ -290,27 +290,33 @@ TEST(PenetrationModelTest, PrepareBeamsThinsOverTheWholeFieldOfView) {
   LaserScan scan;
   scan.ranges_m.assign(361, 2.0);
   scan.angle_increment_rad = std::numbers::pi / 360.0;
-  LaserModelOptions options;  // max_beams 181
+  LaserModelOptions options;  // max_beams 180
   const auto beams = PrepareBeams(scan, options);
-  ASSERT_EQ(beams.size(), 181u);
+  ASSERT_EQ(beams.size(), 180u);  // every second beam, 0 to 358 (of 0 to 360)
   EXPECT_DOUBLE_EQ(beams.front().angle_rad, -std::numbers::pi / 2.0);
-  EXPECT_NEAR(beams.back().angle_rad, std::numbers::pi / 2.0, 1e-12);
+  EXPECT_NEAR(beams.back().angle_rad, std::numbers::pi / 2.0 - std::numbers::pi / 180.0, 1e-12);
+  options.max_beams = 181;
+  const auto all_degrees = PrepareBeams(scan, options);
+  ASSERT_EQ(all_degrees.size(), 181u);  // first and last
+  EXPECT_NEAR(all_degrees.back().angle_rad, std::numbers::pi / 2.0, 1e-12);
   for (std::size_t k = 1; k < beams.size(); ++k) {
     EXPECT_NEAR(beams[k].angle_rad - beams[k - 1].angle_rad, std::numbers::pi / 180.0, 1e-12);
   }
 }
 
 TEST(PenetrationModelTest, SelectBeamsKnownCounts) {
-  LaserModelOptions options;  // max_beams 181, beam_stride 1
+  LaserModelOptions options;  // max_beams 180, beam_stride 1
   struct Case {
     std::size_t n, stride, count, last;
     BeamSelection::Reason reason;
   };
   using R = BeamSelection::Reason;
-  for (const Case& c : {Case{180, 1, 180, 179, R::kAll}, Case{181, 1, 181, 180, R::kAll},
-                        Case{360, 2, 180, 358, R::kMaxBeams}, Case{361, 2, 181, 360, R::kMaxBeams},
-                        Case{541, 3, 181, 540, R::kMaxBeams}, Case{721, 4, 181, 720, R::kMaxBeams},
-                        Case{1081, 6, 181, 1080, R::kMaxBeams}, Case{1, 1, 1, 0, R::kAll}}) {
+  // 181 beams: the released code's 180, all but the last; the other counts thinned evenly.
+  for (const Case& c : {Case{180, 1, 180, 179, R::kAll}, Case{181, 1, 180, 179, R::kMaxBeams},
+                        Case{250, 2, 125, 248, R::kMaxBeams}, Case{360, 2, 180, 358, R::kMaxBeams},
+                        Case{361, 2, 180, 358, R::kMaxBeams}, Case{541, 3, 180, 537, R::kMaxBeams},
+                        Case{721, 4, 180, 716, R::kMaxBeams},
+                        Case{1081, 6, 180, 1074, R::kMaxBeams}, Case{1, 1, 1, 0, R::kAll}}) {
     const BeamSelection s = SelectBeams(c.n, options);
     EXPECT_EQ(s.first, 0u) << c.n;
     EXPECT_EQ(s.stride, c.stride) << c.n;
@@ -319,6 +325,10 @@ TEST(PenetrationModelTest, SelectBeamsKnownCounts) {
     EXPECT_EQ(s.reason, c.reason) << c.n;
   }
   EXPECT_EQ(SelectBeams(0, options).count, 0u);
+  options.max_beams = 181;
+  const BeamSelection whole = SelectBeams(361, options);
+  EXPECT_EQ(whole.count, 181u);
+  EXPECT_EQ(whole.last(), 360u);
   options.beam_stride = 2;
   const BeamSelection strided = SelectBeams(181, options);
   EXPECT_EQ(strided.stride, 2u);
@@ -327,8 +337,8 @@ TEST(PenetrationModelTest, SelectBeamsKnownCounts) {
 }
 
 // Property: for any count and limit, the selection starts at the first beam, keeps at most
-// max_beams, uses the smallest stride that does (so it never thins more than needed), and
-// reaches the last beam whenever the stride divides the span.
+// max_beams at an even stride, uses the smallest stride that leaves at most max_beams + 1 (so it
+// never thins more than needed), and leaves less than two strides unused at the end.
 TEST(PenetrationModelTest, SelectBeamsPropertiesOverRandomCounts) {
   std::mt19937 prng(42);
   for (int trial = 0; trial < 2000; ++trial) {
@@ -341,12 +351,12 @@ TEST(PenetrationModelTest, SelectBeamsPropertiesOverRandomCounts) {
     ASSERT_LE(s.count, options.max_beams);
     ASSERT_GE(s.stride, options.beam_stride);
     ASSERT_LT(s.last(), n);
-    ASSERT_LT(n - 1 - s.last(), s.stride);  // nothing past the last used beam but a remainder
-    if ((n - 1) % s.stride == 0) {
+    ASSERT_LT(n - 1 - s.last(), 2 * s.stride);  // the whole field of view but the end
+    if ((n - 1) % s.stride == 0 && (n - 1) / s.stride < options.max_beams) {
       ASSERT_EQ(s.last(), n - 1);
     }
     if (s.stride > options.beam_stride) {  // one less would leave too many beams
-      ASSERT_GT((n - 1) / (s.stride - 1) + 1, options.max_beams) << "thinned more than needed";
+      ASSERT_GT((n - 1) / (s.stride - 1) + 1, options.max_beams + 1) << "thinned too much";
     }
   }
 }

@@ -33,7 +33,7 @@ nlohmann::json SlamOptionsToJson(const SlamOptions& options);
 nlohmann::json BeamSelectionToJson(const BeamSelection& selection,
                                    const LaserModelOptions& options);
 
-// One line for people: "181 of 361 (stride 2, beams 0 to 360): more than max_beams 181, ...".
+// One line for people: "180 of 361 (stride 2, beams 0 to 358): more than max_beams 180, ...".
 std::string DescribeBeamSelection(const BeamSelection& selection, const LaserModelOptions& options);
 
 }  // namespace dpslam::cli

@@ -22,13 +22,14 @@ BeamSelection SelectBeams(std::size_t scan_beams, const LaserModelOptions& optio
   BeamSelection selection;
   selection.scan_beams = scan_beams;
   if (scan_beams == 0) return selection;
-  // A stride s leaves floor((n - 1) / s) + 1 beams, at most max_beams exactly when
-  // s > (n - 1) / max_beams.
+  // A stride s leaves floor((n - 1) / s) + 1 beams, at most max_beams + 1 exactly when
+  // s > (n - 1) / (max_beams + 1); one beam past max_beams is left out at the end.
   const std::size_t span = scan_beams - 1;
-  const std::size_t needed = span / options.max_beams + 1;
+  const std::size_t needed = span / (options.max_beams + 1) + 1;
   selection.stride = std::max<std::size_t>({options.beam_stride, needed, 1});
-  selection.count = span / selection.stride + 1;
-  if (needed > 1 && needed >= options.beam_stride) {
+  const std::size_t at_stride = span / selection.stride + 1;
+  selection.count = std::min(at_stride, options.max_beams);
+  if (selection.count < at_stride || (needed > 1 && needed >= options.beam_stride)) {
     selection.reason = BeamSelection::Reason::kMaxBeams;
   } else if (options.beam_stride > 1) {
     selection.reason = BeamSelection::Reason::kStride;

@@ -58,7 +58,8 @@ struct BeamSelection {
   enum class Reason {
     kAll,       // the scan has at most max_beams beams and beam_stride is 1: every beam
     kStride,    // beam_stride alone thins the scan
-    kMaxBeams,  // more beams than max_beams: the stride is chosen from the count
+    kMaxBeams,  // more beams than max_beams: the stride chosen from the count, the one beam
+                // past max_beams left out
   };
   std::size_t scan_beams = 0;
   std::size_t first = 0;
@@ -70,10 +71,11 @@ struct BeamSelection {
 };
 
 // The beams of a scan of `scan_beams` beams the filter uses: the whole field of view at an even
-// stride, the smallest stride >= beam_stride that leaves at most max_beams beams (so
-// floor((n - 1) / max_beams) + 1 for n > max_beams), starting at the first beam. The last beam
-// is used whenever the stride divides n - 1 (181, 361, 541, 721, 1081 beams); else the last used
-// beam lies less than a stride before it (360 beams at stride 2: 0, 2, ..., 358).
+// stride from the first beam, the smallest stride >= beam_stride that leaves at most
+// max_beams + 1 beams, of which at most max_beams are used. So the released code's rule, 180
+// beams of a 181-beam scan (all but the last), carries over to every count: 361 beams (0.5
+// degrees) give every second beam, 0 to 358, and 1081 every sixth, 0 to 1074. The unused end
+// is always less than two strides (the last beam is used when the count fits, e.g. 180 beams).
 BeamSelection SelectBeams(std::size_t scan_beams, const LaserModelOptions& options);
 
 // "all", "beam_stride" or "max_beams" (run.json and `dpslam info`).

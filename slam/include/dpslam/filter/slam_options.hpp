@@ -32,10 +32,9 @@ struct LaserModelOptions {
   // chord, which is unbiased for a surface anywhere in the cell.
   bool score_at_cell_exit = false;
   // Beams used per scan (SelectBeams): a scan with more beams than max_beams is thinned evenly
-  // over its whole field of view, with the smallest stride that leaves at most max_beams; the
-  // released code's 180 is its 181-beam scan less the last beam, so the default is 181: a
-  // 1-degree scan is used whole, a 0.5-degree one (361 beams) every second beam.
-  std::size_t max_beams = 181;
+  // over its whole field of view (the released code's 180 of a 181-beam scan, all but the
+  // last; a 0.5-degree scan of 361 beams every second beam).
+  std::size_t max_beams = 180;
   std::size_t beam_stride = 1;  // use at least every beam_stride-th beam
   // Laser mounting (robot_T_laser). With mounting_from_log, a scan whose log states its
   // mounting (LaserScan::has_mounting; CARMEN `PARAM robot_frontlaser_offset`) uses the log's
