@@ -20,8 +20,9 @@ struct AncestryMap::Scratch {
 };
 
 AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells)
-    : row_width_(std::max<std::size_t>(1, max_particles)),
+    : max_particles_(std::max<std::size_t>(1, max_particles)),
       prior_distance_cells_(prior_distance_cells),
+      chunk_ints_(std::max(kChunkInts, max_particles_)),
       chunks_(new std::atomic<std::int32_t*>[kMaxChunks]),
       scratch_(std::make_unique<Scratch>()) {
   for (std::size_t i = 0; i < kMaxChunks; ++i) chunks_[i].store(nullptr);
@@ -65,6 +66,36 @@ void AncestryMap::CellBounds(int& min_cx, int& min_cy, int& max_cx, int& max_cy)
   min_cy = tile_y0_ * kTileSize;
   max_cx = (tile_x0_ + tiles_w_) * kTileSize;
   max_cy = (tile_y0_ + tiles_h_) * kTileSize;
+}
+
+void AncestryMap::MoveBlock(Cell& cell, int from, int to, std::uint32_t count) {
+  const std::uint32_t block = entry_pool_.Allocate(to);
+  const Entry* old = entry_pool_.Data(from, cell.block);
+  std::copy(old, old + count, entry_pool_.Data(to, block));
+  entry_pool_.Free(from, cell.block);
+  cell.block = block;
+}
+
+std::int32_t AncestryMap::PushEntry(Cell& cell, const Entry& entry) {
+  const std::uint32_t size = cell.size;
+  if (size == 0) {
+    cell.block = entry_pool_.Allocate(0);
+  } else if (BlockClass(size + 1) != BlockClass(size)) {
+    MoveBlock(cell, BlockClass(size), BlockClass(size + 1), size);
+  }
+  cell.size = size + 1;
+  Entries(cell)[size] = entry;
+  return static_cast<std::int32_t>(size);
+}
+
+void AncestryMap::PopEntry(Cell& cell) {
+  const std::uint32_t size = cell.size - 1;
+  if (size == 0) {
+    entry_pool_.Free(0, cell.block);
+  } else if (BlockClass(size) != BlockClass(size + 1)) {
+    MoveBlock(cell, BlockClass(size + 1), BlockClass(size), size);
+  }
+  cell.size = size;
 }
 
 // --- Tree ----------------------------------------------------------------------------------
@@ -127,25 +158,26 @@ std::vector<Pose2> AncestryMap::Path(NodeId node) const {
 
 // Removes entry `index` of `cell` and its reference in the owner node's list (both by moving
 // the last element into the hole and fixing the moved element's back-pointer): O(1).
-void AncestryMap::RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index) {
-  (void)cx;
-  (void)cy;
-  const Entry removed = cell.entries[index];
+void AncestryMap::RemoveEntry(Cell& cell, std::int32_t index) {
+  Entry* entries = Entries(cell);
+  const Entry removed = entries[index];
   Node& owner = nodes_[removed.node];
   const auto last_ref = static_cast<std::int32_t>(owner.refs.size()) - 1;
   if (removed.slot != last_ref) {
     const EntryRef moved = owner.refs[last_ref];
     owner.refs[removed.slot] = moved;
-    ExistingCell(moved.cx, moved.cy).entries[moved.index].slot = removed.slot;
+    Cell& moved_cell = ExistingCell(moved.cx, moved.cy);
+    Entries(moved_cell)[moved.index].slot = removed.slot;  // may be `cell` itself: no pointer kept
   }
   owner.refs.pop_back();
-  const auto last = static_cast<std::int32_t>(cell.entries.size()) - 1;
+  const auto last = static_cast<std::int32_t>(cell.size) - 1;
+  entries = Entries(cell);
   if (index != last) {
-    cell.entries[index] = cell.entries[last];
-    const Entry& moved = cell.entries[index];
+    entries[index] = entries[last];
+    const Entry& moved = entries[index];
     nodes_[moved.node].refs[moved.slot].index = index;
   }
-  cell.entries.pop_back();
+  PopEntry(cell);
   --live_entries_;
 }
 
@@ -156,13 +188,14 @@ void AncestryMap::DropAllEntries(NodeId id) {
   std::vector<EntryRef>& refs = nodes_[id].refs;
   for (const EntryRef& ref : refs) {
     Cell& cell = ExistingCell(ref.cx, ref.cy);
-    const auto last = static_cast<std::int32_t>(cell.entries.size()) - 1;
+    Entry* entries = Entries(cell);
+    const auto last = static_cast<std::int32_t>(cell.size) - 1;
     if (ref.index != last) {
-      cell.entries[ref.index] = cell.entries[last];
-      const Entry& moved = cell.entries[ref.index];  // another node's (one entry per node)
+      entries[ref.index] = entries[last];
+      const Entry& moved = entries[ref.index];  // another node's (one entry per node)
       nodes_[moved.node].refs[moved.slot].index = ref.index;
     }
-    cell.entries.pop_back();
+    PopEntry(cell);
   }
   live_entries_ -= refs.size();
   refs.clear();
@@ -196,18 +229,19 @@ void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
       while (!nodes_[child_id].refs.empty()) {
         const EntryRef ref = nodes_[child_id].refs.back();
         Cell& cell = ExistingCell(ref.cx, ref.cy);
+        Entry* entries = Entries(cell);
         std::int32_t parent_entry = -1;
-        for (std::size_t j = 0; j < cell.entries.size(); ++j) {
-          if (cell.entries[j].node == parent_id) {
+        for (std::uint32_t j = 0; j < cell.size; ++j) {
+          if (entries[j].node == parent_id) {
             parent_entry = static_cast<std::int32_t>(j);
             break;
           }
         }
         if (parent_entry >= 0) {
-          cell.entries[parent_entry].stats = cell.entries[ref.index].stats;
-          RemoveEntry(cell, ref.cx, ref.cy, ref.index);
+          entries[parent_entry].stats = entries[ref.index].stats;
+          RemoveEntry(cell, ref.index);
         } else {
-          Entry& entry = cell.entries[ref.index];
+          Entry& entry = entries[ref.index];
           entry.node = parent_id;
           entry.slot = static_cast<std::int32_t>(nodes_[parent_id].refs.size());
           nodes_[parent_id].refs.push_back(ref);
@@ -232,35 +266,55 @@ void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
 // --- Observation cache ---------------------------------------------------------------------
 
 void AncestryMap::BeginEpoch(const std::vector<NodeId>& leaves) {
-  if (leaves.size() > row_width_) {
+  if (leaves.size() > max_particles_) {
     throw std::logic_error("AncestryMap::BeginEpoch: more particles than max_particles");
   }
+  ReleaseUnusedRowChunks();
   ++epoch_;
   leaves_ = leaves;
+  row_width_ = std::max<std::size_t>(1, leaves_.size());
+  rows_per_chunk_ = chunk_ints_ / row_width_;
   next_row_.store(0, std::memory_order_relaxed);
   top_down_.clear();
   for (std::size_t id = 0; id < nodes_.size(); ++id) {
-    if (nodes_[id].alive && nodes_[id].parent == kNoNode) top_down_.push_back(static_cast<NodeId>(id));
+    if (nodes_[id].alive && nodes_[id].parent == kNoNode)
+      top_down_.push_back(static_cast<NodeId>(id));
   }
   for (std::size_t i = 0; i < top_down_.size(); ++i) {
     for (NodeId child : nodes_[top_down_[i]].children) top_down_.push_back(child);
   }
 }
 
+// Frees the row chunks beyond twice what the recent epochs used (the high mark halves its
+// distance to the last epoch's use at every epoch, so a peak is forgotten in a few epochs).
+// Single-threaded (BeginEpoch).
+void AncestryMap::ReleaseUnusedRowChunks() {
+  const std::size_t rows = next_row_.load(std::memory_order_relaxed);
+  const std::size_t used = (rows + rows_per_chunk_ - 1) / rows_per_chunk_;
+  chunks_in_use_high_ = std::max(used, (chunks_in_use_high_ + used + 1) / 2);
+  const std::size_t keep = 2 * chunks_in_use_high_ + 1;
+  for (std::size_t chunk = keep; chunk < chunk_storage_.size(); ++chunk) {
+    chunks_[chunk].store(nullptr, std::memory_order_relaxed);
+    chunk_storage_[chunk].reset();
+  }
+  if (chunk_storage_.size() > keep) chunk_storage_.resize(keep);
+}
+
 std::int32_t* AncestryMap::RowPointer(std::uint32_t row) const {
-  const std::size_t chunk = row / kRowsPerChunk;
+  const std::size_t chunk = row / rows_per_chunk_;
   if (chunk >= kMaxChunks) throw std::length_error("AncestryMap: observation cache is full");
   std::int32_t* base = chunks_[chunk].load(std::memory_order_acquire);
   if (base == nullptr) {
     std::lock_guard<std::mutex> lock(chunk_mutex_);
     base = chunks_[chunk].load(std::memory_order_acquire);
     if (base == nullptr) {
-      chunk_storage_.emplace_back(new std::int32_t[kRowsPerChunk * row_width_]);
-      base = chunk_storage_.back().get();
+      if (chunk_storage_.size() <= chunk) chunk_storage_.resize(chunk + 1);
+      chunk_storage_[chunk] = std::make_unique_for_overwrite<std::int32_t[]>(chunk_ints_);
+      base = chunk_storage_[chunk].get();
       chunks_[chunk].store(base, std::memory_order_release);
     }
   }
-  return base + (row % kRowsPerChunk) * row_width_;
+  return base + (row % rows_per_chunk_) * row_width_;
 }
 
 // Paper section 3.3, "Building the observation cache": pass 1 registers the cell's entries by
@@ -275,14 +329,13 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
       tag = cell.cache_tag.load(std::memory_order_acquire);
       continue;
     }
-    if (!cell.cache_tag.compare_exchange_weak(tag, epoch_bits | kBuilding,
-                                              std::memory_order_acq_rel,
-                                              std::memory_order_acquire)) {
+    if (!cell.cache_tag.compare_exchange_weak(
+            tag, epoch_bits | kBuilding, std::memory_order_acq_rel, std::memory_order_acquire)) {
       continue;  // `tag` now holds the current value
     }
     const std::uint32_t row = next_row_.fetch_add(1, std::memory_order_relaxed);
     std::int32_t* out = RowPointer(row);
-    if (cell.entries.empty()) {  // a cell nobody has seen yet (Observe): every particle sees none
+    if (cell.size == 0) {  // a cell nobody has seen yet (Observe): every particle sees none
       std::fill(out, out + leaves_.size(), -1);
       cell.cache_tag.store(epoch_bits | row, std::memory_order_release);
       return out;
@@ -290,8 +343,9 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
     std::vector<std::int32_t>& scratch = scratch_->per_thread.local();
     if (scratch.size() < nodes_.size()) scratch.resize(nodes_.size());
     for (NodeId n : top_down_) scratch[n] = kUnset;
-    for (std::size_t j = 0; j < cell.entries.size(); ++j) {
-      scratch[cell.entries[j].node] = static_cast<std::int32_t>(j);
+    const Entry* entries = Entries(cell);
+    for (std::uint32_t j = 0; j < cell.size; ++j) {
+      scratch[entries[j].node] = static_cast<std::int32_t>(j);
     }
     for (NodeId n : top_down_) {
       if (scratch[n] == kUnset) {
@@ -311,15 +365,16 @@ void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cel
   std::int32_t* row = const_cast<std::int32_t*>(Row(cell));
   const std::int32_t index = row[particle];
   const NodeId node = leaves_[particle];
-  if (index >= 0 && cell.entries[index].node == node) {
-    AddObservation(cell.entries[index].stats, chord_cells, hit);
+  Entry* entries = Entries(cell);
+  if (index >= 0 && entries[index].node == node) {
+    AddObservation(entries[index].stats, chord_cells, hit);
     return;
   }
   CellStats stats =
-      StartingStats(index >= 0 ? &cell.entries[index].stats : nullptr, prior_distance_cells_);
+      StartingStats(index >= 0 ? &entries[index].stats : nullptr, prior_distance_cells_);
   AddObservation(stats, chord_cells, hit);
-  const auto new_index = static_cast<std::int32_t>(cell.entries.size());
-  cell.entries.push_back(Entry{stats, node, static_cast<std::int32_t>(nodes_[node].refs.size())});
+  const std::int32_t new_index =
+      PushEntry(cell, Entry{stats, node, static_cast<std::int32_t>(nodes_[node].refs.size())});
   nodes_[node].refs.push_back(EntryRef{cx, cy, new_index});
   row[particle] = new_index;
   ++live_entries_;
@@ -330,9 +385,10 @@ void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cel
 std::optional<CellStats> AncestryMap::SlowView(NodeId node, int cx, int cy) const {
   const Cell* cell = FindCell(cx, cy);
   if (cell == nullptr) return std::nullopt;
+  const Entry* entries = Entries(*cell);
   for (NodeId n = node; n != kNoNode; n = nodes_[n].parent) {
-    for (const Entry& e : cell->entries) {
-      if (e.node == n) return e.stats;
+    for (std::uint32_t j = 0; j < cell->size; ++j) {
+      if (entries[j].node == n) return entries[j].stats;
     }
   }
   return std::nullopt;
@@ -374,11 +430,10 @@ std::string AncestryMap::CheckInvariants(const std::vector<NodeId>& leaves) cons
     for (std::size_t s = 0; s < node.refs.size(); ++s) {
       const EntryRef& ref = node.refs[s];
       const Cell* cell = FindCell(ref.cx, ref.cy);
-      if (cell == nullptr || ref.index < 0 ||
-          static_cast<std::size_t>(ref.index) >= cell->entries.size()) {
+      if (cell == nullptr || ref.index < 0 || static_cast<std::uint32_t>(ref.index) >= cell->size) {
         return "node " + std::to_string(id) + " lists a missing entry";
       }
-      const Entry& e = cell->entries[ref.index];
+      const Entry& e = Entries(*cell)[ref.index];
       if (e.node != static_cast<NodeId>(id) || e.slot != static_cast<std::int32_t>(s)) {
         return "node " + std::to_string(id) + "'s entry list does not match the cell";
       }
@@ -392,17 +447,18 @@ std::string AncestryMap::CheckInvariants(const std::vector<NodeId>& leaves) cons
   for (const auto& tile : tiles_) {
     if (!tile) continue;
     for (const Cell& cell : tile->cells) {
-      entries_total += cell.entries.size();
-      for (std::size_t j = 0; j < cell.entries.size(); ++j) {
-        const Entry& e = cell.entries[j];
+      entries_total += cell.size;
+      const Entry* entries = Entries(cell);
+      for (std::uint32_t j = 0; j < cell.size; ++j) {
+        const Entry& e = entries[j];
         if (!IsAlive(e.node)) return "an entry's node is dead";
         const Node& owner = nodes_[e.node];
         if (e.slot < 0 || static_cast<std::size_t>(e.slot) >= owner.refs.size() ||
             owner.refs[e.slot].index != static_cast<std::int32_t>(j)) {
           return "an entry's back-pointer is wrong";
         }
-        for (std::size_t k = j + 1; k < cell.entries.size(); ++k) {
-          if (cell.entries[k].node == e.node) return "two entries of one node in a cell";
+        for (std::uint32_t k = j + 1; k < cell.size; ++k) {
+          if (entries[k].node == e.node) return "two entries of one node in a cell";
         }
       }
     }

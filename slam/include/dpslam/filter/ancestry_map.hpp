@@ -3,7 +3,8 @@
 // grid and observation cache"):
 //  - one global grid of 64x64-cell tiles that grows as the robot explores; each cell holds a
 //    small dynamic array of observation entries {statistics, ancestry node, slot in the node's
-//    list};
+//    list}, kept in a BlockPool (no heap allocation per cell; a cell's block shrinks when its
+//    list does, so a cell that once held many lineages' entries does not keep their room);
 //  - an ancestry tree whose nodes list the entries they wrote and the poses of the iterations
 //    they represent; kept minimal by DeleteLineage and MergeOnlyChildren;
 //  - the observation cache: for every cell touched in the current epoch a row with, for every
@@ -25,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "dpslam/filter/block_pool.hpp"
 #include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/pose.hpp"
 
@@ -103,10 +105,15 @@ class AncestryMap {
     NodeId node = kNoNode;
     std::int32_t slot = 0;  // index in nodes_[node].refs
   };
+  // 16 bytes: the cache tag and the cell's block of entries in entry_pool_, whose size class
+  // is always BlockClass(size): the smallest that holds the entries.
   struct Cell {
-    std::vector<Entry> entries;
     mutable std::atomic<std::uint64_t> cache_tag{0};  // (epoch << 32) | row; kBuilding while built
+    std::uint32_t block = 0;  // block index in entry_pool_ (meaningless when size is 0)
+    std::uint32_t size = 0;   // entries in the cell
   };
+  static_assert(sizeof(Cell) == 16);
+  static int BlockClass(std::uint32_t size) { return BlockPool<Entry>::ClassFor(size); }
   struct Tile {
     Cell cells[kTileSize * kTileSize];
   };
@@ -129,16 +136,33 @@ class AncestryMap {
   Cell& CellAt(int cx, int cy);  // allocates tiles as needed
   // A cell known to exist (it holds an entry, or a tile was allocated for it): no growth check.
   Cell& ExistingCell(int cx, int cy) { return *const_cast<Cell*>(FindCell(cx, cy)); }
+  // The cell's entries, [0, cell.size); nullptr when it has none. Valid until the cell changes.
+  Entry* Entries(const Cell& cell) {
+    return cell.size == 0 ? nullptr : entry_pool_.Data(BlockClass(cell.size), cell.block);
+  }
+  const Entry* Entries(const Cell& cell) const {
+    return cell.size == 0 ? nullptr : entry_pool_.Data(BlockClass(cell.size), cell.block);
+  }
+  // Appends an entry (moving the entries to a block twice as large when the block is full);
+  // returns its index in the cell.
+  std::int32_t PushEntry(Cell& cell, const Entry& entry);
+  // Removes the cell's last entry (moving the rest to a block half as large when they fit).
+  void PopEntry(Cell& cell);
+  // Moves the cell's first `count` entries from its block of class `from` to a new block of
+  // class `to`.
+  void MoveBlock(Cell& cell, int from, int to, std::uint32_t count);
   const std::int32_t* Row(const Cell& cell) const;  // builds lazily
   std::int32_t* BuildRow(const Cell& cell, std::uint64_t tag) const;
   std::int32_t* RowPointer(std::uint32_t row) const;
-  void RemoveEntry(Cell& cell, int cx, int cy, std::int32_t index);
+  void RemoveEntry(Cell& cell, std::int32_t index);
+  void ReleaseUnusedRowChunks();
   void DropAllEntries(NodeId node);
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
 
-  std::size_t row_width_;
+  std::size_t max_particles_;
   double prior_distance_cells_;
+  BlockPool<Entry> entry_pool_;
 
   // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.
   std::vector<std::unique_ptr<Tile>> tiles_;
@@ -153,11 +177,18 @@ class AncestryMap {
   std::uint32_t epoch_ = 0;
   std::vector<NodeId> leaves_;
   std::vector<NodeId> top_down_;  // live nodes, parents before children
-  // Row pool: fixed table of chunk pointers so that readers never see a reallocation.
-  static constexpr std::size_t kRowsPerChunk = 256;
+  // Row pool: fixed table of chunk pointers so that readers never see a reallocation. A row is
+  // as wide as the epoch's particle count (row_width_); a chunk holds chunk_ints_ int32s, i.e.
+  // rows_per_chunk_ rows of the epoch. Chunks above what recent epochs used are freed at
+  // BeginEpoch.
+  static constexpr std::size_t kChunkInts = std::size_t{1} << 16;
   static constexpr std::size_t kMaxChunks = 1 << 15;
+  std::size_t chunk_ints_;
+  std::size_t row_width_ = 1;
+  std::size_t rows_per_chunk_ = 1;
+  std::size_t chunks_in_use_high_ = 0;  // decaying maximum of the chunks recent epochs used
   mutable std::unique_ptr<std::atomic<std::int32_t*>[]> chunks_;
-  mutable std::vector<std::unique_ptr<std::int32_t[]>> chunk_storage_;
+  mutable std::vector<std::unique_ptr<std::int32_t[]>> chunk_storage_;  // by chunk index
   mutable std::mutex chunk_mutex_;
   mutable std::atomic<std::uint32_t> next_row_{0};
   struct Scratch;
@@ -179,8 +210,8 @@ inline const std::int32_t* AncestryMap::Row(const Cell& cell) const {
     const auto row = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
     // A finished row's chunk exists (its builder allocated it before publishing the tag).
     if (row != kBuilding) {
-      return chunks_[row / kRowsPerChunk].load(std::memory_order_acquire) +
-             (row % kRowsPerChunk) * row_width_;
+      return chunks_[row / rows_per_chunk_].load(std::memory_order_acquire) +
+             (row % rows_per_chunk_) * row_width_;
     }
   }
   return BuildRow(cell, tag);
@@ -188,9 +219,9 @@ inline const std::int32_t* AncestryMap::Row(const Cell& cell) const {
 
 inline const CellStats* AncestryMap::View(std::size_t particle, int cx, int cy) const {
   const Cell* cell = FindCell(cx, cy);
-  if (cell == nullptr || cell->entries.empty()) return nullptr;
+  if (cell == nullptr || cell->size == 0) return nullptr;
   const std::int32_t index = Row(*cell)[particle];
-  return index < 0 ? nullptr : &cell->entries[index].stats;
+  return index < 0 ? nullptr : &Entries(*cell)[index].stats;
 }
 
 template <class F>
@@ -208,7 +239,9 @@ void AncestryMap::ForEachCellOfLineage(NodeId node, F&& f) const {
       // Report the cell once: from the deepest ancestor having an entry there.
       const Entry* best = nullptr;
       std::int32_t best_depth = -1;
-      for (const Entry& e : cell->entries) {
+      const Entry* entries = Entries(*cell);
+      for (std::uint32_t j = 0; j < cell->size; ++j) {
+        const Entry& e = entries[j];
         if (depth_of[e.node] > best_depth) {
           best_depth = depth_of[e.node];
           best = &e;
