@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the generated worlds in worlds/ (office_floor, long_hall, symmetric_corridors,
-open_hall, cluttered_lab, image_rooms). Hand-written worlds (loop_corridor, tiny_room) are not
+open_hall, cluttered_lab, image_rooms, warehouse). Hand-written worlds (loop_corridor, tiny_room) are not
 touched. Run from anywhere: python3 scripts/make_worlds.py. Standard library only."""
 
 import os
@@ -143,6 +143,21 @@ most beams return nothing.""")
     w.write()
 
 
+def warehouse():
+    w = World("warehouse", """
+A 40 m x 30 m warehouse: seven rows of pallet racks (1 m deep, in 2.7 m bays with 0.3 m gaps
+between them) in two blocks, 2.5 m aisles between the rows, cross aisles at both ends and in
+the middle. Issue 12's memory case (a 2,000-scan run in rack aisles).""")
+    w.rect(0, 0, 40, 30, into=-1)
+    for k in range(7):
+        y = 4.0 + 3.5 * k
+        for x0 in (4.0, 22.0):
+            for bay in range(5):
+                x = x0 + 0.15 + bay * 2.85 + 1.35
+                w.boxes.append((x, y, 2.7, 1.0, 0))
+    w.write()
+
+
 def cluttered_lab():
     w = World("cluttered_lab", """
 A 15 m x 12 m lab full of furniture: two rows of benches, cabinets along the walls, bins,
@@ -206,5 +221,6 @@ if __name__ == "__main__":
     long_hall()
     symmetric_corridors()
     open_hall()
+    warehouse()
     cluttered_lab()
     image_rooms()

@@ -45,10 +45,21 @@ if(DPSLAM_BUILD_BENCHMARKS)
   target_compile_definitions(dpslam_sim_bench PRIVATE DPSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(dpslam_sim_bench PRIVATE dpslam::sim benchmark::benchmark)
   dpslam_set_warnings(dpslam_sim_bench)
-  # ms per iteration of the flat filter against P (S = 10 P) on the first scans of loop5.
-  add_executable(dpslam_filter_bench bench/filter_bench.cpp)
-  target_compile_definitions(dpslam_filter_bench PRIVATE
+  # What the filter benchmarks share: fixed inputs, peak memory, fits, CSV (issue 12).
+  add_library(dpslam_bench_support STATIC bench/bench_support.cpp)
+  target_include_directories(dpslam_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(dpslam_bench_support PRIVATE
     DPSLAM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-  target_link_libraries(dpslam_filter_bench PRIVATE dpslam::slam benchmark::benchmark)
+  target_link_libraries(dpslam_bench_support PUBLIC dpslam::slam
+                                             PRIVATE dpslam::sim dpslam_slam_config)
+  dpslam_set_warnings(dpslam_bench_support)
+  # ms per iteration and peak memory of the flat filter (or the reference filter) against P.
+  add_executable(dpslam_filter_bench bench/filter_bench.cpp)
+  target_include_directories(dpslam_filter_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(dpslam_filter_bench PRIVATE dpslam_bench_support)
   dpslam_set_warnings(dpslam_filter_bench)
+  # The kernels in cell visits per second beside the floor (a plain grid walk).
+  add_executable(dpslam_kernel_bench bench/kernel_bench.cpp)
+  target_link_libraries(dpslam_kernel_bench PRIVATE dpslam_bench_support)
+  dpslam_set_warnings(dpslam_kernel_bench)
 endif()

@@ -1,84 +1,148 @@
-// ms per iteration of the flat DP-SLAM filter against P (S = 10 P) on a fixed log: the first
-// scans of loop5 (DESIGN.md section 7). Run:
-//   build/release/bin/dpslam_filter_bench [--scans=N] [--benchmark_filter=...]
-// Each benchmark iteration maps the first N scans (default 60) from scratch; the reported
-// counter ms_per_scan is wall milliseconds per processed scan.
+// ms per iteration and peak memory of the flat DP-SLAM filter against P (S = 10 P) on a fixed
+// log (issue 12; DESIGN.md section 7). One command per table of BENCHMARKS.md, e.g.
+//   build/release/bin/dpslam_filter_bench --scans=60
+//   build/release/bin/dpslam_filter_bench --input=scenarios/loop_1lap.yaml --scans=120
+//       --particles=50,100,200,500,1000,2000,5000,10000 --csv=p_sweep.csv
+//   build/release/bin/dpslam_filter_bench --backend=reference --particles=10,30,50,100,200
+// Flags: --input=loop5|SCENARIO.yaml (loop5: the authors' log, default options; a scenario is
+// simulated with its seed and mapped with its slam: block), --scans=N (first N scans fed),
+// --particles=P1,P2,... , --threads=T1,T2,... (0 = all cores), --backend=ancestry|reference
+// (reference: per-particle map copies, tests/testing/reference_filter.hpp, single-threaded),
+// --csv=FILE. Each row maps the scans from scratch; `ms/iter` is the mean wall time of the
+// processed scans after the first, `cpu ms/it` the row's CPU time of all threads per iteration
+// (steadier on a shared machine), `peak MiB` the process's peak resident memory during that
+// row (reset before it). Over the rows with P >= 100 of one thread count it prints the fit
+// ms = a P^b.
 
-#include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
+#include <cstdio>
+#include <sstream>
+#include <string>
 #include <vector>
 
-#include "dpslam/io/log_io.hpp"
+#include "bench/bench_support.hpp"
 #include "dpslam/filter/flat_filter.hpp"
+#include "testing/reference_filter.hpp"
 
 namespace {
 
-std::size_t g_scans = 60;
+using dpslam::bench::Num;
 
-const std::vector<dpslam::LaserScan>& Loop5Scans() {
-  static const std::vector<dpslam::LaserScan> kScans = [] {
-    std::vector<dpslam::LaserScan> scans;
-    auto reader = dpslam::OpenLog(std::filesystem::path(DPSLAM_SHARED_DATA_DIR) / "dpslam" /
-                                  "loop5.log");
-    while (scans.size() < g_scans) {
-      auto scan = dpslam::NextScan(*reader);
-      if (!scan) break;
-      scans.push_back(std::move(*scan));
-    }
-    return scans;
-  }();
-  return kScans;
+std::vector<std::size_t> ParseList(const std::string& text) {
+  std::vector<std::size_t> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) values.push_back(std::stoul(item));
+  return values;
 }
 
-void BM_FlatFilter(benchmark::State& state) {
-  const auto& scans = Loop5Scans();
-  dpslam::SlamOptions options;
-  options.filter.particles = static_cast<std::size_t>(state.range(0));
-  options.filter.samples = 0;  // 10 P
-  options.filter.threads = static_cast<std::size_t>(state.range(1));
-  double total_ms = 0.0;
-  std::size_t processed = 0;
+// CPU seconds of the whole process (every thread) so far.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+struct RowResult {
+  std::size_t iterations = 0;
+  double ms_per_iteration = 0.0;
+  double cpu_ms_per_iteration = 0.0;  // the whole row's CPU time (first scan included) / iterations
+  double peak_mib = 0.0;
   std::size_t entries = 0;
-  for (auto _ : state) {
-    dpslam::FlatFilter filter(options);
-    for (const auto& scan : scans) filter.ProcessScan(scan);
-    for (const auto& s : filter.Statistics()) total_ms += s.ms;
-    processed += filter.Statistics().size();
-    entries = filter.Map().EntryCount();
-  }
-  state.counters["ms_per_scan"] = total_ms / static_cast<double>(processed);
-  state.counters["grid_entries"] = static_cast<double>(entries);
-}
+  std::size_t nodes = 0;
+  double cache_rows = 0.0;
+  double after_cheap = 0.0;
+};
 
-BENCHMARK(BM_FlatFilter)
-    ->ArgNames({"P", "threads"})
-    ->Args({10, 0})
-    ->Args({30, 0})
-    ->Args({50, 0})
-    ->Args({100, 0})
-    ->Args({200, 0})
-    ->Args({50, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+template <class Filter>
+RowResult RunRow(const dpslam::bench::BenchInput& input, const dpslam::SlamOptions& options) {
+  dpslam::bench::ResetPeakResident();
+  RowResult row;
+  const double cpu_start = ProcessCpuSeconds();
+  {
+    Filter filter(options);
+    for (const auto& scan : input.scans) filter.ProcessScan(scan);
+    double total_ms = 0.0;
+    double rows = 0.0;
+    double cheap = 0.0;
+    for (const auto& s : filter.Statistics()) {
+      if (s.iteration == 0) continue;
+      total_ms += s.ms;
+      rows += static_cast<double>(s.cache_rows);
+      cheap += static_cast<double>(s.after_cheap);
+      ++row.iterations;
+    }
+    const auto n = static_cast<double>(row.iterations);
+    row.ms_per_iteration = total_ms / n;
+    row.cache_rows = rows / n;
+    row.after_cheap = cheap / n;
+    row.entries = filter.Map().EntryCount();
+    row.nodes = filter.Map().NodeCount();
+    row.peak_mib = dpslam::bench::PeakResidentMiB();
+  }
+  row.cpu_ms_per_iteration =
+      1000.0 * (ProcessCpuSeconds() - cpu_start) / static_cast<double>(row.iterations);
+  return row;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Take --scans=N out of argv before Google Benchmark sees it.
-  int kept = 1;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--scans=", 8) == 0) {
-      g_scans = std::strtoul(argv[i] + 8, nullptr, 10);
-    } else {
-      argv[kept++] = argv[i];
-    }
+  using dpslam::bench::FlagValue;
+  const std::string source = FlagValue(argc, argv, "input", "loop5");
+  const std::size_t scans = std::stoul(FlagValue(argc, argv, "scans", "60"));
+  const auto particles = ParseList(FlagValue(argc, argv, "particles", "10,30,50,100,200"));
+  const auto threads = ParseList(FlagValue(argc, argv, "threads", "0,1"));
+  const std::string backend = FlagValue(argc, argv, "backend", "ancestry");
+  const std::string csv_path = FlagValue(argc, argv, "csv", "");
+  if (backend != "ancestry" && backend != "reference") {
+    std::fprintf(stderr, "--backend must be ancestry or reference\n");
+    return 2;
   }
-  argc = kept;
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
+
+  const dpslam::bench::BenchInput input = dpslam::bench::LoadBenchInput(source, scans);
+  std::printf("input %s, %zu scans fed, backend %s\n", input.name.c_str(), input.scans.size(),
+              backend.c_str());
+  std::printf("%8s %8s %7s %6s %10s %10s %14s %9s %11s %7s %11s %10s\n", "P", "S", "threads",
+              "iters", "ms/iter", "cpu ms/it", "ms/iter/1000P", "peak MiB", "entries", "nodes",
+              "cache rows", "after cheap");
+  dpslam::bench::CsvTable csv({"input", "backend", "P", "S", "threads", "iterations",
+                               "ms_per_iteration", "cpu_ms_per_iteration", "peak_mib",
+                               "grid_entries", "ancestry_nodes", "cache_rows_mean",
+                               "after_cheap_mean"});
+  for (const std::size_t t : threads) {
+    std::vector<double> fit_p, fit_ms;
+    for (const std::size_t p : particles) {
+      dpslam::SlamOptions options = input.options;
+      options.filter.particles = p;
+      options.filter.samples = 10 * p;
+      options.filter.threads = backend == "reference" ? 1 : t;
+      const RowResult row = backend == "reference"
+                                ? RunRow<dpslam::testing::ReferenceFilter>(input, options)
+                                : RunRow<dpslam::FlatFilter>(input, options);
+      std::printf("%8zu %8zu %7zu %6zu %10.2f %10.2f %14.2f %9.1f %11zu %7zu %11.0f %10.1f\n", p,
+                  10 * p, options.filter.threads, row.iterations, row.ms_per_iteration,
+                  row.cpu_ms_per_iteration, 1000.0 * row.ms_per_iteration / static_cast<double>(p),
+                  row.peak_mib, row.entries, row.nodes, row.cache_rows, row.after_cheap);
+      std::fflush(stdout);
+      csv.AddRow({input.name, backend, std::to_string(p), std::to_string(10 * p),
+                  std::to_string(options.filter.threads), std::to_string(row.iterations),
+                  Num(row.ms_per_iteration, 6), Num(row.cpu_ms_per_iteration, 6),
+                  Num(row.peak_mib, 6), std::to_string(row.entries), std::to_string(row.nodes),
+                  Num(row.cache_rows, 6), Num(row.after_cheap, 6)});
+      if (p >= 100) {
+        fit_p.push_back(static_cast<double>(p));
+        fit_ms.push_back(row.ms_per_iteration);
+      }
+    }
+    if (fit_p.size() >= 2) {
+      const auto fit = dpslam::bench::FitPowerLaw(fit_p, fit_ms);
+      std::printf("threads %zu, P >= 100: ms per iteration = %.4g P^%.3f\n", t, fit.a, fit.b);
+    }
+    if (backend == "reference") break;  // single-threaded: one pass over P is enough
+  }
+  csv.Write(csv_path);
   return 0;
 }

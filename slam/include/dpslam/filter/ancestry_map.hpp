@@ -67,6 +67,8 @@ class AncestryMap {
   }
   std::size_t NodeCount() const { return live_nodes_; }
   std::size_t EntryCount() const { return live_entries_; }
+  // Entries `node` wrote (its list of observed cells).
+  std::size_t EntriesOf(NodeId node) const { return nodes_[node].refs.size(); }
   // The path of the lineage ending at `node`, root first: one pose per iteration.
   std::vector<Pose2> Path(NodeId node) const;
 
