@@ -9,10 +9,10 @@
 // --particles=P1,P2,... , --threads=T1,T2,... (0 = all cores), --backend=ancestry|reference
 // (reference: per-particle map copies, tests/testing/reference_filter.hpp, single-threaded),
 // --csv=FILE. Each row maps the scans from scratch; `ms/iter` is the mean wall time of the
-// processed scans after the first, `cpu ms/it` the row's CPU time of all threads per iteration
-// (steadier on a shared machine), `peak MiB` the process's peak resident memory during that
-// row (reset before it). Over the rows with P >= 100 of one thread count it prints the fit
-// ms = a P^b.
+// processed scans after the first, `us/iter/P` that per particle in microseconds, `cpu ms/it` the
+// row's CPU time of all threads per iteration (steadier on a shared machine), `peak MiB` the
+// process's peak resident memory during that row (reset before it). Over the rows with P >= 100 of
+// one thread count it prints the fit ms = a P^b.
 
 #include <sys/resource.h>
 
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   std::printf("input %s, %zu scans fed, backend %s\n", input.name.c_str(), input.scans.size(),
               backend.c_str());
   std::printf("%8s %8s %7s %6s %10s %10s %14s %9s %11s %7s %11s %10s\n", "P", "S", "threads",
-              "iters", "ms/iter", "cpu ms/it", "ms/iter/1000P", "peak MiB", "entries", "nodes",
+              "iters", "ms/iter", "cpu ms/it", "us/iter/P", "peak MiB", "entries", "nodes",
               "cache rows", "after cheap");
   dpslam::bench::CsvTable csv({"input", "backend", "P", "S", "threads", "iterations",
                                "ms_per_iteration", "cpu_ms_per_iteration", "peak_mib",
