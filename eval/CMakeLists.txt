@@ -2,7 +2,9 @@
 add_library(dpslam_eval
   src/distance_transform.cpp
   src/map_metrics.cpp
+  src/metric_direction.cpp
   src/motion_fit.cpp
+  src/statistics.cpp
   src/trajectory_metrics.cpp
 )
 add_library(dpslam::eval ALIAS dpslam_eval)

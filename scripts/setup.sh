@@ -13,7 +13,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libbox2d-dev libeigen3-dev libopencv-dev
   libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev libtbb-dev nlohmann-json3-dev
-  libfmt-dev zlib1g-dev
+  libfmt-dev zlib1g-dev libssl-dev
 )
 
 missing=()

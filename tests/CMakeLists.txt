@@ -43,6 +43,7 @@ add_dependencies(slam_log_info_cli_test dpslam)
 
 dpslam_add_test(eval_metrics_test
   SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
+          eval/metric_direction_test.cpp eval/statistics_test.cpp
   LIBS dpslam::eval)
 
 dpslam_add_test(eval_motion_fit_test

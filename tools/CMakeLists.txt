@@ -2,7 +2,9 @@
 add_library(dpslam_report
   report/html_report.cpp
   report/map_image.cpp
+  report/plot_canvas.cpp
   report/plots.cpp
+  report/sweep_report.cpp
 )
 target_include_directories(dpslam_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dpslam_report
@@ -17,6 +19,22 @@ target_link_libraries(dpslam_slam_config PUBLIC dpslam::slam nlohmann_json::nloh
                                          PRIVATE yaml-cpp)
 dpslam_set_warnings(dpslam_slam_config)
 
+# The sweep machinery of `dpslam sweep` (issue 14): plan, run execution, engines, aggregation
+# (a library so that the tests can check it).
+add_library(dpslam_sweep STATIC
+  cli/progress.cpp
+  cli/sweep_engines.cpp
+  cli/sweep_execute.cpp
+  cli/sweep_plan.cpp
+  cli/sweep_results.cpp
+)
+target_include_directories(dpslam_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(dpslam_sweep PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dpslam_sweep
+  PUBLIC dpslam::sim dpslam::eval dpslam_report dpslam_slam_config
+  PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json OpenSSL::Crypto)
+dpslam_set_warnings(dpslam_sweep)
+
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
   cli/eval_job.cpp
@@ -24,18 +42,18 @@ add_executable(dpslam
   cli/main.cpp
   cli/map_yaml.cpp
   cli/map_job.cpp
-  cli/progress.cpp
   cli/verb_eval.cpp
   cli/verb_fit_motion.cpp
   cli/verb_info.cpp
   cli/verb_map.cpp
   cli/verb_run.cpp
   cli/verb_simulate.cpp
+  cli/verb_sweep.cpp
   cli/simulate_job.cpp
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json dpslam_slam_config)
+                                     nlohmann_json::nlohmann_json dpslam_slam_config dpslam_sweep)
 dpslam_set_warnings(dpslam)
 
 # Benchmarks (Google Benchmark); numbers go to BENCHMARKS.md, never into tests (DESIGN.md 7).

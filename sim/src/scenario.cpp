@@ -155,15 +155,6 @@ double RouteLength(const Route& route) {
 
 }  // namespace
 
-bool IsLowerBound(const std::string& metric) {
-  const std::string suffix = "_min";
-  if (metric.size() >= suffix.size() &&
-      metric.compare(metric.size() - suffix.size(), suffix.size(), suffix) == 0) {
-    return true;
-  }
-  return metric == "map_f1" || metric == "map_precision" || metric == "map_recall";
-}
-
 const char* EventKindName(EventKind kind) {
   switch (kind) {
     case EventKind::kWheelSlip: return "wheel_slip";
@@ -224,9 +215,11 @@ void ValidateScenario(const Scenario& s) {
   }
 }
 
-Scenario LoadScenario(const std::filesystem::path& path) {
+namespace {
+
+Scenario ReadScenario(const YAML::Node& root, const std::filesystem::path& path) {
   const std::string file = path.string();
-  const MapReader top(file, internal::LoadYamlFile(file), "");
+  const MapReader top(file, root, "");
   top.AllowOnly({"name", "world", "seed", "duration_s", "physics_step_s", "map_resolution_m",
                  "start", "robot", "odometry", "laser", "route", "commands", "events",
                  "event_rates", "people", "slam", "expect"});
@@ -318,6 +311,16 @@ Scenario LoadScenario(const std::filesystem::path& path) {
     throw dpslam::InputError(file, top.Line(top_key), field, error.message());
   }
   return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::filesystem::path& path) {
+  return ReadScenario(internal::LoadYamlFile(path.string()), path);
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::filesystem::path& path) {
+  return ReadScenario(internal::LoadYamlText(yaml_text, path.string()), path);
 }
 
 Pose2 StartPose(const Scenario& s) {

@@ -29,6 +29,15 @@ YAML::Node LoadYamlFile(const std::string& file) {
   }
 }
 
+YAML::Node LoadYamlText(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw dpslam::InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                             "YAML syntax error: " + e.msg);
+  }
+}
+
 MapReader::MapReader(std::string file, YAML::Node node, std::string prefix)
     : file_(std::move(file)), node_(std::move(node)), prefix_(std::move(prefix)) {
   if (!node_.IsMap()) {

@@ -15,6 +15,8 @@ namespace dpsim::internal {
 
 // Loads a YAML file; throws InputError for a missing file or a syntax error.
 YAML::Node LoadYamlFile(const std::string& file);
+// Parses YAML text named `file` in errors; throws InputError for a syntax error.
+YAML::Node LoadYamlText(const std::string& text, const std::string& file);
 
 class MapReader {
  public:

@@ -128,14 +128,6 @@ TEST(ScenarioFiles, ResolvedScenarioLoadsBackTheSame) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(ScenarioFiles, ExpectBoundDirection) {
-  EXPECT_TRUE(IsLowerBound("map_f1"));
-  EXPECT_TRUE(IsLowerBound("map_recall"));
-  EXPECT_TRUE(IsLowerBound("scans_min"));
-  EXPECT_FALSE(IsLowerBound("ate_rmse_m"));
-  EXPECT_FALSE(IsLowerBound("map_ghost_share"));
-}
-
 TEST(Raster, BoxRoomIsClosedAndFilled) {
   World world;
   world.walls.push_back({{{0, 0}, {4, 0}, {4, 3}, {0, 3}}, true});

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   add(AddEvalVerb);
   add(AddRunVerb);
   add(AddFitMotionVerb);
+  add(AddSweepVerb);
 
   try {
     app.parse(argc, argv);

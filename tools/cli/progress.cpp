@@ -18,19 +18,29 @@ ProgressLine::ProgressLine(std::string label, std::size_t total, bool quiet)
 
 ProgressLine::~ProgressLine() { Finish(); }
 
-void ProgressLine::Update(std::size_t done) {
+void ProgressLine::Update(std::size_t done, const std::string& detail) {
   if (!enabled_ || finished_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (now - last_draw_ < std::chrono::milliseconds(100) && done != total_) return;
+  if (now - last_draw_ < std::chrono::milliseconds(100) && done != total_ &&
+      detail == last_detail_) {
+    return;
+  }
   last_draw_ = now;
+  last_detail_ = detail;
   const double elapsed_ms = std::chrono::duration<double, std::milli>(now - start_).count();
   const double ms_per_item = done > 0 ? elapsed_ms / static_cast<double>(done) : 0.0;
+  const std::string each = ms_per_item < 1e4 ? fmt::format("{:.1f} ms each", ms_per_item)
+                                             : fmt::format("{:.1f} s each", ms_per_item / 1e3);
+  const std::string tail = detail.empty() ? "" : "  " + detail;
   if (total_ > 0) {
-    const double eta_s = ms_per_item * static_cast<double>(total_ - std::min(done, total_)) / 1e3;
-    fmt::print(stderr, "\r{}: {}/{}  {:.1f} ms each  ETA {:.0f} s   ", label_, done, total_,
-               ms_per_item, eta_s);
+    const std::string eta =
+        done > 0 ? fmt::format("{:.0f} s", ms_per_item *
+                                               static_cast<double>(total_ - std::min(done, total_)) /
+                                               1e3)
+                 : "?";
+    fmt::print(stderr, "\r{}: {}/{}  {}  ETA {}{}\033[K", label_, done, total_, each, eta, tail);
   } else {
-    fmt::print(stderr, "\r{}: {}  {:.1f} ms each   ", label_, done, ms_per_item);
+    fmt::print(stderr, "\r{}: {}  {}{}\033[K", label_, done, each, tail);
   }
   std::fflush(stderr);
 }

@@ -13,8 +13,9 @@ class ProgressLine {
   // `label` names the work ("map", "simulate"); `total` is 0 when unknown.
   ProgressLine(std::string label, std::size_t total, bool quiet);
   ~ProgressLine();
-  // Reports that `done` items are complete; redraws at most every 100 ms.
-  void Update(std::size_t done);
+  // Reports that `done` items are complete, with an optional `detail` after the ETA (e.g.
+  // "1 failed, 2 running"); redraws at most every 100 ms, and whenever the detail changes.
+  void Update(std::size_t done, const std::string& detail = "");
   // Clears the line.
   void Finish();
 
@@ -23,6 +24,7 @@ class ProgressLine {
   std::size_t total_;
   bool enabled_;
   bool finished_ = false;
+  std::string last_detail_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
 };

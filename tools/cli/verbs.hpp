@@ -16,6 +16,7 @@ VerbMain AddMapVerb(CLI::App& app);
 VerbMain AddEvalVerb(CLI::App& app);
 VerbMain AddRunVerb(CLI::App& app);
 VerbMain AddFitMotionVerb(CLI::App& app);
+VerbMain AddSweepVerb(CLI::App& app);
 
 // Tells that a verb is not built yet and returns kExitBadUsage.
 int NotBuiltYet(const char* verb);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "dpeval/metric_direction.hpp"
 #include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam::report {
@@ -23,7 +24,9 @@ const std::optional<double>* FindMetric(const std::vector<MetricEntry>& metrics,
   return nullptr;
 }
 
-std::string Escape(const std::string& text) {
+}  // namespace
+
+std::string EscapeHtml(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
@@ -39,14 +42,15 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
-// Numbers as a reader wants them: up to 4 significant decimals, integers without a point.
-std::string FormatValue(const std::optional<double>& value) {
+std::string FormatMetricValue(const std::optional<double>& value) {
   if (!value) return "n/a";
   const double v = *value;
   if (!std::isfinite(v)) return fmt::format("{}", v);
   if (v == std::round(v) && std::abs(v) < 1e9) return fmt::format("{:.0f}", v);
   return fmt::format("{:.4g}", v);
 }
+
+namespace {
 
 // One table row: metric, value ("missing" when `value` is null), its bounds and verdicts.
 std::string MetricRow(const std::string& metric, const std::optional<double>* value,
@@ -55,15 +59,18 @@ std::string MetricRow(const std::string& metric, const std::optional<double>* va
   for (const BoundCheck& c : checks) {
     if (c.metric != metric) continue;
     if (!bounds.empty()) bounds += "<br>", results += "<br>";
-    bounds += fmt::format("{} {}", c.lower ? "&ge;" : "&le;", FormatValue(c.bound));
+    bounds += fmt::format("{} {}", c.lower ? "&ge;" : "&le;", FormatMetricValue(c.bound));
     results += c.pass ? "<span class=\"pass\">pass</span>" : "<span class=\"fail\">FAIL</span>";
   }
   return fmt::format(
       "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
-      Escape(metric), value != nullptr ? FormatValue(*value) : "missing", bounds, results);
+      EscapeHtml(metric), value != nullptr ? FormatMetricValue(*value) : "missing", bounds, results);
 }
 
-constexpr const char* kStyle = R"(
+}  // namespace
+
+const char* ReportCss() {
+  return R"(
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
        max-width: 1000px; color: #222; line-height: 1.4; }
 h1 { font-size: 1.6em; margin-bottom: 0.2em; }
@@ -81,8 +88,7 @@ figure img { max-width: 760px; width: 100%; border: 1px solid #ddd; }
 figure table.metrics { font-size: 0.9em; }
 figcaption { color: #555; font-size: 0.9em; flex-basis: 100%; }
 )";
-
-}  // namespace
+}
 
 std::string Base64Encode(std::span<const std::uint8_t> bytes) {
   static constexpr char kAlphabet[] =
@@ -114,11 +120,6 @@ std::string Base64Encode(std::span<const std::uint8_t> bytes) {
   return out;
 }
 
-bool IsLowerBound(const std::string& expect_key) {
-  return expect_key == "map_f1" || expect_key == "map_precision" || expect_key == "map_recall" ||
-         EndsWith(expect_key, "_min");
-}
-
 std::string BoundedMetric(const std::string& expect_key,
                           const std::vector<MetricEntry>& metrics) {
   if (FindMetric(metrics, expect_key) != nullptr) return expect_key;
@@ -136,7 +137,7 @@ std::vector<BoundCheck> CheckBounds(const std::vector<MetricEntry>& metrics,
     check.expect_key = key;
     check.metric = BoundedMetric(key, metrics);
     check.bound = bound;
-    check.lower = IsLowerBound(key);
+    check.lower = dpeval::IsLowerBound(key);
     if (const std::optional<double>* value = FindMetric(metrics, check.metric)) {
       check.value = *value;
     }
@@ -156,18 +157,18 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n",
-                      Escape(inputs.title + (inputs.scenario_name.empty()
+                      EscapeHtml(inputs.title + (inputs.scenario_name.empty()
                                                  ? std::string()
                                                  : ": " + inputs.scenario_name)),
-                      kStyle);
-  html += fmt::format("<h1>{}</h1>\n", Escape(inputs.title));
+                      ReportCss());
+  html += fmt::format("<h1>{}</h1>\n", EscapeHtml(inputs.title));
   if (!inputs.scenario_name.empty()) {
-    html += fmt::format("<p>Scenario: <b>{}</b></p>\n", Escape(inputs.scenario_name));
+    html += fmt::format("<p>Scenario: <b>{}</b></p>\n", EscapeHtml(inputs.scenario_name));
   }
   if (!inputs.facts.empty()) {
     html += "<table class=\"facts\">\n";
     for (const auto& [name, value] : inputs.facts) {
-      html += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", Escape(name), Escape(value));
+      html += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", EscapeHtml(name), EscapeHtml(value));
     }
     html += "</table>\n";
   }
@@ -198,7 +199,7 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
 
   for (const ReportFigure& figure : inputs.figures) {
     html += fmt::format("<h2>{}</h2>\n<figure>\n<img alt=\"{}\" src=\"data:image/png;base64,",
-                        Escape(figure.heading), Escape(figure.heading));
+                        EscapeHtml(figure.heading), EscapeHtml(figure.heading));
     html += Base64Encode(figure.png);
     html += "\">\n";
     if (!figure.metric_keys.empty()) {
@@ -210,7 +211,7 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
       html += "</table>\n";
     }
     if (!figure.caption.empty()) {
-      html += fmt::format("<figcaption>{}</figcaption>\n", Escape(figure.caption));
+      html += fmt::format("<figcaption>{}</figcaption>\n", EscapeHtml(figure.caption));
     }
     html += "</figure>\n";
   }

@@ -17,12 +17,18 @@ namespace dpslam::report {
 // Standard base64 (RFC 4648, with '=' padding) of `bytes`.
 std::string Base64Encode(std::span<const std::uint8_t> bytes);
 
+// `text` with &, <, >, " and ' as HTML entities.
+std::string EscapeHtml(const std::string& text);
+
+// A metric value as a reader wants it: up to 4 significant digits, integers without a point,
+// "n/a" for none.
+std::string FormatMetricValue(const std::optional<double>& value);
+
+// The style sheet of the reports (tables, verdict colours, figures).
+const char* ReportCss();
+
 // A metric as it goes into metrics.json: a value, or null when it does not apply.
 using MetricEntry = std::pair<std::string, std::optional<double>>;
-
-// True when the bound `expect_key` is a lower bound (the metric must be at least the bound):
-// map_f1, map_precision, map_recall and every key ending in `_min`. All others are upper bounds.
-bool IsLowerBound(const std::string& expect_key);
 
 // The metric an `expect:` key bounds: the key itself when it names a metric, else the key
 // without a trailing `_min` or `_max`.

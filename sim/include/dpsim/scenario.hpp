@@ -23,7 +23,7 @@
 //   people: [{path: [[x, y], ...], speed_mps: 1.0, radius_m: 0.25, loop: false,
 //             start_time_s: 0}]
 //   slam: {...}      # kept as YAML text for the tools (SlamOptions)
-//   expect: {...}    # metric name -> bound (see IsLowerBound)
+//   expect: {...}    # metric name -> bound (see dpeval::IsLowerBound)
 
 #include <cstdint>
 #include <filesystem>
@@ -152,16 +152,17 @@ struct Scenario {
   std::string slam_config_yaml;  // the `slam:` block as YAML text ("" when absent)
   // Bounds on evaluation metrics, metric name -> bound. A name ending in `_min`, or one of
   // map_f1, map_precision, map_recall, is a lower bound (the metric must be >= the bound); every
-  // other name is an upper bound (the metric must be <= the bound). See IsLowerBound.
+  // other name is an upper bound (the metric must be <= the bound). See dpeval::IsLowerBound.
   std::map<std::string, double> expect;
 };
-
-// True when `metric` in an `expect:` block is a lower bound (see Scenario::expect).
-bool IsLowerBound(const std::string& metric);
 
 // Loads and validates a scenario and its world. Throws dpslam::InputError naming the file, line
 // and key (for example "s.yaml:7: laser.beams: must be at least 2").
 Scenario LoadScenario(const std::filesystem::path& path);
+
+// Parses scenario YAML text as if it were the file `path` (a relative `world:` resolves against
+// the folder of `path`, errors name `path`); LoadScenario(path) parses the file's content.
+Scenario ParseScenario(const std::string& yaml_text, const std::filesystem::path& path);
 
 // Checks a scenario built in code; throws InputError naming the field.
 void ValidateScenario(const Scenario& scenario);
