@@ -129,3 +129,25 @@ dpslam_add_test(slam_golden_output_test
   LIBS dpslam::slam)
 target_compile_definitions(slam_golden_output_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(slam_golden_output_test dpslam)
+
+# `dpslam sweep` (issue 14): the plan and the aggregation as libraries, the command line
+# (including the Slurm --dry-run script) through the program, resuming after SIGINT, SIGKILL and
+# a crashed run, and the Slurm engine against real daemons (skipped, with the reason, where
+# they cannot start; .ci/run installs slurm-wlm and munge).
+dpslam_add_test(sweep_test
+  SOURCES tools/sweep_plan_test.cpp tools/sweep_results_test.cpp
+  LIBS dpslam_sweep yaml-cpp)
+dpslam_add_test(sweep_cli_test
+  SOURCES tools/sweep_cli_test.cpp)
+target_compile_definitions(sweep_cli_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(sweep_cli_test dpslam)
+add_test(NAME sweep.resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_resume_test.sh $<TARGET_FILE:dpslam>
+          tests/data/sweep/resume.yaml ${CMAKE_BINARY_DIR}/sweep_runs/resume
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.resume PROPERTIES LABELS scenario PROCESSORS 2)
+add_test(NAME sweep.slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_sweep_test.sh $<TARGET_FILE:dpslam>
+          tests/data/sweep/tiny.yaml ${CMAKE_BINARY_DIR}/sweep_runs/slurm
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.slurm PROPERTIES LABELS scenario PROCESSORS 2 SKIP_RETURN_CODE 77)

@@ -44,10 +44,9 @@ double SignTestPValue(std::size_t wins, std::size_t losses) {
   // P(X <= k) for X ~ Binomial(n, 1/2), summed in log space so that large n does not overflow.
   double tail = 0.0;
   for (std::size_t i = 0; i <= k; ++i) {
-    const double log_term = std::lgamma(static_cast<double>(n) + 1.0) -
-                            std::lgamma(static_cast<double>(i) + 1.0) -
-                            std::lgamma(static_cast<double>(n - i) + 1.0) -
-                            static_cast<double>(n) * std::log(2.0);
+    const double log_term =
+        std::lgamma(static_cast<double>(n) + 1.0) - std::lgamma(static_cast<double>(i) + 1.0) -
+        std::lgamma(static_cast<double>(n - i) + 1.0) - static_cast<double>(n) * std::log(2.0);
     tail += std::exp(log_term);
   }
   return std::min(1.0, 2.0 * tail);

@@ -22,8 +22,8 @@ TEST(Summarise, KnownSample) {
   EXPECT_DOUBLE_EQ(s.min, 2.0);
   EXPECT_DOUBLE_EQ(s.median, 4.5);
   EXPECT_DOUBLE_EQ(s.max, 9.0);
-  EXPECT_DOUBLE_EQ(s.q1, 4.0);   // R: quantile(x, 0.25) = 4
-  EXPECT_DOUBLE_EQ(s.q3, 5.5);   // R: quantile(x, 0.75) = 5.5
+  EXPECT_DOUBLE_EQ(s.q1, 4.0);  // R: quantile(x, 0.25) = 4
+  EXPECT_DOUBLE_EQ(s.q3, 5.5);  // R: quantile(x, 0.75) = 5.5
 }
 
 TEST(Summarise, OneValueHasNoDeviation) {
@@ -77,7 +77,8 @@ TEST(Wilcoxon, PublishedCriticalValues) {
 // With ties and zeros, against enumeration of all 2^n sign patterns of the mid-ranks.
 TEST(Wilcoxon, TiesAndZerosMatchEnumeration) {
   const std::vector<double> d = {0.5, -0.5, 1.0, 2.0, 2.0, -2.0, 0.0, 3.0, 4.5, -0.25};
-  // Non-zero |d| sorted: 0.25, 0.5, 0.5, 1, 2, 2, 2, 3, 4.5 -> mid-ranks 1, 2.5, 2.5, 4, 6, 6, 6, 8, 9.
+  // Non-zero |d| sorted: 0.25, 0.5, 0.5, 1, 2, 2, 2, 3, 4.5 -> mid-ranks 1, 2.5, 2.5, 4, 6, 6, 6,
+  // 8, 9.
   const std::vector<double> ranks = {2.5, 2.5, 4, 6, 6, 6, 8, 9, 1};
   const std::vector<bool> positive = {true, false, true, true, true, false, true, true, false};
   double observed = 0.0;
@@ -90,7 +91,8 @@ TEST(Wilcoxon, TiesAndZerosMatchEnumeration) {
     lower += sum <= observed ? 1u : 0u;
     upper += sum >= observed ? 1u : 0u;
   }
-  const double expected = std::min(1.0, 2.0 * std::min(lower, upper) / static_cast<double>(patterns));
+  const double expected =
+      std::min(1.0, 2.0 * std::min(lower, upper) / static_cast<double>(patterns));
   EXPECT_NEAR(WilcoxonSignedRankPValue(d), expected, 1e-12);
 }
 

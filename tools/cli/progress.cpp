@@ -34,10 +34,10 @@ void ProgressLine::Update(std::size_t done, const std::string& detail) {
   const std::string tail = detail.empty() ? "" : "  " + detail;
   if (total_ > 0) {
     const std::string eta =
-        done > 0 ? fmt::format("{:.0f} s", ms_per_item *
-                                               static_cast<double>(total_ - std::min(done, total_)) /
-                                               1e3)
-                 : "?";
+        done > 0
+            ? fmt::format("{:.0f} s",
+                          ms_per_item * static_cast<double>(total_ - std::min(done, total_)) / 1e3)
+            : "?";
     fmt::print(stderr, "\r{}: {}/{}  {}  ETA {}{}\033[K", label_, done, total_, each, eta, tail);
   } else {
     fmt::print(stderr, "\r{}: {}  {}{}\033[K", label_, done, each, tail);

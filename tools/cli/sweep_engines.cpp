@@ -72,9 +72,7 @@ LocalEngineResult RunLocalEngine(const SweepPlan& plan, const std::filesystem::p
   std::size_t next = 0;
   fs::create_directories(dir / "logs");
   ProgressLine progress("sweep", pending.size(), quiet);
-  auto detail = [&] {
-    return fmt::format("{} failed, {} running", result.failed, running.size());
-  };
+  auto detail = [&] { return fmt::format("{} failed, {} running", result.failed, running.size()); };
   bool stopping = false;
   while (next < pending.size() || !running.empty()) {
     if (g_sweep_stop != 0 && !stopping) {
@@ -85,7 +83,7 @@ LocalEngineResult RunLocalEngine(const SweepPlan& plan, const std::filesystem::p
     }
     while (!stopping && next < pending.size() && running.size() < jobs) {
       const PlannedRun& run = plan.runs[pending[next++]];
-      const std::vector<std::string> argv = {program.string(), "sweep", "--run-index",
+      const std::vector<std::string> argv = {program.string(),          "sweep",      "--run-index",
                                              std::to_string(run.index), dir.string(), "-q"};
       const int pid = SpawnChild(argv, "/dev/null", WorkerLog(dir, run));
       running.emplace(pid, run.index);

@@ -68,7 +68,8 @@ class RunLock {
  public:
   explicit RunLock(const fs::path& path)
       : fd_(::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644)) {
-    if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
   }
   ~RunLock() { ::close(fd_); }
   RunLock(const RunLock&) = delete;
@@ -90,11 +91,16 @@ class RunLock {
 std::string OutcomeStatus(int exit_code, int signal) {
   if (signal != 0) return "crashed";
   switch (exit_code) {
-    case 0: return "ok";
-    case 1: return "bad_input";
-    case 2: return "bad_usage";
-    case 3: return "bounds_failed";
-    default: return "failed";
+    case 0:
+      return "ok";
+    case 1:
+      return "bad_input";
+    case 2:
+      return "bad_usage";
+    case 3:
+      return "bounds_failed";
+    default:
+      return "failed";
   }
 }
 
@@ -202,9 +208,9 @@ int ExecutePlannedRun(const std::filesystem::path& sweep_dir, std::size_t index,
                      fmt::format("{} is past the plan's {} runs", index, plan.runs.size()));
   }
   if (plan.version != DPSLAM_VERSION) {
-    throw InputError((sweep_dir / "plan.json").string(), 0, "version",
-                     fmt::format("the plan was made by dpslam {}, this is {}", plan.version,
-                                 DPSLAM_VERSION));
+    throw InputError(
+        (sweep_dir / "plan.json").string(), 0, "version",
+        fmt::format("the plan was made by dpslam {}, this is {}", plan.version, DPSLAM_VERSION));
   }
   const PlannedRun& run = plan.runs[index];
   const fs::path run_dir = sweep_dir / run.dir;
@@ -225,8 +231,9 @@ int ExecutePlannedRun(const std::filesystem::path& sweep_dir, std::size_t index,
 
   RunOutcome outcome;
   outcome.input_hash = run.input_hash;
-  outcome.command = {ThisProgram().string(), "run",     input.string(), "-o",
-                     run_dir.string(),       "-q",      "--threads",    std::to_string(plan.threads_per_run)};
+  outcome.command = {
+      ThisProgram().string(), "run", input.string(), "-o",
+      run_dir.string(),       "-q",  "--threads",    std::to_string(plan.threads_per_run)};
   const auto start = std::chrono::steady_clock::now();
   const int pid = SpawnChild(outcome.command, "/dev/null", run_dir / "stderr.txt");
   g_child_pid = pid;

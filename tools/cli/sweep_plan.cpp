@@ -84,11 +84,10 @@ std::uint64_t ReadSeed(const SweepFile& file, const YAML::Node& node, const std:
 // A name that can be a folder: letters, digits, '.', '_' and '-', not starting with '.'.
 void CheckName(const SweepFile& file, const YAML::Node& at, const std::string& field,
                const std::string& name) {
-  const bool ok = !name.empty() && name.front() != '.' &&
-                  std::all_of(name.begin(), name.end(), [](char c) {
-                    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' ||
-                           c == '-';
-                  });
+  const bool ok =
+      !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+      });
   if (!ok) file.Fail(at, field, "'" + name + "' must be letters, digits, '.', '_' or '-'");
 }
 
@@ -115,7 +114,8 @@ SeedSpec ReadSeeds(const SweepFile& file, const YAML::Node& node) {
     AllowOnly(file, node, "seeds.", {"from", "to", "offsets"});
     if (node["offsets"]) {
       if (node["from"] || node["to"]) file.Fail(node, "seeds", "give from/to or offsets");
-      if (!node["offsets"].IsSequence()) file.Fail(node["offsets"], "seeds.offsets", "must be a list");
+      if (!node["offsets"].IsSequence())
+        file.Fail(node["offsets"], "seeds.offsets", "must be a list");
       spec.relative = true;
       for (const YAML::Node& offset : node["offsets"]) {
         try {
@@ -146,9 +146,8 @@ std::vector<fs::path> ReadScenarioFiles(const SweepFile& file, const YAML::Node&
   std::vector<fs::path> files;
   for (const YAML::Node& entry : node) {
     if (!entry.IsScalar()) file.Fail(entry, "scenarios", "must be file names or globs");
-    const fs::path pattern = fs::path(entry.Scalar()).is_absolute()
-                                 ? fs::path(entry.Scalar())
-                                 : file.folder / entry.Scalar();
+    const fs::path pattern = fs::path(entry.Scalar()).is_absolute() ? fs::path(entry.Scalar())
+                                                                    : file.folder / entry.Scalar();
     glob_t found{};
     const int status = ::glob(pattern.c_str(), 0, nullptr, &found);
     if (status != 0 || found.gl_pathc == 0) {
@@ -165,8 +164,9 @@ std::vector<fs::path> ReadScenarioFiles(const SweepFile& file, const YAML::Node&
 
 struct Variant {
   std::string name;
-  YAML::Node overrides;  // a map (empty for none)
+  YAML::Node overrides;  // a map (empty for none), ready to merge
   int line = 0;
+  YAML::Node source;  // the overrides as written (a clone loses the line numbers)
 };
 
 // Rejects the keys the sweep sets itself and makes a relative world absolute (against the sweep
@@ -197,14 +197,16 @@ YAML::Node PrepareOverrides(const SweepFile& file, const std::string& variant,
 std::vector<Variant> ReadVariants(const SweepFile& file, const YAML::Node& node) {
   std::vector<Variant> variants;
   if (!node) {
-    variants.push_back({"default", YAML::Node(YAML::NodeType::Map), 0});
+    variants.push_back({"default", YAML::Node(YAML::NodeType::Map), 0, YAML::Node()});
     return variants;
   }
-  if (!node.IsMap() || node.size() == 0) file.Fail(node, "variants", "must be a map name -> overrides");
+  if (!node.IsMap() || node.size() == 0)
+    file.Fail(node, "variants", "must be a map name -> overrides");
   for (const auto& entry : node) {
     const auto name = entry.first.as<std::string>();
     CheckName(file, entry.first, "variants", name);
-    variants.push_back({name, PrepareOverrides(file, name, entry.second), LineOf(entry.first)});
+    variants.push_back(
+        {name, PrepareOverrides(file, name, entry.second), LineOf(entry.first), entry.second});
   }
   return variants;
 }
@@ -251,7 +253,7 @@ int OverrideLine(const YAML::Node& overrides, const std::string& dotted) {
 [[noreturn]] void FailMerged(const SweepFile& file, const Variant& variant,
                              const std::string& scenario_file, const std::string& field,
                              const InputError& error) {
-  const int line = field.empty() ? 0 : OverrideLine(variant.overrides, field);
+  const int line = field.empty() ? 0 : OverrideLine(variant.source, field);
   if (line > 0) {
     throw InputError(file.name, line, "variants." + variant.name + "." + field,
                      error.message() + " (scenario " + scenario_file + ")");
@@ -290,10 +292,12 @@ ResolvedRun Resolve(const SweepFile& file, const fs::path& scenario_file,
   merged["slam"]["filter"]["seed"] = filter_seed;
 
   ResolvedRun resolved;
-  resolved.input_yaml = fmt::format(
-      "# dpslam sweep: scenario {}, variant {}, seed {}, filter seed {} (the input of dpslam "
-      "run)\n",
-      scenario_name, variant.name, seed, filter_seed) + EmitYaml(merged);
+  resolved.input_yaml =
+      fmt::format(
+          "# dpslam sweep: scenario {}, variant {}, seed {}, filter seed {} (the input of dpslam "
+          "run)\n",
+          scenario_name, variant.name, seed, filter_seed) +
+      EmitYaml(merged);
   dpsim::Scenario scenario;
   try {
     scenario = dpsim::ParseScenario(resolved.input_yaml, scenario_file);
@@ -326,13 +330,15 @@ std::vector<std::pair<std::string, std::string>> ReadComparisons(
     }
     return pairs;
   }
-  if (!node.IsSequence() || node.size() == 0) file.Fail(node, "compare", "must be [A, B] or a list of them");
+  if (!node.IsSequence() || node.size() == 0)
+    file.Fail(node, "compare", "must be [A, B] or a list of them");
   const bool single = node[0].IsScalar();
   for (std::size_t i = 0; i < (single ? 1 : node.size()); ++i) {
     const YAML::Node pair = single ? node : node[i];
     if (!pair.IsSequence() || pair.size() != 2) file.Fail(pair, "compare", "must be [A, B]");
     pairs.emplace_back(known(pair[0]), known(pair[1]));
-    if (pairs.back().first == pairs.back().second) file.Fail(pair, "compare", "compares a variant with itself");
+    if (pairs.back().first == pairs.back().second)
+      file.Fail(pair, "compare", "compares a variant with itself");
   }
   return pairs;
 }
@@ -379,7 +385,8 @@ YAML::Node LoadYaml(const fs::path& path) {
 std::string InputHash(const std::string& version, const std::string& input_yaml,
                       const std::filesystem::path& as_path) {
   const dpsim::Scenario scenario = dpsim::ParseScenario(input_yaml, as_path);
-  std::string bytes = "dpslam " + version + '\0' + input_yaml + '\0' + ReadBytes(scenario.world_path);
+  std::string bytes =
+      "dpslam " + version + '\0' + input_yaml + '\0' + ReadBytes(scenario.world_path);
   if (scenario.world.image) bytes += '\0' + ReadBytes(scenario.world.image->file);
   return Sha256Hex(bytes);
 }
@@ -399,7 +406,8 @@ SweepPlan MakePlan(const std::filesystem::path& sweep_file, const std::string& v
   if (!root["seeds"]) file.Fail(root, "seeds", "is required");
   const SeedSpec seeds = ReadSeeds(file, root["seeds"]);
   std::optional<std::uint64_t> fixed_filter_seed;
-  if (root["filter_seed"] && !(root["filter_seed"].IsScalar() && root["filter_seed"].Scalar() == "same")) {
+  if (root["filter_seed"] &&
+      !(root["filter_seed"].IsScalar() && root["filter_seed"].Scalar() == "same")) {
     fixed_filter_seed = ReadSeed(file, root["filter_seed"], "filter_seed");
   }
   const std::vector<Variant> variants = ReadVariants(file, root["variants"]);
@@ -433,7 +441,8 @@ SweepPlan MakePlan(const std::filesystem::path& sweep_file, const std::string& v
         run.filter_seed = fixed_filter_seed.value_or(seed);
         run.dir = fmt::format("runs/{}/{}/seed-{}", base.name, variant.name, seed);
         for (const PlannedRun& other : plan.runs) {
-          if (other.dir == run.dir) file.Fail(root["seeds"], "seeds", "seed " + std::to_string(seed) + " appears twice");
+          if (other.dir == run.dir)
+            file.Fail(root["seeds"], "seeds", "seed " + std::to_string(seed) + " appears twice");
         }
         const ResolvedRun resolved =
             Resolve(file, scenario_file, scenario_root, base.name, variant, seed, run.filter_seed);
@@ -458,9 +467,9 @@ void WritePlan(const SweepPlan& plan, const std::filesystem::path& dir) {
   json["variants"] = plan.variants;
   json["comparisons"] = nlohmann::ordered_json::array();
   for (const auto& [a, b] : plan.comparisons) json["comparisons"].push_back({a, b});
-  json["slurm"] = {{"partition", plan.slurm.partition}, {"time", plan.slurm.time},
-                   {"mem", plan.slurm.mem},             {"account", plan.slurm.account},
-                   {"qos", plan.slurm.qos},             {"extra", plan.slurm.extra}};
+  json["slurm"] = {
+      {"partition", plan.slurm.partition}, {"time", plan.slurm.time}, {"mem", plan.slurm.mem},
+      {"account", plan.slurm.account},     {"qos", plan.slurm.qos},   {"extra", plan.slurm.extra}};
   json["runs"] = nlohmann::ordered_json::array();
   for (const PlannedRun& run : plan.runs) {
     const fs::path input = dir / run.dir / kRunInputFile;

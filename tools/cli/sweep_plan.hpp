@@ -52,8 +52,8 @@ struct PlannedRun {
   std::string variant;
   std::uint64_t seed = 0;         // simulation seed
   std::uint64_t filter_seed = 0;  // the filter's seed
-  std::string dir;         // relative to the sweep folder: runs/SCENARIO/VARIANT/seed-N
-  std::string input_hash;  // SHA-256 (hex) of the program version and the resolved inputs
+  std::string dir;                // relative to the sweep folder: runs/SCENARIO/VARIANT/seed-N
+  std::string input_hash;         // SHA-256 (hex) of the program version and the resolved inputs
   std::map<std::string, double> expect;  // the resolved scenario's bounds
   std::string input_yaml;  // the resolved scenario (DIR/<dir>/input.yaml); not in plan.json
 };

@@ -156,12 +156,13 @@ report::SweepReportInputs MakeSweepReport(const SweepPlan& plan,
     done += r.done ? 1 : 0;
     failed += (!r.done && r.outcome) ? 1 : 0;
   }
-  inputs.facts = {{"sweep file", plan.sweep_file},
-                  {"program", "dpslam " + plan.version},
-                  {"runs", fmt::format("{} planned: {} complete, {} failed, {} not run",
-                                       records.size(), done, failed, records.size() - done - failed)},
-                  {"scenarios x variants", fmt::format("{} x {}", plan.scenarios.size(),
-                                                       plan.variants.size())}};
+  inputs.facts = {
+      {"sweep file", plan.sweep_file},
+      {"program", "dpslam " + plan.version},
+      {"runs", fmt::format("{} planned: {} complete, {} failed, {} not run", records.size(), done,
+                           failed, records.size() - done - failed)},
+      {"scenarios x variants",
+       fmt::format("{} x {}", plan.scenarios.size(), plan.variants.size())}};
   const std::vector<std::string> columns = ValueColumns(records);
   for (const std::string& scenario : plan.scenarios) {
     report::SweepScenario table;
@@ -175,7 +176,8 @@ report::SweepReportInputs MakeSweepReport(const SweepPlan& plan,
     table.metrics = headline;
     table.headline_metrics = headline.size();
     for (const std::string& c : columns) {
-      if (std::find(headline.begin(), headline.end(), c) == headline.end()) table.metrics.push_back(c);
+      if (std::find(headline.begin(), headline.end(), c) == headline.end())
+        table.metrics.push_back(c);
     }
     for (const std::string& variant : plan.variants) {
       const auto group = Group(records, scenario, variant);
@@ -201,8 +203,8 @@ report::SweepReportInputs MakeSweepReport(const SweepPlan& plan,
       }
       table.cells.push_back(std::move(row));
       if (std::find(headline.begin(), headline.end(), metric) != headline.end()) {
-        const std::string direction = dpeval::HigherIsBetter(metric) ? "higher is better"
-                                                                     : "lower is better";
+        const std::string direction =
+            dpeval::HigherIsBetter(metric) ? "higher is better" : "lower is better";
         table.box_plots.emplace_back(
             metric, report::DrawBoxPlotPng(scenario + ": " + metric, direction, boxes, bound));
       }
@@ -214,8 +216,8 @@ report::SweepReportInputs MakeSweepReport(const SweepPlan& plan,
   }
   for (const RunRecord& r : records) {
     if (r.done || !r.outcome) continue;
-    inputs.failures.push_back({r.run.dir, r.outcome->status, r.outcome->exit_code,
-                               r.outcome->stderr_tail});
+    inputs.failures.push_back(
+        {r.run.dir, r.outcome->status, r.outcome->exit_code, r.outcome->stderr_tail});
   }
   return inputs;
 }
@@ -305,13 +307,13 @@ std::string SummaryCsv(const SweepPlan& plan, const std::vector<RunRecord>& reco
         const report::SweepCell cell = MakeCell(group, metric, values);
         const dpeval::SampleSummary& s = cell.summary;
         const bool any = s.count > 0;
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scenario, variant, metric,
-                           group.size(), s.count, any ? FormatNumber(s.mean) : "",
-                           FormatNumber(s.sd), any ? FormatNumber(s.min) : "",
-                           any ? FormatNumber(s.median) : "", any ? FormatNumber(s.max) : "",
-                           FormatNumber(cell.bound),
-                           cell.bound ? (cell.lower_bound ? ">=" : "<=") : "",
-                           cell.bound ? std::to_string(cell.within_bound) : "");
+        csv +=
+            fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scenario, variant, metric,
+                        group.size(), s.count, any ? FormatNumber(s.mean) : "", FormatNumber(s.sd),
+                        any ? FormatNumber(s.min) : "", any ? FormatNumber(s.median) : "",
+                        any ? FormatNumber(s.max) : "", FormatNumber(cell.bound),
+                        cell.bound ? (cell.lower_bound ? ">=" : "<=") : "",
+                        cell.bound ? std::to_string(cell.within_bound) : "");
       }
     }
   }
@@ -322,7 +324,8 @@ void WriteAggregates(const SweepPlan& plan, const std::filesystem::path& dir,
                      const std::vector<RunRecord>& records) {
   WriteFileAtomically(dir / "results.csv", ResultsCsv(records));
   WriteFileAtomically(dir / "summary.csv", SummaryCsv(plan, records));
-  WriteFileAtomically(dir / "summary.html", report::RenderSweepHtml(MakeSweepReport(plan, records)));
+  WriteFileAtomically(dir / "summary.html",
+                      report::RenderSweepHtml(MakeSweepReport(plan, records)));
 }
 
 }  // namespace dpslam::cli

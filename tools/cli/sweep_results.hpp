@@ -19,9 +19,9 @@ namespace dpslam::cli {
 // What one planned run gave.
 struct RunRecord {
   PlannedRun run;
-  std::string status = "pending";  // the outcome's status, or "pending" without one
-  std::optional<RunOutcome> outcome;  // for this input hash
-  bool done = false;                  // IsRunDone
+  std::string status = "pending";            // the outcome's status, or "pending" without one
+  std::optional<RunOutcome> outcome;         // for this input hash
+  bool done = false;                         // IsRunDone
   std::vector<report::MetricEntry> metrics;  // metrics.json of a done run, in its order
   std::optional<bool> bounds_met;            // every expect: bound held (done runs)
   std::optional<double> map_wall_s;          // run.json: the filter's wall and CPU seconds

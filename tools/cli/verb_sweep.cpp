@@ -86,8 +86,9 @@ int Aggregate(const SweepPlan& plan, const fs::path& dir, bool quiet, const std:
     met += r.bounds_met.value_or(false) ? 1 : 0;
   }
   if (!quiet) {
-    fmt::print("dpslam sweep {}: {} runs: {} complete ({} met every bound), {} failed, {} not run{}\n",
-               plan.name, records.size(), done, met, failed, records.size() - done - failed, note);
+    fmt::print(
+        "dpslam sweep {}: {} runs: {} complete ({} met every bound), {} failed, {} not run{}\n",
+        plan.name, records.size(), done, met, failed, records.size() - done - failed, note);
     fmt::print("  results: {}\n", (dir / "results.csv").string());
     fmt::print("  summary: {}\n", (dir / "summary.html").string());
   }
@@ -111,11 +112,12 @@ int RunSlurm(const SweepPlan& plan, const fs::path& dir, const Args& args) {
   const fs::path script_path = dir / "slurm" / "sweep.sbatch";
   fs::create_directories(script_path.parent_path());
   if (pending.empty()) {
-    if (!args.quiet) fmt::print("dpslam sweep {}: every run is complete, nothing to submit\n", plan.name);
+    if (!args.quiet)
+      fmt::print("dpslam sweep {}: every run is complete, nothing to submit\n", plan.name);
     return Aggregate(plan, dir, args.quiet, "");
   }
-  WriteFileAtomically(script_path, SlurmBatchScript(plan, dir, ThisProgram(), pending,
-                                                    args.array_throttle));
+  WriteFileAtomically(script_path,
+                      SlurmBatchScript(plan, dir, ThisProgram(), pending, args.array_throttle));
   if (args.dry_run) {
     if (!args.quiet) {
       fmt::print("dpslam sweep {}: {} of {} runs pending; batch script (not submitted): {}\n",
@@ -124,8 +126,9 @@ int RunSlurm(const SweepPlan& plan, const fs::path& dir, const Args& args) {
     return kExitOk;
   }
   const fs::path sbatch_out = dir / "slurm" / "sbatch.out";
-  const int pid = SpawnChild({"/bin/sh", "-c", "exec sbatch --parsable \"$0\"", script_path.string()},
-                             sbatch_out, dir / "slurm" / "sbatch.err");
+  const int pid =
+      SpawnChild({"/bin/sh", "-c", "exec sbatch --parsable \"$0\"", script_path.string()},
+                 sbatch_out, dir / "slurm" / "sbatch.err");
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
@@ -188,15 +191,17 @@ VerbMain AddSweepVerb(CLI::App& app) {
       "sweep",
       "Run scenarios x variants x seeds (a sweep file) on local workers or a Slurm cluster and "
       "summarise them in DIR/results.csv, DIR/summary.csv and DIR/summary.html");
-  command->add_option("input", args->input,
-                      "sweep file (scenarios/sweeps/*.yaml); with --collect: the sweep folder")
+  command
+      ->add_option("input", args->input,
+                   "sweep file (scenarios/sweeps/*.yaml); with --collect: the sweep folder")
       ->required();
   command->add_option("-o,--output", args->output, "sweep folder (resumed when it exists)");
   command->add_option("-j,--jobs", args->jobs,
                       "local worker processes (default: cores / threads_per_run)");
   command->add_option("--engine", args->engine, "local or slurm")->capture_default_str();
-  command->add_option("--array-throttle", args->array_throttle,
-                      "slurm: at most N array tasks at once (0 = no limit)")
+  command
+      ->add_option("--array-throttle", args->array_throttle,
+                   "slurm: at most N array tasks at once (0 = no limit)")
       ->capture_default_str();
   command->add_flag("--dry-run", args->dry_run,
                     "make the plan (and, with slurm, the batch script) but run nothing");

@@ -15,8 +15,7 @@ constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 void DrawYLines(cv::Mat& image, const Axes& axes, const std::string& y_title) {
   const double y_step = NiceStep(axes.y1 - axes.y0, 6);
-  for (double y = std::ceil(axes.y0 / y_step) * y_step; y <= axes.y1 + 1e-9 * y_step;
-       y += y_step) {
+  for (double y = std::ceil(axes.y0 / y_step) * y_step; y <= axes.y1 + 1e-9 * y_step; y += y_step) {
     const int v = static_cast<int>(std::lround(axes.ToPixel(axes.x0, y).y));
     cv::line(image, {axes.area.x, v}, {axes.area.x + axes.area.width, v}, kGrid, 1);
     const std::string label = TickLabel(y, y_step);
@@ -65,8 +64,7 @@ std::vector<std::uint8_t> EncodePng(const cv::Mat& image) {
 void DrawGrid(cv::Mat& image, const Axes& axes, const std::string& x_title,
               const std::string& y_title) {
   const double x_step = NiceStep(axes.x1 - axes.x0, 8);
-  for (double x = std::ceil(axes.x0 / x_step) * x_step; x <= axes.x1 + 1e-9 * x_step;
-       x += x_step) {
+  for (double x = std::ceil(axes.x0 / x_step) * x_step; x <= axes.x1 + 1e-9 * x_step; x += x_step) {
     const int u = static_cast<int>(std::lround(axes.ToPixel(x, axes.y0).x));
     cv::line(image, {u, axes.area.y}, {u, axes.area.y + axes.area.height}, kGrid, 1);
     const std::string label = TickLabel(x, x_step);
@@ -76,7 +74,8 @@ void DrawGrid(cv::Mat& image, const Axes& axes, const std::string& x_title,
   DrawYLines(image, axes, y_title);
   const cv::Size xs = TextSize(x_title);
   Text(image, x_title,
-       {axes.area.x + axes.area.width - xs.width, axes.area.y + axes.area.height + 2 * xs.height + 14});
+       {axes.area.x + axes.area.width - xs.width,
+        axes.area.y + axes.area.height + 2 * xs.height + 14});
 }
 
 void DrawYGrid(cv::Mat& image, const Axes& axes, const std::string& y_title) {
@@ -93,8 +92,8 @@ void DrawLegend(cv::Mat& image, const std::vector<LegendEntry>& entries, cv::Poi
   int text_width = 0;
   for (const LegendEntry& e : entries) text_width = std::max(text_width, TextSize(e.label).width);
   const int row_h = 18;
-  const cv::Rect box(top_right.x - text_width - 46, top_right.y,
-                     text_width + 46, row_h * static_cast<int>(entries.size()) + 8);
+  const cv::Rect box(top_right.x - text_width - 46, top_right.y, text_width + 46,
+                     row_h * static_cast<int>(entries.size()) + 8);
   cv::rectangle(image, box, kWhite, cv::FILLED);
   cv::rectangle(image, box, kAxis, 1);
   for (std::size_t i = 0; i < entries.size(); ++i) {

@@ -15,7 +15,7 @@ namespace {
 
 // The colour of the i-th variant, the same in every plot of the page.
 cv::Scalar VariantColour(std::size_t i) {
-  static constexpr Rgb kPalette[] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
+  static constexpr Rgb kPalette[] = {{31, 119, 180}, {255, 127, 14},  {44, 160, 44},
                                      {214, 39, 40},  {148, 103, 189}, {140, 86, 75}};
   return Bgr(kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))]);
 }
@@ -33,7 +33,8 @@ void DrawBox(cv::Mat& image, const Axes& axes, double centre, double half_width,
     if (v <= q3 + reach) high = std::max(high, v);
   }
   auto px = [&](double x, double y) { return axes.Fixed(x, y); };
-  const cv::Point top_left = px(centre - half_width, q3), bottom_right = px(centre + half_width, q1);
+  const cv::Point top_left = px(centre - half_width, q3),
+                  bottom_right = px(centre + half_width, q1);
   cv::Mat fill = image.clone();
   cv::rectangle(fill, top_left, bottom_right, colour, cv::FILLED, cv::LINE_AA, 4);
   cv::addWeighted(fill, 0.25, image, 0.75, 0.0, image);
@@ -76,8 +77,8 @@ std::string CellText(const std::optional<SweepCell>& cell) {
                           cell->within_bound, s.count, cell->lower_bound ? "&ge;" : "&le;",
                           Fixed(*cell->bound));
   }
-  return fmt::format("<td class=\"num\" title=\"{}\">{}<br><small>{}</small>{}</td>", detail,
-                     text, detail, verdict);
+  return fmt::format("<td class=\"num\" title=\"{}\">{}<br><small>{}</small>{}</td>", detail, text,
+                     detail, verdict);
 }
 
 std::string ScenarioTable(const SweepScenario& s) {
@@ -108,7 +109,8 @@ std::string ScenarioTable(const SweepScenario& s) {
   html += rows(0, std::min(s.headline_metrics, s.metrics.size()));
   html += "</table>\n";
   if (s.headline_metrics < s.metrics.size()) {
-    html += "<details><summary>all metrics</summary>\n<table class=\"metrics\">\n<tr><th>metric</th>";
+    html +=
+        "<details><summary>all metrics</summary>\n<table class=\"metrics\">\n<tr><th>metric</th>";
     for (const std::string& v : s.variants) html += "<th>" + EscapeHtml(v) + "</th>";
     html += "</tr>\n" + rows(s.headline_metrics, s.metrics.size()) + "</table>\n</details>\n";
   }
@@ -133,8 +135,9 @@ std::string ComparisonSection(const SweepComparison& c) {
   }
   html += "</table>\n";
   if (!c.metrics.empty() && !c.metrics.front().seeds.empty()) {
-    html += "<details><summary>per-seed differences B &minus; A</summary>\n"
-            "<table class=\"metrics\">\n<tr><th>seed</th>";
+    html +=
+        "<details><summary>per-seed differences B &minus; A</summary>\n"
+        "<table class=\"metrics\">\n<tr><th>seed</th>";
     for (const SweepPairedMetric& m : c.metrics) html += "<th>" + EscapeHtml(m.metric) + "</th>";
     html += "</tr>\n";
     for (std::size_t i = 0; i < c.metrics.front().seeds.size(); ++i) {
@@ -172,7 +175,7 @@ std::vector<std::uint8_t> DrawBoxPlotPng(const std::string& title, const std::st
   if (!std::isfinite(y0)) y0 = 0.0, y1 = 1.0;
   const double pad = y1 > y0 ? 0.08 * (y1 - y0) : std::max(1e-3, 0.05 * std::abs(y0));
   y0 -= pad, y1 += pad;
-  const int left = 62, right = 12, top = 40, bottom = 36;
+  const int left = 62, right = 12, top = 52, bottom = 36;
   const std::size_t n = std::max<std::size_t>(groups.size(), 1);
   const Axes axes{cv::Rect(left, top, size.width_px - left - right, size.height_px - top - bottom),
                   0.0, static_cast<double>(n), y0, y1};

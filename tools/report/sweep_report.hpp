@@ -27,14 +27,13 @@ struct BoxPlotGroup {
 // get an empty slot. Returns PNG bytes.
 std::vector<std::uint8_t> DrawBoxPlotPng(const std::string& title, const std::string& y_title,
                                          const std::vector<BoxPlotGroup>& groups,
-                                         std::optional<double> bound,
-                                         PlotSize size = {360, 280});
+                                         std::optional<double> bound, PlotSize size = {360, 280});
 
 // One metric of one variant in a scenario's table.
 struct SweepCell {
   dpeval::SampleSummary summary;
-  std::optional<double> bound;  // the scenario's expect: bound on this metric
-  bool lower_bound = false;     // true: the metric must be >= the bound
+  std::optional<double> bound;   // the scenario's expect: bound on this metric
+  bool lower_bound = false;      // true: the metric must be >= the bound
   std::size_t within_bound = 0;  // runs that meet it
 };
 
@@ -56,12 +55,12 @@ struct SweepComparison {
 struct SweepScenario {
   std::string name;
   std::vector<std::string> variants;
-  std::vector<std::size_t> runs;      // per variant: planned runs
-  std::vector<std::size_t> finished;  // per variant: complete runs
+  std::vector<std::size_t> runs;            // per variant: planned runs
+  std::vector<std::size_t> finished;        // per variant: complete runs
   std::vector<std::size_t> all_bounds_met;  // per variant: complete runs that met every bound
-  std::vector<std::string> metrics;   // table rows
-  std::size_t headline_metrics = 0;   // the first rows, shown open; the rest folded away
-  std::vector<std::vector<std::optional<SweepCell>>> cells;  // [metric][variant]
+  std::vector<std::string> metrics;         // table rows
+  std::size_t headline_metrics = 0;         // the first rows, shown open; the rest folded away
+  std::vector<std::vector<std::optional<SweepCell>>> cells;                  // [metric][variant]
   std::vector<std::pair<std::string, std::vector<std::uint8_t>>> box_plots;  // metric, PNG
   std::vector<SweepComparison> comparisons;
 };
