@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "cli/exit_codes.hpp"
 #include "dpslam/error.hpp"
 #include "dpslam/io/atomic_file.hpp"
 
@@ -217,7 +218,7 @@ int ExecutePlannedRun(const std::filesystem::path& sweep_dir, std::size_t index,
   const fs::path input = run_dir / kRunInputFile;
   InstallStopHandlers();
   RunLock lock(run_dir / ".lock");
-  if (!lock.Acquire()) return 128 + g_stop_signal;
+  if (!lock.Acquire()) return kExitSignalBase + g_stop_signal;
   if (IsRunDone(run, sweep_dir)) {
     if (!quiet) fmt::print(stderr, "{}: already done\n", run.dir);
     return 0;
@@ -250,12 +251,13 @@ int ExecutePlannedRun(const std::filesystem::path& sweep_dir, std::size_t index,
   outcome.status = OutcomeStatus(outcome.exit_code, outcome.signal);
   // Stopped from outside: a run that finished anyway counts; anything else was interrupted
   // and leaves no outcome, so that it runs again.
-  if (g_stop_signal != 0 && !IsFinishedStatus(outcome.status)) return 128 + g_stop_signal;
+  if (g_stop_signal != 0 && !IsFinishedStatus(outcome.status))
+    return kExitSignalBase + g_stop_signal;
   outcome.cpu_s = Seconds(usage.ru_utime) + Seconds(usage.ru_stime);
   outcome.peak_memory_kb = usage.ru_maxrss;
   outcome.stderr_tail = TailOfFile(run_dir / "stderr.txt");
   WriteOutcome(run_dir, outcome);
-  return outcome.signal != 0 ? 128 + outcome.signal : outcome.exit_code;
+  return outcome.signal != 0 ? kExitSignalBase + outcome.signal : outcome.exit_code;
 }
 
 }  // namespace dpslam::cli

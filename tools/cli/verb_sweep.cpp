@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 
+#include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/sweep_engines.hpp"
 #include "cli/sweep_execute.hpp"
@@ -151,9 +152,8 @@ int RunSlurm(const SweepPlan& plan, const fs::path& dir, const Args& args) {
 }
 
 int RunSweep(const Args& args) {
-  if (args.output.empty() || (args.engine != "local" && args.engine != "slurm")) {
-    fmt::print(stderr, "dpslam sweep: {}\n",
-               args.output.empty() ? "-o DIR is required" : "--engine must be local or slurm");
+  if (args.output.empty()) {
+    fmt::print(stderr, "dpslam sweep: -o DIR is required with a sweep file\n");
     return kExitBadUsage;
   }
   const SweepPlan plan = MakePlan(args.input, DPSLAM_VERSION);
@@ -178,7 +178,7 @@ int RunSweep(const Args& args) {
   const int code = Aggregate(plan, dir, args.quiet, note);
   if (result.interrupted) {
     fmt::print(stderr, "dpslam sweep: interrupted; run the same command again to resume\n");
-    return 128 + result.stop_signal;
+    return kExitSignalBase + result.stop_signal;
   }
   return code;
 }
@@ -187,34 +187,45 @@ int RunSweep(const Args& args) {
 
 VerbMain AddSweepVerb(CLI::App& app) {
   auto args = std::make_shared<Args>();
-  CLI::App* command = app.add_subcommand(
-      "sweep",
+  CLI::App* command = AddVerb(
+      app, "sweep",
       "Run scenarios x variants x seeds (a sweep file) on local workers or a Slurm cluster and "
-      "summarise them in DIR/results.csv, DIR/summary.csv and DIR/summary.html");
+      "summarise them in DIR/results.csv, DIR/summary.csv and DIR/summary.html",
+      "dpslam sweep scenarios/sweeps/fast.yaml -o out/sweep --jobs 2");
+  command->footer(command->get_footer() +
+                  "  sweep: 3 every run complete but an expect: bound missed, 4 a run failed or "
+                  "has not run;\n  an interrupted sweep resumes when run again.\n");
   command
       ->add_option("input", args->input,
                    "sweep file (scenarios/sweeps/*.yaml); with --collect: the sweep folder")
-      ->required();
-  command->add_option("-o,--output", args->output, "sweep folder (resumed when it exists)");
-  command->add_option("-j,--jobs", args->jobs,
-                      "local worker processes (default: cores / threads_per_run)");
-  command->add_option("--engine", args->engine, "local or slurm")->capture_default_str();
+      ->required()
+      ->type_name("SWEEP.yaml|DIR");
+  command
+      ->add_option(
+          "-o,--output", args->output,
+          WithDefault("sweep folder, resumed when it exists (needed with a sweep file)", "none"))
+      ->type_name("DIR");
+  command
+      ->add_option("-j,--jobs", args->jobs,
+                   WithDefault("local worker processes", "cores / the sweep's threads_per_run"))
+      ->type_name("N")
+      ->check(CountIn(1, 4096));
+  command->add_option("--engine", args->engine, WithDefault("local or slurm", "local"))
+      ->type_name("ENGINE")
+      ->check(CLI::IsMember({"local", "slurm"}));
   command
       ->add_option("--array-throttle", args->array_throttle,
-                   "slurm: at most N array tasks at once (0 = no limit)")
-      ->capture_default_str();
+                   WithDefault("slurm: at most N array tasks at once", "0, no limit"))
+      ->type_name("N")
+      ->check(CountIn(0, 1000000));
   command->add_flag("--dry-run", args->dry_run,
                     "make the plan (and, with slurm, the batch script) but run nothing");
   command->add_flag("--collect", args->collect,
                     "aggregate the runs of an existing sweep folder (e.g. after Slurm)");
   command->add_option("--run-index", args->run_index, "run one run of the plan (internal)")
+      ->check(CountIn(0, UINT64_MAX))
       ->group("");
-  command->add_flag("-q,--quiet", args->quiet, "no progress line and no summary");
-  command->footer(
-      "Exit codes: 0 every run complete and every bound met, 1 bad input, 2 bad usage, 3 every "
-      "run complete but an expect: bound missed, 4 a run failed or has not run, 128+N "
-      "interrupted by signal N (run the command again to resume).\n"
-      "Example: dpslam sweep scenarios/sweeps/fast.yaml -o out/sweep --jobs 2");
+  AddQuiet(*command, args->quiet, "no progress line and no summary");
   return [args]() -> int {
     if (args->run_index) return ExecutePlannedRun(args->input, *args->run_index, args->quiet);
     if (args->collect) {
