@@ -95,6 +95,7 @@ int main(int argc, char** argv) {
   add(AddEvalVerb);
   add(AddRunVerb);
   add(AddFitMotionVerb);
+  add(AddSweepVerb);
 
   if (argc == 1) {
     fmt::print(stderr, "{}", app.help());
