@@ -43,6 +43,7 @@ add_dependencies(slam_log_info_cli_test dpslam)
 
 dpslam_add_test(eval_metrics_test
   SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
+          eval/metric_direction_test.cpp eval/statistics_test.cpp
   LIBS dpslam::eval)
 
 dpslam_add_test(eval_motion_fit_test
@@ -103,7 +104,7 @@ dpslam_add_test(slam_config_test
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
     stress_encoder_spike stress_wheel_slip stress_bump)
 # stress_wedged misses its goal with the filter's defaults so far (issue 11).
-set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall
+set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall warehouse
     cluttered_lab image_rooms stress_wedged)
 foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   set(label scenario)
@@ -135,3 +136,25 @@ dpslam_add_test(cli_convention_test
   SOURCES tools/cli_convention_test.cpp)
 target_compile_definitions(cli_convention_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(cli_convention_test dpslam)
+
+# `dpslam sweep` (issue 14): the plan and the aggregation as libraries, the command line
+# (including the Slurm --dry-run script) through the program, resuming after SIGINT, SIGKILL and
+# a crashed run, and the Slurm engine against real daemons (skipped, with the reason, where
+# they cannot start; .ci/run installs slurm-wlm and munge).
+dpslam_add_test(sweep_test
+  SOURCES tools/sweep_plan_test.cpp tools/sweep_results_test.cpp
+  LIBS dpslam_sweep yaml-cpp)
+dpslam_add_test(sweep_cli_test
+  SOURCES tools/sweep_cli_test.cpp)
+target_compile_definitions(sweep_cli_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(sweep_cli_test dpslam)
+add_test(NAME sweep.resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_resume_test.sh $<TARGET_FILE:dpslam>
+          tests/data/sweep/resume.yaml ${CMAKE_BINARY_DIR}/sweep_runs/resume
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.resume PROPERTIES LABELS scenario PROCESSORS 2)
+add_test(NAME sweep.slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_sweep_test.sh $<TARGET_FILE:dpslam>
+          tests/data/sweep/tiny.yaml ${CMAKE_BINARY_DIR}/sweep_runs/slurm
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.slurm PROPERTIES LABELS scenario PROCESSORS 2 SKIP_RETURN_CODE 77)
