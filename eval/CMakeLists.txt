@@ -3,6 +3,7 @@ add_library(dpslam_eval
   src/distance_transform.cpp
   src/map_metrics.cpp
   src/motion_fit.cpp
+  src/track_health.cpp
   src/trajectory_metrics.cpp
 )
 add_library(dpslam::eval ALIAS dpslam_eval)

@@ -45,6 +45,11 @@ dpslam_add_test(eval_metrics_test
   SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
   LIBS dpslam::eval)
 
+# The lost-track detector, also on the library filter over the synthetic log.
+dpslam_add_test(eval_track_health_test
+  SOURCES eval/track_health_test.cpp
+  LIBS dpslam::eval dpslam_reference_filter)
+
 dpslam_add_test(eval_motion_fit_test
   SOURCES eval/motion_fit_test.cpp
   LIBS dpslam::eval)
