@@ -1,13 +1,18 @@
 # dpslam_report: pictures and reports for the tools (OpenCV lives here, not in the libraries).
 add_library(dpslam_report
+  report/animation.cpp
+  report/draw.cpp
   report/html_report.cpp
   report/map_image.cpp
+  report/metric_catalog.cpp
   report/plots.cpp
+  report/run_stats.cpp
+  report/verdict.cpp
 )
 target_include_directories(dpslam_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dpslam_report
-  PUBLIC dpslam::slam dpslam::eval
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt)
+  PUBLIC dpslam::slam dpslam::eval nlohmann_json::nlohmann_json
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt ZLIB::ZLIB)
 dpslam_set_warnings(dpslam_report)
 
 # YAML -> SlamOptions (a library so that the tests can check it).

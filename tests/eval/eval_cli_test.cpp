@@ -129,7 +129,8 @@ TEST(EvalCliTest, ReportWritesTheHtmlAndPictures) {
   }
   std::ifstream in(dir / "report.html");
   const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(html.find("<tr><td>map_f1</td><td class=\"num\">1</td>"), std::string::npos);
+  EXPECT_NE(html.find("<span class=\"key\">map_f1</span></td><td class=\"num\">1</td>"),
+            std::string::npos);
   std::size_t images = 0;
   for (std::size_t at = html.find("data:image/png;base64,"); at != std::string::npos;
        at = html.find("data:image/png;base64,", at + 1)) {

@@ -8,8 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "dpslam/error.hpp"
 #include "report/html_report.hpp"
+#include "report/map_image.hpp"
+#include "report/metric_catalog.hpp"
 #include "report/plots.hpp"
+#include "report/run_stats.hpp"
+#include "report/verdict.hpp"
 
 namespace dpslam::report {
 namespace {
@@ -108,38 +113,53 @@ OccupancyImage Room(double resolution_m, double shift_m) {
 
 TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
   const Scene scene = MakeScene();
-  const std::vector<PlotPath> paths = {{"truth", scene.truth, kTruthColour},
+  const std::vector<PlotPath> paths = {{"truth", scene.truth, kTruthColour, kTruthThickness},
                                        {"estimate", scene.estimate, kEstimateColour},
                                        {"odometry", scene.odometry, kOdometryColour}};
-  const std::vector<std::uint8_t> trajectories = DrawTrajectoriesPng(paths, "Trajectories");
-  const std::vector<std::uint8_t> errors = DrawErrorOverTimePng(
-      {{"estimate", scene.estimate_errors, kEstimateColour},
-       {"odometry", scene.odometry_errors, kOdometryColour}},
-      {{30.0, "slip"}, {60.2, "bump"}, {90.0, "slip"}}, "Error over time");
+  const std::vector<PlacedMark> marks = {{{6.0, 0.0}, "bump"}, {{0.0, 4.0}, "lost"},
+                                         {{-6.0, 0.0}, "contact"}};
+  const std::vector<std::uint8_t> trajectories = DrawTrajectoriesPng(paths, marks, "Trajectories");
+  auto series = [](const std::string& label, const std::vector<dpeval::PoseErrorSample>& samples,
+                   Rgb colour) {
+    TimeSeries s{label, {}, {}, colour, 2};
+    for (const auto& e : samples) s.t_s.push_back(e.timestamp_s), s.values.push_back(e.position_error_m);
+    return s;
+  };
+  TimeMarks time_marks;
+  time_marks.events = {{30.0, "wheel_slip"}, {60.2, "bump"}, {90.0, "wheel_slip"}};
+  for (int i = 0; i < 40; ++i) time_marks.events.push_back({1.5 * i, "contact"});  // as ticks
+  time_marks.collapses_s = {{60.2, 62.0}};
+  time_marks.lost_at_s = 60.2;
+  const std::vector<std::uint8_t> errors = DrawTimePanelsPng(
+      {{"estimate position error [m]", {series("estimate", scene.estimate_errors, kEstimateColour)}},
+       {"odometry position error [m]", {series("odometry", scene.odometry_errors, kOdometryColour)}},
+       {"survivors (log)", {series("odometry", scene.odometry_errors, kOdometryColour)}, true}},
+      time_marks, "Error over time");
   const OccupancyImage truth = Room(0.05, 0.0);
   const OccupancyImage estimate = Room(1.0 / 35.0, 0.12);  // finer cells, walls 12 cm off
-  const std::vector<std::uint8_t> overlay =
-      DrawMapOverTruthPng(estimate, truth, Pose2{}, {{"estimate", scene.estimate, kEstimateColour}});
+  const std::vector<std::uint8_t> overlay = DrawMapOverTruthPng(
+      estimate, truth, Pose2{}, {{"estimate", scene.estimate, kEstimateColour}}, marks);
   EXPECT_TRUE(IsPng(trajectories));
   EXPECT_TRUE(IsPng(errors));
   EXPECT_TRUE(IsPng(overlay));
+  EXPECT_TRUE(IsPng(DrawMapPng(estimate, {{{Pose2{0, 0, 0}, Pose2{1, 1, 0}}}})));
+  EXPECT_TRUE(IsPng(DrawMapPng(OccupancyImage{}, {})));  // an empty map still gives a picture
 
   // Kept for looking at: $TMPDIR/dpslam_report_test/.
   const std::filesystem::path out = std::filesystem::temp_directory_path() / "dpslam_report_test";
   std::filesystem::create_directories(out);
-  WritePngFile(out / "trajectories.png", trajectories);
   WritePngFile(out / "errors.png", errors);
   WritePngFile(out / "overlay.png", overlay);
 
   ReportInputs inputs;
   inputs.scenario_name = "loop <small> & quick";
   inputs.facts = {{"seed", "7"}};
-  inputs.metrics = {{"ate_rmse_m", 0.0412}, {"map_f1", 0.93}, {"map_recall", std::nullopt}};
+  inputs.metrics = {{"map_f1", 0.93}, {"ate_rmse_m", 0.0412}, {"map_recall", std::nullopt}};
   inputs.expect = {{"ate_rmse_m", 0.05}, {"map_f1", 0.95}, {"drift_per_100m_slam", 2.0}};
-  inputs.figures = {{"Trajectories", "truth, estimate, odometry", trajectories,
-                     {"ate_rmse_m"}, "trajectories.png"},
-                    {"Error over time", "rare events dashed", errors, {}, "errors.png"},
-                    {"Map over truth", "", overlay, {"map_f1", "map_recall"}, ""}};
+  inputs.main_figures = {{"Map over truth", "", overlay, ""},
+                         {"Trajectories", "truth, estimate, odometry", trajectories,
+                          "trajectories.png"}};
+  inputs.figures = {{"Error over time", "rare events dashed", errors, "errors.png"}};
   const std::string html = RenderReportHtml(inputs);
   WriteReportFiles(out, inputs);
   EXPECT_TRUE(std::filesystem::exists(out / "trajectories.png"));
@@ -147,21 +167,36 @@ TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
   EXPECT_NE(html.find("<!DOCTYPE html>"), std::string::npos);
   EXPECT_NE(html.find("loop &lt;small&gt; &amp; quick"), std::string::npos);
   EXPECT_EQ(html.find("<small>"), std::string::npos);
-  EXPECT_NE(html.find("<tr><td>ate_rmse_m</td><td class=\"num\">0.0412</td><td class=\"num\">"
-                      "&le; 0.05</td><td><span class=\"pass\">pass</span></td></tr>"),
+  // One table, grouped, readable names with the key small beside them and meanings on hover.
+  EXPECT_NE(html.find("<tr title=\"root mean square distance from estimate to truth at every "
+                      "scan, in the map frame\"><td>Position error, RMS <span class=\"key\">"
+                      "ate_rmse_m</span></td><td class=\"num\">0.0412 <span class=\"unit\">m"
+                      "</span></td><td class=\"num\">&le; 0.05</td><td><span class=\"pass\">"
+                      "pass</span></td></tr>"),
+            std::string::npos)
+      << html.substr(0, 4000);
+  EXPECT_NE(html.find("<td>Map F1 <span class=\"key\">map_f1</span></td><td class=\"num\">0.93"
+                      "</td><td class=\"num\">&ge; 0.95</td><td><span class=\"fail\">FAIL"),
             std::string::npos);
-  EXPECT_NE(html.find("<tr><td>map_f1</td><td class=\"num\">0.93</td><td class=\"num\">&ge; "
-                      "0.95</td><td><span class=\"fail\">FAIL</span></td></tr>"),
+  EXPECT_NE(html.find("<span class=\"key\">map_recall</span></td><td class=\"num\">n/a</td>"),
             std::string::npos);
-  EXPECT_NE(html.find("<tr><td>map_recall</td><td class=\"num\">n/a</td>"), std::string::npos);
-  EXPECT_NE(html.find("<tr><td>drift_per_100m_slam</td><td class=\"num\">missing</td>"),
+  EXPECT_NE(html.find("<span class=\"key\">drift_per_100m_slam</span></td><td class=\"num\">"
+                      "missing"),
             std::string::npos);
-  EXPECT_NE(html.find("2 of 3 expectations failed"), std::string::npos);
-  // The figures' own tables repeat their metrics with the bounds: ate_rmse_m twice in all.
-  const std::string ate_row = "<tr><td>ate_rmse_m</td><td class=\"num\">0.0412</td>";
-  const std::size_t first = html.find(ate_row);
-  ASSERT_NE(first, std::string::npos);
-  EXPECT_NE(html.find(ate_row, first + 1), std::string::npos);
+  const std::size_t trajectory_group = html.find("<tr class=\"group\"><th colspan=\"4\">trajectory");
+  const std::size_t map_group = html.find("<tr class=\"group\"><th colspan=\"4\">map<");
+  ASSERT_NE(trajectory_group, std::string::npos);
+  ASSERT_NE(map_group, std::string::npos);
+  EXPECT_LT(trajectory_group, map_group);  // groups in order, whatever the metrics' order
+  EXPECT_LT(html.find("ate_rmse_m</span>"), html.find("map_f1</span>"));
+  EXPECT_EQ(html.find("ate_rmse_m</span>", html.find("ate_rmse_m</span>") + 1), std::string::npos)
+      << "the table is not repeated";
+  // The verdict first, before the pictures: no health assessed here.
+  const std::size_t verdict = html.find("<div class=\"verdict fail\"><div class=\"headline\">FAIL: "
+                                        "2 of 3 bounds missed</div>");
+  ASSERT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.find("data:image/png"));
+  EXPECT_LT(html.find("<div class=\"pair\">"), html.find("<table class=\"metrics\">"));
   for (const auto* png : {&trajectories, &errors, &overlay}) {
     EXPECT_NE(html.find("src=\"data:image/png;base64," + Base64Encode(*png) + "\""),
               std::string::npos);
@@ -172,6 +207,174 @@ TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
   std::stringstream content;
   content << written.rdbuf();
   EXPECT_EQ(content.str(), html);
+}
+
+TEST(MetricCatalogTest, EveryGroupHasItsMetricsAndUnknownKeysGoLast) {
+  EXPECT_EQ(DescribeMetric("ate_rmse_m").group, "trajectory");
+  EXPECT_EQ(DescribeMetric("ate_rmse_m").unit, "m");
+  EXPECT_EQ(DescribeMetric("relations_rot_mean_deg").group, "relations");
+  EXPECT_EQ(DescribeMetric("relations_rot_mean_deg").unit, "deg");
+  EXPECT_EQ(DescribeMetric("loop_closure_error_max_m").group, "loop closure");
+  EXPECT_EQ(DescribeMetric("drift_per_100m_slam").group, "drift");
+  EXPECT_EQ(DescribeMetric("map_ghost_share").group, "map");
+  EXPECT_EQ(DescribeMetric("track_lost").group, "track");
+  EXPECT_FALSE(DescribeMetric("map_f1").meaning.empty());
+  const MetricInfo unknown = DescribeMetric("something_new");
+  EXPECT_EQ(unknown.group, "other");
+  EXPECT_EQ(unknown.name, "something_new");
+  const std::vector<MetricEntry> grouped =
+      GroupMetrics({{"something_new", 1.0}, {"map_f1", 0.9}, {"drift_per_100m_slam", 1.0},
+                    {"ate_max_m", 0.1}, {"ate_rmse_m", 0.05}, {"track_lost", 0.0}});
+  std::vector<std::string> keys;
+  for (const MetricEntry& m : grouped) keys.push_back(m.first);
+  EXPECT_EQ(keys, (std::vector<std::string>{"track_lost", "ate_max_m", "ate_rmse_m",
+                                            "drift_per_100m_slam", "map_f1", "something_new"}));
+}
+
+// A track health with one episode at 60.2 s, lost or held.
+dpeval::TrackHealth Health(bool lost, bool truth) {
+  dpeval::TrackHealth h;
+  h.truth_used = truth;
+  dpeval::CollapseEpisode e;
+  e.first = 300;
+  e.last = 324;
+  e.start_time_s = 60.2;
+  e.end_time_s = 65.0;
+  e.first_scan = 301;
+  e.reference_log_weight = -38.0;
+  e.worst_log_weight = -386.0;
+  e.distinct_before = 25;
+  e.fewest_distinct = 1;
+  e.fewest_survivors = 1;
+  e.survivors_of = 300;
+  e.collapsed_iterations = 25;
+  e.long_collapse = true;
+  h.episodes = {e};
+  if (lost) {
+    h.lost = true;
+    h.lost_at_s = 60.2;
+    h.cause = 0;
+    if (truth) h.error_jump = dpeval::ErrorJump{60.0, 70.0, 0.04, 0.30};
+  }
+  return h;
+}
+
+TEST(VerdictTest, MetFailedAndLost) {
+  const std::vector<MetricEntry> metrics = {{"ate_rmse_m", 0.56}, {"map_f1", 0.99}};
+  const std::vector<BoundCheck> met = CheckBounds(metrics, {{"map_f1", 0.9}});
+  const std::vector<BoundCheck> failed = CheckBounds(metrics, {{"ate_rmse_m", 0.098}, {"map_f1", 0.9}});
+  const std::vector<dpeval::FilterLevel> flat(1);
+  const dpeval::TrackHealth quiet;  // no episode, no truth
+
+  Verdict v = MakeVerdict(met, &quiet, flat);
+  EXPECT_EQ(v.status, VerdictStatus::kPass);
+  EXPECT_EQ(VerdictLine(v), "PASS: all 1 bounds met; track held: no collapse of the scan match");
+  v = MakeVerdict(failed, &quiet, flat);
+  EXPECT_EQ(v.status, VerdictStatus::kFail);
+  EXPECT_EQ(v.headline, "FAIL: 1 of 2 bounds missed; track held");
+  EXPECT_EQ(v.bounds, "bounds: 1 of 2 missed: ate_rmse_m = 0.56 (<= 0.098)");
+  v = MakeVerdict({}, nullptr, {});
+  EXPECT_EQ(v.headline, "No bounds set");
+  EXPECT_EQ(v.track, "track health not assessed (no filter statistics)");
+
+  const dpeval::TrackHealth lost = Health(true, true);
+  v = MakeVerdict(met, &lost, flat);  // a loss whatever the bounds say
+  EXPECT_EQ(v.status, VerdictStatus::kLost);
+  EXPECT_EQ(v.headline, "LOST TRACK at 60.2 s; all 1 bounds met");
+  EXPECT_EQ(v.track,
+            "lost track at 60.2 s (scan 301): position error 0.04 m -> 0.30 m by 70.0 s; the "
+            "filter saw: best log weight -386 against a median of -38, distinct particles 25 -> "
+            "1, 1 of 300 proposals surviving culling, for 25 iterations (60.2 s to 65.0 s)");
+  EXPECT_EQ(VerdictLine(v).substr(0, 75),
+            "LOST TRACK at 60.2 s (scan 301): position error 0.04 m -> 0.30 m by 70.0 s;");
+  EXPECT_EQ(VerdictLine(v).substr(VerdictLine(v).size() - 18), "; all 1 bounds met");
+  const dpeval::TrackHealth lost_filter_only = Health(true, false);
+  EXPECT_NE(TrackHealthLine(lost_filter_only, flat)
+                .find("lost track at 60.2 s (scan 301) (from the filter's statistics); the filter "
+                      "saw: best log weight -386"),
+            std::string::npos);
+  const dpeval::TrackHealth survived = Health(false, true);
+  EXPECT_EQ(TrackHealthLine(survived, flat).substr(0, 60),
+            "track held: 1 collapse of the scan match survived (60.2 s; w");
+  EXPECT_NE(TrackHealthLine(survived, flat).find("; the position error never jumped"),
+            std::string::npos);
+  // Two levels: the episode names its level.
+  std::vector<dpeval::FilterLevel> two(2);
+  two[0].name = "low";
+  two[1].name = "high";
+  dpeval::TrackHealth high = Health(true, false);
+  high.episodes[0].level = 1;
+  EXPECT_NE(TrackHealthLine(high, two).find("the filter saw: high level: best log weight"),
+            std::string::npos);
+  // The report shows the lost verdict in red before everything else.
+  ReportInputs inputs;
+  inputs.metrics = metrics;
+  inputs.health = lost;
+  inputs.levels = flat;
+  const std::string html = RenderReportHtml(inputs);
+  EXPECT_NE(html.find("<div class=\"verdict lost\"><div class=\"headline\">LOST TRACK at 60.2 s; "
+                      "no bounds set</div>"),
+            std::string::npos);
+}
+
+constexpr const char* kIteration =
+    R"({"iteration": 1, "scan": 4, "proposals": 300, "recovery_proposals": 0, "after_cheap": 60,
+        "after_full": 30, "kept_distinct": 20, "ancestry_nodes": 50, "grid_entries": 9000,
+        "cache_rows": 700, "best_log_weight": -35.5, "ms": 12.5})";
+
+TEST(RunJsonTest, ReadsTheFlatAndTheLevelsLayouts) {
+  const std::string flat = std::string(R"({"mode": "flat", "config": {"filter": {"particles": 30,
+      "samples_resolved": 300}}, "iterations": [)") + kIteration + "]}";
+  FilterRun run = ParseRunJson(flat, "run.json");
+  ASSERT_EQ(run.levels.size(), 1u);
+  EXPECT_EQ(run.mode, "flat");
+  EXPECT_EQ(run.levels[0].name, "flat");
+  EXPECT_EQ(run.levels[0].particles, 30u);
+  EXPECT_EQ(run.levels[0].samples, 300u);
+  ASSERT_EQ(run.levels[0].iterations.size(), 1u);
+  const dpeval::FilterIteration& it = run.levels[0].iterations[0];
+  EXPECT_EQ(it.scan, 4u);
+  EXPECT_EQ(it.first_scan, 4u);
+  EXPECT_EQ(it.after_full, 30u);
+  EXPECT_EQ(it.grid_entries, 9000u);
+  EXPECT_DOUBLE_EQ(it.best_log_weight, -35.5);
+  EXPECT_DOUBLE_EQ(it.ms, 12.5);
+  Trajectory trajectory;
+  for (int i = 0; i < 6; ++i) trajectory.push_back({100.0 + 0.2 * i, Pose2{}});
+  StampIterations(run, trajectory);
+  EXPECT_DOUBLE_EQ(run.levels[0].iterations[0].time_s, 100.8);
+
+  std::string high_iteration = kIteration;
+  high_iteration.replace(high_iteration.find("\"scan\": 4"), 9, "\"first_scan\": 2, \"last_scan\": 5");
+  const std::string levels = std::string(R"({"mode": "hierarchical", "levels": [
+      {"level": 0, "name": "low", "particles": 30, "samples": 300, "iterations": [)") +
+                             kIteration + R"(]},
+      {"level": 1, "name": "high", "particles": 10, "samples": 100, "iterations": [)" +
+                             high_iteration + "]}]}";
+  run = ParseRunJson(levels, "run.json");
+  EXPECT_EQ(run.mode, "hierarchical");
+  ASSERT_EQ(run.levels.size(), 2u);
+  EXPECT_EQ(run.levels[0].name, "low");
+  EXPECT_EQ(run.levels[1].name, "high");
+  EXPECT_EQ(run.levels[1].particles, 10u);
+  EXPECT_EQ(run.levels[1].iterations[0].first_scan, 2u);
+  EXPECT_EQ(run.levels[1].iterations[0].scan, 5u);
+  StampIterations(run, trajectory);
+  EXPECT_DOUBLE_EQ(run.levels[1].iterations[0].time_s, 101.0);
+
+  // Errors name the file and the field.
+  std::string broken = levels;
+  broken.replace(broken.find("\"best_log_weight\": -35.5", broken.find("\"high\"")), 24,
+                 "\"best_log_weight\": \"x\"");
+  try {
+    ParseRunJson(broken, "out/run.json");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "out/run.json");
+    EXPECT_EQ(e.field(), "levels[1].iterations[0].best_log_weight");
+  }
+  EXPECT_THROW(ParseRunJson("{\"iterations\": []}", "run.json"), InputError);  // no config
+  EXPECT_THROW(ParseRunJson("not json", "run.json"), InputError);
 }
 
 }  // namespace

@@ -1,11 +1,16 @@
 #include "cli/eval_report.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <charconv>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "dpslam/error.hpp"
+#include "dpslam/io/log_io.hpp"
 
 namespace dpslam::cli {
 namespace {
@@ -72,20 +77,149 @@ std::vector<report::EventMark> ReadEventsCsv(const std::filesystem::path& path) 
   return events;
 }
 
+dpeval::TrackHealth AssessRun(const EvalResult& result, const report::FilterRun& run) {
+  return dpeval::AssessTrackHealth(run.levels, result.estimate_errors);
+}
+
+void AddTrackMetrics(std::vector<report::MetricEntry>& metrics, const dpeval::TrackHealth& health) {
+  metrics.emplace_back("track_lost", health.lost ? 1.0 : 0.0);
+  metrics.emplace_back("track_lost_at_s", health.lost_at_s);
+  metrics.emplace_back("track_collapses_count", static_cast<double>(health.episodes.size()));
+}
+
+std::string RunMetricsJson(const std::vector<report::MetricEntry>& metrics,
+                           const dpeval::TrackHealth* health,
+                           const std::vector<dpeval::FilterLevel>& levels) {
+  if (health == nullptr) return MetricsToJson(metrics);
+  nlohmann::ordered_json json = nlohmann::ordered_json::parse(MetricsToJson(metrics));
+  json["track_health"] = report::TrackHealthToJson(*health, levels);
+  return json.dump(2) + "\n";
+}
+
+void WriteRunAnimation(const std::filesystem::path& log_path, const Trajectory& estimate,
+                       const Trajectory& truth, const std::vector<report::ParticleFrame>& particles,
+                       const std::vector<report::EventMark>& events,
+                       std::optional<double> lost_at_s, const std::filesystem::path& png_path) {
+  report::AnimationInputs in;
+  std::unique_ptr<LogReader> reader = OpenLog(log_path);
+  while (std::optional<LaserScan> scan = NextScan(*reader)) in.scans.push_back(std::move(*scan));
+  if (in.scans.size() != estimate.size()) {
+    throw InputError(log_path.string(), 0, "",
+                     fmt::format("{} scans but the trajectory has {} poses", in.scans.size(),
+                                 estimate.size()));
+  }
+  for (const StampedPose& p : estimate) {
+    in.estimate.push_back(p.pose);
+    in.scan_times_s.push_back(p.timestamp_s);
+  }
+  for (const StampedPose& p : estimate) {
+    const std::optional<Pose2> pose = dpeval::PoseAt(truth, p.timestamp_s, 1e-3);
+    if (!pose) break;
+    in.truth.push_back(*pose);
+  }
+  if (in.truth.size() != in.scans.size()) in.truth.clear();
+  in.particles = particles;
+  in.events = events;
+  in.lost_at_s = lost_at_s;
+  report::WritePngFile(png_path, report::DrawAnimationApng(in));
+}
+
+namespace {
+
+// The events at the truth's position at their time, and the loss there too.
+std::vector<report::PlacedMark> PlaceMarks(const EvalResult& result,
+                                           const RunReportOptions& options,
+                                           const Pose2& frame_T_truth) {
+  std::vector<report::PlacedMark> marks;
+  if (result.truth.empty()) return marks;
+  auto place = [&](double t, const std::string& kind) {
+    if (const std::optional<Pose2> pose = dpeval::PoseAt(result.truth, t, 1e-3)) {
+      marks.push_back({frame_T_truth * Point2{pose->x, pose->y}, kind});
+    }
+  };
+  for (const report::EventMark& e : options.events) place(e.time_s, e.kind);
+  if (options.health && options.health->lost_at_s) place(*options.health->lost_at_s, "lost");
+  return marks;
+}
+
+report::TimeMarks MakeTimeMarks(const EvalResult& result, const RunReportOptions& options,
+                                std::optional<std::size_t> level) {
+  report::TimeMarks marks;
+  marks.events = options.events;
+  marks.origin_s = result.estimate.empty() ? 0.0 : result.estimate.front().timestamp_s;
+  if (options.health) {
+    for (const dpeval::CollapseEpisode& e : options.health->episodes) {
+      if (!level || e.level == *level) marks.collapses_s.emplace_back(e.start_time_s, e.end_time_s);
+    }
+    marks.lost_at_s = options.health->lost_at_s;
+  }
+  return marks;
+}
+
+report::TimeSeries ErrorSeries(const std::string& label,
+                               const std::vector<dpeval::PoseErrorSample>& samples,
+                               report::Rgb colour, bool heading) {
+  report::TimeSeries s{label, {}, {}, colour, 2};
+  for (const dpeval::PoseErrorSample& e : samples) {
+    s.t_s.push_back(e.timestamp_s);
+    s.values.push_back(heading ? e.heading_error_rad * 180.0 / std::numbers::pi
+                               : e.position_error_m);
+  }
+  return s;
+}
+
+// The filter's statistics of one level over time, in six panels.
+std::vector<std::uint8_t> DrawFilterLevel(const dpeval::FilterLevel& level,
+                                          const report::TimeMarks& marks,
+                                          const std::string& title) {
+  auto series = [&](const std::string& label, report::Rgb colour, auto&& value) {
+    report::TimeSeries s{label, {}, {}, colour, 2};
+    for (const dpeval::FilterIteration& it : level.iterations) {
+      if (it.proposals == 0) continue;  // the level's initialisation
+      s.t_s.push_back(it.time_s);
+      s.values.push_back(static_cast<double>(value(it)));
+    }
+    return s;
+  };
+  using It = dpeval::FilterIteration;
+  std::vector<report::TimePanel> panels = {
+      {fmt::format("distinct particles kept (P = {})", level.particles),
+       {series("distinct particles", {44, 160, 44}, [](const It& i) { return i.kept_distinct; })}},
+      {"proposals and survivors (log)",
+       {series("proposals", {127, 127, 127}, [](const It& i) { return i.proposals; }),
+        series("after cheap passes", {255, 127, 14}, [](const It& i) { return i.after_cheap; }),
+        series("after full passes", {31, 119, 180}, [](const It& i) { return i.after_full; }),
+        series("recovery proposals", {148, 103, 189},
+               [](const It& i) { return i.recovery_proposals; })},
+       true},
+      {"best log weight",
+       {series("best log weight", {214, 39, 40}, [](const It& i) { return i.best_log_weight; })}},
+      {"ancestry nodes",
+       {series("ancestry nodes", {140, 86, 75}, [](const It& i) { return i.ancestry_nodes; })}},
+      {"grid entries",
+       {series("grid entries", {23, 190, 207}, [](const It& i) { return i.grid_entries; })}},
+      {"ms per iteration", {series("ms", {90, 90, 90}, [](const It& i) { return i.ms; })}},
+  };
+  return report::DrawTimePanelsPng(panels, marks, title, {1300, 1100});
+}
+
+}  // namespace
+
 report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOptions& options) {
   report::ReportInputs inputs;
   inputs.scenario_name = options.scenario_name;
   inputs.facts = options.facts;
   inputs.metrics = result.metrics;
   inputs.expect = options.expect;
+  inputs.health = options.health;
+  if (options.filter_run) inputs.levels = options.filter_run->levels;
+  inputs.animation_file = options.animation_file;
 
-  if (!options.map_png.empty()) {
-    inputs.figures.push_back({"Estimated map", "The map of the best particle with its trajectory.",
-                              options.map_png, {"crispness_m"}, ""});
-    if (!result.Get("crispness_m")) inputs.figures.back().metric_keys.clear();
-  }
   if (result.estimate_map && result.truth_map) {
     std::vector<report::PlotPath> paths;
+    if (!result.truth.empty()) {
+      paths.push_back({"truth", Positions(result.truth), report::kTruthColour, 3});
+    }
     if (!result.estimate.empty()) {
       // The estimate moved into the truth frame, as the map is.
       report::PlotPath path{"estimate (aligned)", {}, report::kEstimateColour, 1};
@@ -94,18 +228,19 @@ report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOpti
       }
       paths.push_back(std::move(path));
     }
-    inputs.figures.push_back(
+    inputs.main_figures.push_back(
         {"Map over ground truth",
-         "Estimated occupied cells (red) over the true walls (blue), black where they agree, "
-         "after the least-squares SE(2) alignment of the trajectories.",
+         "Estimated walls (red) over the true walls (blue), black where they agree, after the "
+         "least-squares SE(2) alignment of the trajectories; rare events where the truth was.",
          report::DrawMapOverTruthPng(*result.estimate_map, *result.truth_map,
-                                     result.map_alignment, paths),
-         {"map_precision", "map_recall", "map_f1", "map_ghost_share"},
+                                     result.map_alignment, paths,
+                                     PlaceMarks(result, options, Pose2{}), 1100),
          "map_over_truth.png"});
   }
   std::vector<report::PlotPath> trajectories;
   if (!result.truth.empty()) {
-    trajectories.push_back({"truth", Positions(result.truth), report::kTruthColour});
+    trajectories.push_back(
+        {"truth", Positions(result.truth), report::kTruthColour, report::kTruthThickness});
   }
   if (!result.odometry.empty()) {
     trajectories.push_back({"odometry", Positions(result.odometry), report::kOdometryColour});
@@ -114,32 +249,59 @@ report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOpti
     trajectories.push_back({"estimate", Positions(result.estimate), report::kEstimateColour});
   }
   if (!trajectories.empty()) {
-    inputs.figures.push_back(
-        {"Trajectories", "Raw, in the map frame (the filter starts at the true start pose).",
-         report::DrawTrajectoriesPng(trajectories, "Trajectories"),
-         {"ate_rmse_m", "ate_max_m", "ate_aligned_rmse_m", "odometry_ate_rmse_m",
-          "loop_closure_error_mean_m", "loop_closure_error_max_m", "relations_trans_mean_m",
-          "relations_rot_mean_deg"},
+    inputs.main_figures.push_back(
+        {"Trajectories",
+         "Raw, in the map frame (the filter starts at the true start pose); the truth wide and "
+         "grey under the others.",
+         report::DrawTrajectoriesPng(trajectories, PlaceMarks(result, options, Pose2{}),
+                                     "Trajectories", {1000, 1000}),
          "trajectories.png"});
-    std::erase_if(inputs.figures.back().metric_keys, [&](const std::string& key) {
-      return std::none_of(result.metrics.begin(), result.metrics.end(),
-                          [&](const report::MetricEntry& m) { return m.first == key; });
-    });
   }
   if (!result.estimate_errors.empty()) {
-    std::vector<report::ErrorSeries> series;
+    std::vector<report::TimePanel> panels;
+    panels.push_back({"estimate position error [m]",
+                      {ErrorSeries("estimate", result.estimate_errors, report::kEstimateColour,
+                                   false)}});
+    std::vector<report::TimeSeries> heading;
     if (!result.odometry_errors.empty()) {
-      series.push_back({"odometry", result.odometry_errors, report::kOdometryColour});
+      panels.push_back({"odometry position error [m]",
+                        {ErrorSeries("odometry", result.odometry_errors, report::kOdometryColour,
+                                     false)}});
+      heading.push_back(
+          ErrorSeries("odometry", result.odometry_errors, report::kOdometryColour, true));
     }
-    series.push_back({"estimate", result.estimate_errors, report::kEstimateColour});
+    heading.push_back(
+        ErrorSeries("estimate", result.estimate_errors, report::kEstimateColour, true));
+    panels.push_back({"heading error [deg]", heading});
     inputs.figures.push_back(
         {"Error over time",
-         "Position and heading error against the truth; dashed lines mark the injected rare "
-         "events.",
-         report::DrawErrorOverTimePng(series, options.events, "Error over time"),
-         {"ate_rmse_m", "ate_heading_rmse_deg", "drift_per_100m_slam", "drift_per_100m_odometry",
-          "final_error_m"},
+         "Position error of the estimate and of raw odometry against the truth, each on its own "
+         "axis, and the signed heading error; dashed lines mark the rare events, shading the "
+         "collapses of the scan match, the red line the loss.",
+         report::DrawTimePanelsPng(panels, MakeTimeMarks(result, options, std::nullopt),
+                                   "Error over time", {1300, 760}),
          "errors.png"});
+  }
+  if (options.filter_run) {
+    const auto& levels = options.filter_run->levels;
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      const bool several = levels.size() > 1;
+      const std::string heading =
+          several ? fmt::format("The filter over time, {} level", levels[l].name)
+                  : std::string("The filter over time");
+      inputs.figures.push_back(
+          {heading,
+           "From run.json, one point per iteration: distinct particles kept, the proposals and "
+           "how many survived the cheap and the full culling passes (log axis), recovery "
+           "proposals, the best log weight, the ancestry tree's nodes, the grid's observation "
+           "entries and the wall time per iteration.",
+           DrawFilterLevel(levels[l], MakeTimeMarks(result, options, l), heading),
+           several ? "filter_" + levels[l].name + ".png" : "filter.png"});
+    }
+  }
+  if (!options.map_png.empty()) {
+    inputs.figures.push_back({"Estimated map", "map.png: the best particle's map with its path.",
+                              options.map_png, ""});
   }
   return inputs;
 }

@@ -18,6 +18,7 @@
 #include "dpslam/filter/particle_filter.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
+#include "report/run_stats.hpp"
 
 namespace dpslam::cli {
 namespace {
@@ -55,7 +56,10 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;
     result.no_return_readings += scan->CountNoReturn();
-    filter.ProcessScan(*scan);
+    const std::optional<IterationStats> stats = filter.ProcessScan(*scan);
+    if (stats && options.record_particles) {
+      result.particle_history.push_back({stats->scan_index, filter.ParticlePoses()});
+    }
     scans.push_back(std::move(*scan));
     progress.Update(scans.size());
   }
@@ -103,7 +107,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   const OccupancyImage map = filter.BestMap();
   result.map_yaml = options.output_dir / "map.yaml";
   WriteOccupancyImage(map, options.output_dir / "map.pgm", result.map_yaml);
-  report::WriteMapPng(map, {report::MapOverlay{poses, {220, 30, 30}, 1}},
+  report::WriteMapPng(map, {report::MapOverlay{poses, {220, 30, 30}, 2, "estimate"}},
                       options.output_dir / "map.png");
 
   // Statistics.
@@ -156,6 +160,15 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
                           {"ms", s.ms}});
   }
   json["iterations"] = std::move(iterations);
+  // Track health from the filter's statistics alone (dpeval/track_health.hpp).
+  std::vector<double> scan_times_s;
+  for (const StampedPose& p : trajectory) scan_times_s.push_back(p.timestamp_s);
+  result.levels = {report::LevelFromStatistics(filter.Statistics(), scan_times_s,
+                                               options.slam.filter.particles,
+                                               options.slam.filter.Samples())};
+  result.health = dpeval::AssessTrackHealth(result.levels, {});
+  json["track_health"] = nlohmann::json::parse(
+      report::TrackHealthToJson(result.health, result.levels).dump());
   result.run_json = options.output_dir / "run.json";
   WriteFileAtomically(result.run_json, json.dump(2) + "\n");
   return result;

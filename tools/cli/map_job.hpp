@@ -2,14 +2,17 @@
 // The work of `dpslam map` (DESIGN.md section 2), callable from `dpslam run`: reads a log,
 // runs the flat DP-SLAM filter over it and writes, atomically, into the output directory:
 // map.pgm + map.yaml, map.png (map with the trajectory), trajectory.tum (one pose per scan),
-// trajectory.clf (FLASER lines with both pose triples set to the estimate) and run.json.
+// trajectory.clf (FLASER lines with both pose triples set to the estimate) and run.json (with
+// "track_health", the lost-track detector on the filter's statistics).
 
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "dpeval/track_health.hpp"
 #include "dpslam/filter/slam_options.hpp"
+#include "report/animation.hpp"
 
 namespace dpslam::cli {
 
@@ -19,7 +22,9 @@ struct MapJobOptions {
   SlamOptions slam;
   std::size_t max_scans = 0;  // 0 = all scans
   bool quiet = false;         // no progress line
+  bool record_particles = false;  // keep every iteration's particle poses (for --animate)
 };
+
 
 struct MapJobResult {
   std::size_t scans = 0;            // scans read and fed
@@ -32,6 +37,9 @@ struct MapJobResult {
   std::filesystem::path map_yaml;
   std::filesystem::path trajectory_tum;
   std::filesystem::path run_json;
+  std::vector<dpeval::FilterLevel> levels;  // the filter's statistics, stamped with scan times
+  dpeval::TrackHealth health;               // from the statistics alone (also in run.json)
+  std::vector<report::ParticleFrame> particle_history;  // with record_particles
 };
 
 // Runs the job. Throws dpslam::InputError for an unreadable log or bad options.

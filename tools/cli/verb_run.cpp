@@ -25,6 +25,8 @@
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/io/atomic_file.hpp"
+#include "report/run_stats.hpp"
+#include "report/verdict.hpp"
 
 namespace dpslam::cli {
 namespace {
@@ -65,6 +67,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     std::optional<std::uint64_t> seed;
     FilterOverrides overrides;
     bool quiet = false;
+    bool animate = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
@@ -76,6 +79,9 @@ VerbMain AddRunVerb(CLI::App& app) {
   command->add_option("--seed", args->seed, "simulation seed (overrides the scenario's)");
   args->overrides.AddTo(*command, "--slam-seed");
   command->add_flag("-q,--quiet", args->quiet, "no progress lines and no summary");
+  command->add_flag("--animate", args->animate,
+                    "also write DIR/animation.png (animated PNG: the map growing, the particles, "
+                    "the estimate against the truth), shown in the report");
   return [args] {
     const std::filesystem::path dir = args->output;
     std::filesystem::create_directories(dir);
@@ -97,6 +103,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     args->overrides.ApplyTo(map.slam.filter);
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
+    map.record_particles = args->animate;
     const MapJobResult mapped = RunMapJob(map);
 
     EvalJobOptions eval;
@@ -107,17 +114,29 @@ VerbMain AddRunVerb(CLI::App& app) {
     eval.map_path = mapped.map_yaml;
     eval.truth_map_path = dir / "world.yaml";
     eval.log_path = dir / "log.clf";  // map recall counts the walls the laser truly saw
-    const EvalResult result = RunEval(eval);
+    EvalResult result = RunEval(eval);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);
     }
-    WriteFileAtomically(dir / "metrics.json", MetricsToJson(result.metrics));
+    report::FilterRun filter_run = report::ReadRunJson(mapped.run_json);
+    report::StampIterations(filter_run, result.estimate);
+    const dpeval::TrackHealth health = AssessRun(result, filter_run);
+    AddTrackMetrics(result.metrics, health);
+    WriteFileAtomically(dir / "metrics.json",
+                        RunMetricsJson(result.metrics, &health, filter_run.levels));
 
     RunReportOptions report;
     report.scenario_name = scenario.name;
     report.expect = scenario.expect;
     report.events = ReadEventsCsv(dir / "events.csv");
     report.map_png = ReadBytes(dir / "map.png");
+    report.filter_run = filter_run;
+    report.health = health;
+    if (args->animate) {
+      WriteRunAnimation(dir / "log.clf", result.estimate, result.truth, mapped.particle_history,
+                        report.events, health.lost_at_s, dir / "animation.png");
+      report.animation_file = "animation.png";
+    }
     report.facts = {
         {"scenario", args->scenario},
         {"seed", std::to_string(simulated.seed)},
@@ -136,8 +155,14 @@ VerbMain AddRunVerb(CLI::App& app) {
     const std::vector<report::BoundCheck> checks = report::CheckBounds(result.metrics,
                                                                        scenario.expect);
     const bool pass = report::AllPass(checks);
+    const report::Verdict verdict = report::MakeVerdict(checks, &health, filter_run.levels);
+    if (health.lost) {
+      fmt::print(stderr, "dpslam run {}: {}\n", scenario.name, report::VerdictLine(verdict));
+    }
     if (!args->quiet) {
-      fmt::print("dpslam run {}: {}\n", scenario.name, pass ? "all bounds met" : "BOUNDS FAILED");
+      if (!health.lost) {
+        fmt::print("dpslam run {}: {}\n", scenario.name, report::VerdictLine(verdict));
+      }
       fmt::print("  map:     {}\n", (dir / "map.png").string());
       fmt::print("  metrics: {}\n", (dir / "metrics.json").string());
       fmt::print("  report:  {}\n", (dir / "report.html").string());

@@ -7,6 +7,8 @@
 #include <set>
 
 #include "dpslam/io/atomic_file.hpp"
+#include "report/metric_catalog.hpp"
+#include "report/verdict.hpp"
 
 namespace dpslam::report {
 namespace {
@@ -48,9 +50,11 @@ std::string FormatValue(const std::optional<double>& value) {
   return fmt::format("{:.4g}", v);
 }
 
-// One table row: metric, value ("missing" when `value` is null), its bounds and verdicts.
+// One table row: readable name (meaning on hover, raw key small), value with unit ("missing"
+// when `value` is null), its bounds and verdicts.
 std::string MetricRow(const std::string& metric, const std::optional<double>* value,
                       const std::vector<BoundCheck>& checks) {
+  const MetricInfo info = DescribeMetric(metric);
   std::string bounds, results;
   for (const BoundCheck& c : checks) {
     if (c.metric != metric) continue;
@@ -58,28 +62,75 @@ std::string MetricRow(const std::string& metric, const std::optional<double>* va
     bounds += fmt::format("{} {}", c.lower ? "&ge;" : "&le;", FormatValue(c.bound));
     results += c.pass ? "<span class=\"pass\">pass</span>" : "<span class=\"fail\">FAIL</span>";
   }
+  const std::string unit = info.unit.empty() ? "" : " <span class=\"unit\">" + Escape(info.unit) + "</span>";
   return fmt::format(
-      "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
-      Escape(metric), value != nullptr ? FormatValue(*value) : "missing", bounds, results);
+      "<tr title=\"{}\"><td>{} <span class=\"key\">{}</span></td><td class=\"num\">{}{}</td>"
+      "<td class=\"num\">{}</td><td>{}</td></tr>\n",
+      Escape(info.meaning), Escape(info.name), Escape(metric),
+      value != nullptr ? FormatValue(*value) : "missing", unit, bounds, results);
+}
+
+std::string FigureHtml(const ReportFigure& figure, const char* css_class) {
+  std::string html = fmt::format(
+      "<figure class=\"{}\"><img class=\"zoomable\" alt=\"{}\" title=\"click: full resolution\" "
+      "src=\"data:image/png;base64,",
+      css_class, Escape(figure.heading));
+  html += Base64Encode(figure.png);
+  html += "\">";
+  if (!figure.caption.empty()) {
+    html += fmt::format("<figcaption><b>{}.</b> {}</figcaption>", Escape(figure.heading),
+                        Escape(figure.caption));
+  }
+  return html + "</figure>\n";
 }
 
 constexpr const char* kStyle = R"(
-body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
-       max-width: 1000px; color: #222; line-height: 1.4; }
-h1 { font-size: 1.6em; margin-bottom: 0.2em; }
-h2 { font-size: 1.2em; margin-top: 1.6em; border-bottom: 1px solid #ddd; }
-.facts td { padding: 0 1em 0 0; color: #555; }
-table.metrics { border-collapse: collapse; margin-top: 0.5em; }
-table.metrics th, table.metrics td { border: 1px solid #ccc; padding: 0.25em 0.8em; }
+body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 8px 16px;
+       color: #222; line-height: 1.35; }
+header { display: flex; align-items: baseline; gap: 1em; flex-wrap: wrap; }
+h1 { font-size: 1.25em; margin: 0; }
+header .sub { color: #666; font-size: 0.9em; }
+h2 { font-size: 1.1em; margin-top: 1.4em; border-bottom: 1px solid #ddd; }
+.verdict { margin: 6px 0 8px 0; padding: 6px 12px; border-radius: 4px; border-left: 8px solid; }
+.verdict .headline { font-size: 1.3em; font-weight: bold; }
+.verdict .line { font-size: 0.92em; }
+.verdict.pass { background: #eaf6ec; border-color: #1a7f37; }
+.verdict.fail { background: #fff4e5; border-color: #d4760a; }
+.verdict.lost { background: #fdeaea; border-color: #cf222e; }
+.pair { display: flex; gap: 10px; width: 100%; }
+.pair figure { flex: 1 1 0; margin: 0; min-width: 0; text-align: center; }
+.pair img { max-width: 100%; max-height: calc(100vh - 215px); border: 1px solid #ddd;
+            cursor: zoom-in; }
+figure.wide { margin: 0.5em 0; }
+figure.wide img { max-width: 100%; border: 1px solid #ddd; cursor: zoom-in; }
+figcaption { color: #555; font-size: 0.85em; text-align: left; }
+table.metrics { border-collapse: collapse; margin-top: 0.5em; font-size: 0.92em; }
+table.metrics th, table.metrics td { border: 1px solid #ccc; padding: 0.2em 0.7em; }
 table.metrics th { background: #f2f2f2; text-align: left; }
+table.metrics tr.group th { background: #e4e9f0; text-transform: capitalize; }
 table.metrics td.num { text-align: right; font-variant-numeric: tabular-nums; }
+.key { color: #888; font-size: 0.8em; font-family: monospace; }
+.unit { color: #666; }
 .pass { color: #1a7f37; font-weight: bold; }
 .fail { color: #cf222e; font-weight: bold; }
-.verdict { font-size: 1.1em; margin: 0.8em 0; }
-figure { margin: 1em 0; display: flex; flex-wrap: wrap; gap: 1em; align-items: flex-start; }
-figure img { max-width: 760px; width: 100%; border: 1px solid #ddd; }
-figure table.metrics { font-size: 0.9em; }
-figcaption { color: #555; font-size: 0.9em; flex-basis: 100%; }
+.facts td { padding: 0 1em 0 0; color: #555; font-size: 0.9em; }
+#zoom { display: none; position: fixed; inset: 0; background: rgba(0,0,0,0.85); overflow: auto;
+        cursor: zoom-out; z-index: 10; }
+#zoom img { display: block; margin: 10px auto; background: #fff; }
+)";
+
+// Clicking a picture shows it at its own resolution over the page; a click closes it.
+constexpr const char* kScript = R"(
+document.querySelectorAll('img.zoomable').forEach(function (img) {
+  img.addEventListener('click', function () {
+    var zoom = document.getElementById('zoom');
+    zoom.firstChild.src = img.src;
+    zoom.style.display = 'block';
+  });
+});
+document.getElementById('zoom').addEventListener('click', function () {
+  this.style.display = 'none';
+});
 )";
 
 }  // namespace
@@ -153,6 +204,11 @@ bool AllPass(const std::vector<BoundCheck>& checks) {
 
 std::string RenderReportHtml(const ReportInputs& inputs) {
   const std::vector<BoundCheck> checks = CheckBounds(inputs.metrics, inputs.expect);
+  const Verdict verdict =
+      MakeVerdict(checks, inputs.health ? &*inputs.health : nullptr, inputs.levels);
+  const char* verdict_class = verdict.status == VerdictStatus::kLost   ? "lost"
+                              : verdict.status == VerdictStatus::kFail ? "fail"
+                                                                       : "pass";
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n",
@@ -160,61 +216,66 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
                                                  ? std::string()
                                                  : ": " + inputs.scenario_name)),
                       kStyle);
-  html += fmt::format("<h1>{}</h1>\n", Escape(inputs.title));
-  if (!inputs.scenario_name.empty()) {
-    html += fmt::format("<p>Scenario: <b>{}</b></p>\n", Escape(inputs.scenario_name));
+  html += fmt::format("<header><h1>{}{}</h1>", Escape(inputs.title),
+                      inputs.scenario_name.empty() ? "" : ": " + Escape(inputs.scenario_name));
+  std::string sub;
+  for (const auto& [name, value] : inputs.facts) {
+    if (name != "seed" && name != "simulated") continue;
+    sub += (sub.empty() ? "" : " &middot; ") + Escape(name + " " + value);
   }
-  if (!inputs.facts.empty()) {
-    html += "<table class=\"facts\">\n";
-    for (const auto& [name, value] : inputs.facts) {
-      html += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", Escape(name), Escape(value));
-    }
-    html += "</table>\n";
-  }
-  const std::size_t failed = static_cast<std::size_t>(
-      std::count_if(checks.begin(), checks.end(), [](const BoundCheck& c) { return !c.pass; }));
-  if (checks.empty()) {
-    html += "<p class=\"verdict\">No expectations set.</p>\n";
-  } else if (failed == 0) {
-    html += fmt::format("<p class=\"verdict pass\">All {} expectations met.</p>\n", checks.size());
-  } else {
-    html += fmt::format("<p class=\"verdict fail\">{} of {} expectations failed.</p>\n", failed,
-                        checks.size());
+  html += fmt::format("<span class=\"sub\">{}</span></header>\n", sub);
+  html += fmt::format(
+      "<div class=\"verdict {}\"><div class=\"headline\">{}</div><div class=\"line\">{}</div>"
+      "<div class=\"line\">{}</div></div>\n",
+      verdict_class, Escape(verdict.headline), Escape(verdict.track), Escape(verdict.bounds));
+  if (!inputs.main_figures.empty()) {
+    html += "<div class=\"pair\">\n";
+    for (const ReportFigure& figure : inputs.main_figures) html += FigureHtml(figure, "main");
+    html += "</div>\n";
   }
 
   html += "<h2>Metrics</h2>\n<table class=\"metrics\">\n";
-  html += "<tr><th>metric</th><th>value</th><th>bound</th><th>result</th></tr>\n";
+  html += "<tr><th>metric (hover: meaning)</th><th>value</th><th>bound</th><th>result</th></tr>\n";
   std::set<std::string> shown;
-  for (const MetricEntry& m : inputs.metrics) {
+  std::string group;
+  for (const MetricEntry& m : GroupMetrics(inputs.metrics)) {
+    const std::string g = DescribeMetric(m.first).group;
+    if (g != group) html += fmt::format("<tr class=\"group\"><th colspan=\"4\">{}</th></tr>\n", g);
+    group = g;
     html += MetricRow(m.first, &m.second, checks);
     shown.insert(m.first);
   }
+  bool missing_header = false;
   for (const BoundCheck& c : checks) {  // bounds on metrics that were not computed
     if (shown.count(c.metric) != 0) continue;
+    if (!missing_header) {
+      html += "<tr class=\"group\"><th colspan=\"4\">bounds on metrics not computed</th></tr>\n";
+      missing_header = true;
+    }
     html += MetricRow(c.metric, nullptr, checks);
     shown.insert(c.metric);
   }
   html += "</table>\n";
 
   for (const ReportFigure& figure : inputs.figures) {
-    html += fmt::format("<h2>{}</h2>\n<figure>\n<img alt=\"{}\" src=\"data:image/png;base64,",
-                        Escape(figure.heading), Escape(figure.heading));
-    html += Base64Encode(figure.png);
-    html += "\">\n";
-    if (!figure.metric_keys.empty()) {
-      html += "<table class=\"metrics\">\n";
-      html += "<tr><th>metric</th><th>value</th><th>bound</th><th>result</th></tr>\n";
-      for (const std::string& key : figure.metric_keys) {
-        html += MetricRow(key, FindMetric(inputs.metrics, key), checks);
-      }
-      html += "</table>\n";
-    }
-    if (!figure.caption.empty()) {
-      html += fmt::format("<figcaption>{}</figcaption>\n", Escape(figure.caption));
-    }
-    html += "</figure>\n";
+    html += fmt::format("<h2>{}</h2>\n", Escape(figure.heading)) + FigureHtml(figure, "wide");
   }
-  html += "</body>\n</html>\n";
+  if (!inputs.animation_file.empty()) {
+    html += fmt::format(
+        "<h2>Animation</h2>\n<figure class=\"wide\"><img class=\"zoomable\" alt=\"animation\" "
+        "src=\"{}\"><figcaption>The run replayed (<a href=\"{}\">{}</a>, an animated PNG "
+        "beside this report).</figcaption></figure>\n",
+        Escape(inputs.animation_file), Escape(inputs.animation_file), Escape(inputs.animation_file));
+  }
+  if (!inputs.facts.empty()) {
+    html += "<h2>Run</h2>\n<table class=\"facts\">\n";
+    for (const auto& [name, value] : inputs.facts) {
+      html += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", Escape(name), Escape(value));
+    }
+    html += "</table>\n";
+  }
+  html += "<div id=\"zoom\"><img alt=\"full resolution\"></div>\n";
+  html += fmt::format("<script>{}</script>\n</body>\n</html>\n", kScript);
   return html;
 }
 
@@ -223,7 +284,11 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInputs& inpu
 }
 
 void WriteReportFiles(const std::filesystem::path& dir, const ReportInputs& inputs) {
-  for (const ReportFigure& figure : inputs.figures) {
+  std::vector<const ReportFigure*> all;
+  for (const ReportFigure& figure : inputs.main_figures) all.push_back(&figure);
+  for (const ReportFigure& figure : inputs.figures) all.push_back(&figure);
+  for (const ReportFigure* f : all) {
+    const ReportFigure& figure = *f;
     if (figure.file_name.empty()) continue;
     WriteFileAtomically(
         dir / figure.file_name,

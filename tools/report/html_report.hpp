@@ -1,7 +1,7 @@
 #pragma once
-// The self-contained report of `dpslam run` (DESIGN.md section 2): one HTML file with the
-// pictures embedded as base64 data URIs and the metrics table with the scenario's `expect:`
-// bounds and a pass/fail verdict per bound.
+// The report of `dpslam run` (DESIGN.md section 2, issue 15): one HTML file with the pictures
+// embedded as base64 data URIs, the verdict first, and the metrics table with the scenario's
+// `expect:` bounds and a pass/fail verdict per bound.
 
 #include <cstdint>
 #include <filesystem>
@@ -11,6 +11,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "dpeval/track_health.hpp"
 
 namespace dpslam::report {
 
@@ -46,29 +48,34 @@ std::vector<BoundCheck> CheckBounds(const std::vector<MetricEntry>& metrics,
 // True when every check passes (also when there are none).
 bool AllPass(const std::vector<BoundCheck>& checks);
 
-// A picture for the report: PNG bytes with a heading, a caption, and the metrics it shows
-// (listed beside it with their bounds and verdicts).
+// A picture for the report: PNG bytes with a heading and a caption.
 struct ReportFigure {
   std::string heading;
   std::string caption;
   std::vector<std::uint8_t> png;
-  std::vector<std::string> metric_keys;  // shown beside the picture, in this order
-  std::string file_name;                 // e.g. "trajectories.png", for WriteReportFiles
+  std::string file_name;  // e.g. "trajectories.png", for WriteReportFiles; empty: not written
 };
 
 struct ReportInputs {
   std::string title = "dpslam run report";
   std::string scenario_name;
   std::vector<std::pair<std::string, std::string>> facts;  // (name, value) lines: seed, paths..
-  std::vector<MetricEntry> metrics;                         // in display order
+  std::vector<MetricEntry> metrics;                         // any order: the table groups them
   std::map<std::string, double> expect;                     // the scenario's bounds
-  std::vector<ReportFigure> figures;
+  std::optional<dpeval::TrackHealth> health;  // the lost-track detector's result, if assessed
+  std::vector<dpeval::FilterLevel> levels;    // the filter's levels (names, for the verdict)
+  std::vector<ReportFigure> main_figures;     // side by side at the top (map, trajectories)
+  std::vector<ReportFigure> figures;          // below the metrics
+  std::string animation_file;  // a file beside report.html shown as an animated image; or ""
 };
 
-// The whole report as one HTML5 document: title, scenario name, facts, a verdict line, the
-// metrics table (metric / value / bound / pass-fail; bounds whose metric is absent get their
-// own rows), then the figures as <img src="data:image/png;base64,..."> each with a small table
-// of its metrics and their bounds beside it. Text is HTML-escaped.
+// The whole report as one HTML5 document, laid out so that a 1400 x 900 window shows the
+// verdict and the main figures without scrolling: a title line with the scenario, the verdict
+// (headline, track health, bounds), the main figures side by side (each opens at full
+// resolution on a click), one metrics table grouped as report::MetricGroups with readable
+// names, units and meanings on hover (the raw key small beside each name; bounds whose metric
+// is absent get their own rows), the other figures, the animation and the facts. Pictures are
+// embedded as data URIs; only the animation is linked. Text is HTML-escaped.
 std::string RenderReportHtml(const ReportInputs& inputs);
 
 // Renders and writes the report to `path` atomically.

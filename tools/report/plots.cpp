@@ -1,267 +1,219 @@
 #include "report/plots.hpp"
 
-#include <fmt/core.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "dpeval/map_metrics.hpp"
 #include "dpslam/io/atomic_file.hpp"
+#include "report/draw.hpp"
 
 namespace dpslam::report {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr double kFontScale = 0.45;
-const cv::Scalar kBlack(0, 0, 0);
-const cv::Scalar kGrid(225, 225, 225);
-const cv::Scalar kAxis(90, 90, 90);
-const cv::Scalar kWhite(255, 255, 255);
+using namespace draw;
 
-cv::Scalar Bgr(const Rgb& c) { return cv::Scalar(c.b, c.g, c.r); }
+// Kinds with more events than this are drawn as ticks along the top of time plots, not lines.
+constexpr std::size_t kManyEvents = 30;
 
-void Text(cv::Mat& image, const std::string& text, cv::Point origin, double scale = kFontScale,
-          const cv::Scalar& colour = kBlack, int thickness = 1) {
-  cv::putText(image, text, origin, kFont, scale, colour, thickness, cv::LINE_AA);
-}
-
-cv::Size TextSize(const std::string& text, double scale = kFontScale, int thickness = 1) {
-  int baseline = 0;
-  return cv::getTextSize(text, kFont, scale, thickness, &baseline);
-}
-
-// Grid spacing of 1, 2 or 5 times a power of ten giving about `target` intervals over `range`.
-double NiceStep(double range, int target) {
-  if (!(range > 0.0)) return 1.0;
-  const double raw = range / target;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  const double norm = raw / magnitude;
-  const double nice = norm < 1.5 ? 1.0 : norm < 3.5 ? 2.0 : norm < 7.5 ? 5.0 : 10.0;
-  return nice * magnitude;
-}
-
-std::string TickLabel(double value, double step) {
-  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-  if (std::abs(value) < step * 1e-6) value = 0.0;  // no "-0"
-  return fmt::format("{:.{}f}", value, decimals);
-}
-
-std::vector<std::uint8_t> EncodePng(const cv::Mat& image) {
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", image, png)) throw std::runtime_error("PNG encoding failed");
-  return png;
-}
-
-// A linear map from data coordinates to the pixels of a plot area.
-struct Axes {
-  cv::Rect area;
-  double x0 = 0.0, x1 = 1.0, y0 = 0.0, y1 = 1.0;
-  cv::Point2d ToPixel(double x, double y) const {
-    return {area.x + (x - x0) / (x1 - x0) * area.width,
-            area.y + area.height - (y - y0) / (y1 - y0) * area.height};
-  }
-  // The pixel as cv::Point in 1/16 pixel units (shift = 4) for smooth anti-aliased lines.
-  cv::Point Fixed(double x, double y) const {
-    const cv::Point2d p = ToPixel(x, y);
-    return {static_cast<int>(std::lround(p.x * 16.0)), static_cast<int>(std::lround(p.y * 16.0))};
-  }
-};
-
-// Grid lines and tick labels, the frame, and axis titles.
-void DrawGrid(cv::Mat& image, const Axes& axes, const std::string& x_title,
-              const std::string& y_title) {
-  const double x_step = NiceStep(axes.x1 - axes.x0, 8);
-  const double y_step = NiceStep(axes.y1 - axes.y0, 6);
-  for (double x = std::ceil(axes.x0 / x_step) * x_step; x <= axes.x1 + 1e-9 * x_step;
-       x += x_step) {
-    const int u = static_cast<int>(std::lround(axes.ToPixel(x, axes.y0).x));
-    cv::line(image, {u, axes.area.y}, {u, axes.area.y + axes.area.height}, kGrid, 1);
-    const std::string label = TickLabel(x, x_step);
-    const cv::Size s = TextSize(label);
-    Text(image, label, {u - s.width / 2, axes.area.y + axes.area.height + s.height + 6});
-  }
-  for (double y = std::ceil(axes.y0 / y_step) * y_step; y <= axes.y1 + 1e-9 * y_step;
-       y += y_step) {
-    const int v = static_cast<int>(std::lround(axes.ToPixel(axes.x0, y).y));
-    cv::line(image, {axes.area.x, v}, {axes.area.x + axes.area.width, v}, kGrid, 1);
-    const std::string label = TickLabel(y, y_step);
-    const cv::Size s = TextSize(label);
-    Text(image, label, {axes.area.x - s.width - 6, v + s.height / 2});
-  }
-  cv::rectangle(image, axes.area, kAxis, 1);
-  const cv::Size xs = TextSize(x_title);
-  Text(image, x_title,
-       {axes.area.x + axes.area.width - xs.width, axes.area.y + axes.area.height + 2 * xs.height + 14});
-  Text(image, y_title, {axes.area.x - 50 < 2 ? 2 : axes.area.x - 50, axes.area.y - 8});
-}
-
-void Title(cv::Mat& image, const std::string& title) {
-  const cv::Size s = TextSize(title, 0.6, 1);
-  Text(image, title, {(image.cols - s.width) / 2, 24}, 0.6, kBlack, 1);
-}
-
-struct LegendEntry {
-  enum class Mark { kLine, kDashed, kSwatch, kCircle };
-  std::string label;
-  cv::Scalar colour;
-  Mark mark = Mark::kLine;
-};
-
-// A legend box with its top-right corner at `top_right`.
-void DrawLegend(cv::Mat& image, const std::vector<LegendEntry>& entries, cv::Point top_right) {
-  if (entries.empty()) return;
-  int text_width = 0;
-  for (const LegendEntry& e : entries) text_width = std::max(text_width, TextSize(e.label).width);
-  const int row_h = 18;
-  const cv::Rect box(top_right.x - text_width - 46, top_right.y,
-                     text_width + 46, row_h * static_cast<int>(entries.size()) + 8);
-  cv::rectangle(image, box, kWhite, cv::FILLED);
-  cv::rectangle(image, box, kAxis, 1);
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const LegendEntry& e = entries[i];
-    const int y = box.y + 4 + row_h * static_cast<int>(i) + row_h / 2;
-    if (e.mark == LegendEntry::Mark::kSwatch) {
-      cv::rectangle(image, cv::Rect(box.x + 12, y - 5, 14, 10), e.colour, cv::FILLED);
-      cv::rectangle(image, cv::Rect(box.x + 12, y - 5, 14, 10), kAxis, 1);
-    } else if (e.mark == LegendEntry::Mark::kCircle) {
-      cv::circle(image, {box.x + 19, y}, 5, e.colour, 2, cv::LINE_AA);
-    } else if (e.mark == LegendEntry::Mark::kDashed) {
-      for (int x = box.x + 6; x < box.x + 32; x += 8) {
-        cv::line(image, {x, y}, {std::min(x + 4, box.x + 32), y}, e.colour, 2, cv::LINE_AA);
-      }
-    } else {
-      cv::line(image, {box.x + 6, y}, {box.x + 32, y}, e.colour, 2, cv::LINE_AA);
-    }
-    Text(image, e.label, {box.x + 40, y + 5});
-  }
-}
-
-void DrawPath(cv::Mat& image, const Axes& axes, const PlotPath& path) {
-  if (path.points_m.empty()) return;
-  std::vector<cv::Point> points;
-  points.reserve(path.points_m.size());
-  for (const Point2& p : path.points_m) points.push_back(axes.Fixed(p.x, p.y));
-  cv::polylines(image, points, false, Bgr(path.colour), path.thickness_px, cv::LINE_AA, 4);
-  cv::circle(image, points.front(), 5 * 16, Bgr(path.colour), 2, cv::LINE_AA, 4);
-}
-
-void DrawDashedVertical(cv::Mat& image, int u, int top, int bottom, const cv::Scalar& colour) {
+void DrawDashedVertical(cv::Mat& image, int u, int top, int bottom, const cv::Scalar& colour,
+                        int thickness = 1) {
   for (int v = top; v < bottom; v += 9) {
-    cv::line(image, {u, v}, {u, std::min(v + 5, bottom)}, colour, 1, cv::LINE_AA);
+    cv::line(image, {u, v}, {u, std::min(v + 5, bottom)}, colour, thickness, cv::LINE_AA);
   }
 }
 
-// A distinct colour for the i-th event kind.
-cv::Scalar KindColour(std::size_t i) {
-  static constexpr Rgb kPalette[] = {{255, 127, 14}, {44, 160, 44},  {148, 103, 189},
-                                     {140, 86, 75},  {227, 119, 194}, {188, 189, 34},
-                                     {23, 190, 207}, {127, 127, 127}};
-  return Bgr(kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))]);
+// The legend entries of the marks' kinds, in a fixed order.
+std::vector<LegendEntry> MarkLegend(const std::set<std::string>& kinds) {
+  std::vector<LegendEntry> legend;
+  for (const std::string& kind : kinds) {
+    const KindStyle style = StyleOfKind(kind);
+    legend.push_back({kind == "lost" ? "lost track" : kind, style.colour,
+                      LegendEntry::Mark::kMarker, style.marker});
+  }
+  return legend;
+}
+
+// Start circles, end squares and the marks, at pixel positions given by `to_pixel`.
+template <class ToPixel>
+void DrawPlaceMarks(cv::Mat& image, const std::vector<PlotPath>& paths,
+                    const std::vector<PlacedMark>& marks, ToPixel&& to_pixel) {
+  for (const PlotPath& path : paths) {
+    if (path.points_m.empty()) continue;
+    const cv::Scalar colour = Bgr(path.colour);
+    DrawMarker(image, to_pixel(path.points_m.front()), Marker::kCircle, colour, 7, 2);
+    DrawMarker(image, to_pixel(path.points_m.back()), Marker::kSquare, colour, 6, 2);
+  }
+  for (const PlacedMark& mark : marks) {
+    const KindStyle style = StyleOfKind(mark.kind);
+    const bool lost = mark.kind == "lost";
+    const bool small = mark.kind == "contact";
+    DrawMarker(image, to_pixel(mark.position_m), style.marker, style.colour,
+               lost ? 11 : small ? 4 : 7, lost ? 3 : 2);
+  }
+}
+
+std::vector<LegendEntry> PathLegend(const std::vector<PlotPath>& paths,
+                                    const std::vector<PlacedMark>& marks) {
+  std::vector<LegendEntry> legend;
+  for (const PlotPath& path : paths) {
+    legend.push_back({path.label, Bgr(path.colour), LegendEntry::Mark::kLine, Marker::kCircle,
+                      std::min(path.thickness_px, 6)});
+  }
+  if (!paths.empty()) {
+    legend.push_back({"start", kAxis, LegendEntry::Mark::kMarker, Marker::kCircle});
+    legend.push_back({"end", kAxis, LegendEntry::Mark::kMarker, Marker::kSquare});
+  }
+  std::set<std::string> kinds;
+  for (const PlacedMark& m : marks) kinds.insert(m.kind);
+  for (LegendEntry& e : MarkLegend(kinds)) legend.push_back(std::move(e));
+  return legend;
 }
 
 }  // namespace
 
 std::vector<std::uint8_t> DrawTrajectoriesPng(const std::vector<PlotPath>& paths,
+                                              const std::vector<PlacedMark>& marks,
                                               const std::string& title, PlotSize size) {
+  const std::vector<LegendEntry> legend = PathLegend(paths, marks);
+  const int legend_h = LegendStripHeight(legend, size.width_px - 80);
   cv::Mat image(size.height_px, size.width_px, CV_8UC3, kWhite);
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const PlotPath& path : paths) {
     for (const Point2& p : path.points_m) {
-      x0 = std::min(x0, p.x);
-      x1 = std::max(x1, p.x);
-      y0 = std::min(y0, p.y);
-      y1 = std::max(y1, p.y);
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
+      y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
     }
   }
   if (!std::isfinite(x0)) x0 = -1.0, x1 = 1.0, y0 = -1.0, y1 = 1.0;
-  const cv::Rect area(70, 44, size.width_px - 70 - 20, size.height_px - 44 - 60);
+  const cv::Rect area(60, 34, size.width_px - 60 - 16, size.height_px - 34 - 44 - legend_h);
   // Equal scale on both axes, the data centred, 5 % margin and at least 1 m of extent.
   const double pad = 0.05 * std::max({x1 - x0, y1 - y0, 1.0});
   x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
   const double metres_per_px = std::max((x1 - x0) / area.width, (y1 - y0) / area.height);
   const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
-  Axes axes{area, cx - 0.5 * metres_per_px * area.width, cx + 0.5 * metres_per_px * area.width,
-            cy - 0.5 * metres_per_px * area.height, cy + 0.5 * metres_per_px * area.height};
+  const Axes axes{area, cx - 0.5 * metres_per_px * area.width,
+                  cx + 0.5 * metres_per_px * area.width, cy - 0.5 * metres_per_px * area.height,
+                  cy + 0.5 * metres_per_px * area.height};
   DrawGrid(image, axes, "x [m]", "y [m]");
-  std::vector<LegendEntry> legend;
   for (const PlotPath& path : paths) {
-    DrawPath(image, axes, path);
-    legend.push_back({path.label, Bgr(path.colour)});
+    std::vector<cv::Point> points;
+    points.reserve(path.points_m.size());
+    for (const Point2& p : path.points_m) points.push_back(axes.Fixed(p.x, p.y));
+    if (!points.empty()) {
+      cv::polylines(image, points, false, Bgr(path.colour), path.thickness_px, cv::LINE_AA, 4);
+    }
   }
-  if (!paths.empty()) legend.push_back({"start", kAxis, LegendEntry::Mark::kCircle});
-  DrawLegend(image, legend, {area.x + area.width - 6, area.y + 6});
+  DrawPlaceMarks(image, paths, marks, [&](const Point2& p) {
+    const cv::Point2d q = axes.ToPixel(p.x, p.y);
+    return cv::Point(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)));
+  });
+  DrawLegendStrip(image, legend, {60, size.height_px - legend_h - 4, size.width_px - 80, legend_h});
   Title(image, title);
   return EncodePng(image);
 }
 
-std::vector<std::uint8_t> DrawErrorOverTimePng(const std::vector<ErrorSeries>& series,
-                                               const std::vector<EventMark>& events,
-                                               const std::string& title, PlotSize size) {
-  cv::Mat image(size.height_px, size.width_px, CV_8UC3, kWhite);
+std::vector<std::uint8_t> DrawTimePanelsPng(const std::vector<TimePanel>& panels,
+                                            const TimeMarks& marks, const std::string& title,
+                                            PlotSize size) {
   double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
-  double max_position = 0.0, max_heading = 0.0;
-  for (const ErrorSeries& s : series) {
-    for (const dpeval::PoseErrorSample& e : s.samples) {
-      t0 = std::min(t0, e.timestamp_s);
-      t1 = std::max(t1, e.timestamp_s);
-      max_position = std::max(max_position, e.position_error_m);
-      max_heading = std::max(max_heading, std::abs(e.heading_error_rad) * 180.0 / std::numbers::pi);
+  std::set<std::string> labels_seen;
+  std::vector<LegendEntry> legend;
+  for (const TimePanel& panel : panels) {
+    for (const TimeSeries& s : panel.series) {
+      for (double t : s.t_s) t0 = std::min(t0, t - marks.origin_s), t1 = std::max(t1, t - marks.origin_s);
+      if (labels_seen.insert(s.label).second) {
+        legend.push_back({s.label, Bgr(s.colour), LegendEntry::Mark::kLine, Marker::kCircle,
+                          std::min(s.thickness_px, 4)});
+      }
     }
-  }
-  for (const EventMark& e : events) {
-    t0 = std::min(t0, e.time_s);
-    t1 = std::max(t1, e.time_s);
   }
   if (!std::isfinite(t0)) t0 = 0.0, t1 = 1.0;
   if (t1 <= t0) t1 = t0 + 1.0;
-  if (max_position <= 0.0) max_position = 0.01;
-  if (max_heading <= 0.0) max_heading = 0.1;
+  std::map<std::string, std::size_t> kind_counts;
+  for (const EventMark& e : marks.events) ++kind_counts[e.kind];
+  for (const auto& [kind, count] : kind_counts) {
+    const KindStyle style = StyleOfKind(kind);
+    legend.push_back({count > kManyEvents ? kind + " (ticks)" : kind, style.colour,
+                      LegendEntry::Mark::kDashed});
+  }
+  if (!marks.collapses_s.empty()) {
+    legend.push_back({"collapse of the scan match", cv::Scalar(200, 215, 255),
+                      LegendEntry::Mark::kSwatch});
+  }
+  if (marks.lost_at_s) legend.push_back({"lost track", kLost, LegendEntry::Mark::kLine});
 
-  // Kinds in sorted order, each with its colour.
-  std::map<std::string, std::size_t> kinds;
-  for (const EventMark& e : events) kinds.emplace(e.kind, 0);
-  std::size_t k = 0;
-  for (auto& [kind, index] : kinds) index = k++;
-
-  const int left = 70, right = 20, top = 44, gap = 56, bottom = 50;
-  const int panel_h = (size.height_px - top - gap - bottom) / 2;
+  const int left = 80, right = 16, top = 34, gap = 14, bottom = 46;
+  const int legend_h = LegendStripHeight(legend, size.width_px - left - right);
+  cv::Mat image(size.height_px, size.width_px, CV_8UC3, kWhite);
+  DrawLegendStrip(image, legend, {left, top, size.width_px - left - right, legend_h});
+  const int n = std::max<int>(1, static_cast<int>(panels.size()));
+  const int first_top = top + legend_h + 6;
+  const int panel_h = (size.height_px - first_top - bottom - gap * (n - 1)) / n;
   const int panel_w = size.width_px - left - right;
-  const Axes position{cv::Rect(left, top, panel_w, panel_h), 0.0, t1 - t0, 0.0,
-                      max_position * 1.1};
-  const Axes heading{cv::Rect(left, top + panel_h + gap, panel_w, panel_h), 0.0, t1 - t0,
-                     -max_heading * 1.1, max_heading * 1.1};
-  DrawGrid(image, position, "time [s]", "position error [m]");
-  DrawGrid(image, heading, "time [s]", "heading error [deg]");
-  for (const Axes* axes : {&position, &heading}) {
-    for (const EventMark& e : events) {
-      const int u = static_cast<int>(std::lround(axes->ToPixel(e.time_s - t0, 0.0).x));
-      DrawDashedVertical(image, u, axes->area.y + 1, axes->area.y + axes->area.height - 1,
-                         KindColour(kinds[e.kind]));
+  for (int p = 0; p < static_cast<int>(panels.size()); ++p) {
+    const TimePanel& panel = panels[static_cast<std::size_t>(p)];
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const TimeSeries& s : panel.series) {
+      for (double v : s.values) {
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+    }
+    if (!std::isfinite(lo)) lo = 0.0, hi = 1.0;
+    Axes axes{cv::Rect(left, first_top + p * (panel_h + gap), panel_w, panel_h), t0, t1, 0.0, 1.0,
+              panel.log_y};
+    if (panel.log_y) {
+      axes.y0 = 1.0;
+      axes.y1 = std::pow(10.0, std::ceil(std::log10(std::max(hi, 10.0)) - 1e-9));
+    } else {
+      axes.y0 = std::min(0.0, lo);
+      axes.y1 = std::max(0.0, hi);
+      const double span = axes.y1 - axes.y0;
+      if (span <= 0.0) axes.y1 = axes.y0 + 1.0;
+      if (axes.y1 > 0.0) axes.y1 += 0.08 * (axes.y1 - axes.y0);
+      if (axes.y0 < 0.0) axes.y0 -= 0.08 * (axes.y1 - axes.y0);
+    }
+    const int top_v = axes.area.y + 1, bottom_v = axes.area.y + axes.area.height - 1;
+    for (const auto& [start, end] : marks.collapses_s) {
+      const int u0 = static_cast<int>(std::lround(axes.ToPixel(start - marks.origin_s, axes.y0).x));
+      const int u1 = static_cast<int>(std::lround(axes.ToPixel(end - marks.origin_s, axes.y0).x));
+      cv::rectangle(image, cv::Rect(u0, top_v, std::max(2, u1 - u0 + 1), bottom_v - top_v),
+                    cv::Scalar(200, 215, 255), cv::FILLED);
+    }
+    const bool last = p + 1 == static_cast<int>(panels.size());
+    DrawGrid(image, axes, "time [s]", panel.y_title, last);
+    for (const EventMark& e : marks.events) {
+      const KindStyle style = StyleOfKind(e.kind);
+      const int u = static_cast<int>(std::lround(axes.ToPixel(e.time_s - marks.origin_s, axes.y0).x));
+      if (u < axes.area.x || u > axes.area.x + axes.area.width) continue;
+      if (kind_counts[e.kind] > kManyEvents) {
+        cv::line(image, {u, top_v}, {u, top_v + 7}, style.colour, 1);
+      } else {
+        DrawDashedVertical(image, u, top_v, bottom_v, style.colour);
+      }
+    }
+    if (!panel.log_y && axes.y0 < 0.0) {
+      const int zero_v = static_cast<int>(std::lround(axes.ToPixel(t0, 0.0).y));
+      cv::line(image, {axes.area.x, zero_v}, {axes.area.x + axes.area.width, zero_v}, kAxis, 1);
+    }
+    for (const TimeSeries& s : panel.series) {
+      std::vector<cv::Point> points;
+      for (std::size_t i = 0; i < s.t_s.size() && i < s.values.size(); ++i) {
+        points.push_back(axes.Fixed(s.t_s[i] - marks.origin_s, s.values[i]));
+      }
+      if (!points.empty()) {
+        cv::polylines(image, points, false, Bgr(s.colour), s.thickness_px, cv::LINE_AA, 4);
+      }
+    }
+    if (marks.lost_at_s) {
+      const int u = static_cast<int>(std::lround(axes.ToPixel(*marks.lost_at_s - marks.origin_s, axes.y0).x));
+      cv::line(image, {u, top_v}, {u, bottom_v}, kLost, 2);
     }
   }
-  const int zero_v = static_cast<int>(std::lround(heading.ToPixel(0.0, 0.0).y));
-  cv::line(image, {heading.area.x, zero_v}, {heading.area.x + heading.area.width, zero_v}, kAxis,
-           1);
-  std::vector<LegendEntry> legend;
-  for (const ErrorSeries& s : series) {
-    std::vector<cv::Point> p_points, h_points;
-    for (const dpeval::PoseErrorSample& e : s.samples) {
-      p_points.push_back(position.Fixed(e.timestamp_s - t0, e.position_error_m));
-      h_points.push_back(heading.Fixed(e.timestamp_s - t0, e.heading_error_rad * 180.0 / std::numbers::pi));
-    }
-    cv::polylines(image, p_points, false, Bgr(s.colour), 2, cv::LINE_AA, 4);
-    cv::polylines(image, h_points, false, Bgr(s.colour), 2, cv::LINE_AA, 4);
-    legend.push_back({s.label, Bgr(s.colour)});
-  }
-  for (const auto& [kind, index] : kinds) legend.push_back({kind, KindColour(index), LegendEntry::Mark::kDashed});
-  DrawLegend(image, legend, {position.area.x + position.area.width - 6, position.area.y + 6});
   Title(image, title);
   return EncodePng(image);
 }
@@ -270,6 +222,7 @@ std::vector<std::uint8_t> DrawMapOverTruthPng(const OccupancyImage& estimate,
                                               const OccupancyImage& truth,
                                               const Pose2& truth_T_estimate,
                                               const std::vector<PlotPath>& paths,
+                                              const std::vector<PlacedMark>& marks,
                                               int max_side_px) {
   if (truth.width <= 0 || truth.height <= 0 || estimate.width <= 0 || estimate.height <= 0) {
     throw std::invalid_argument("DrawMapOverTruthPng: empty map");
@@ -277,27 +230,51 @@ std::vector<std::uint8_t> DrawMapOverTruthPng(const OccupancyImage& estimate,
   // The canvas covers the corners of both rasters in the truth frame.
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   auto cover = [&](const OccupancyImage& image, const Pose2& frame_T_map) {
-    const Pose2 frame_T_image =
-        frame_T_map * Pose2{image.origin_x_m, image.origin_y_m, image.origin_yaw_rad};
-    for (const Point2 corner : {Point2{0.0, 0.0}, Point2{image.width * image.resolution_m, 0.0},
-                                Point2{0.0, image.height * image.resolution_m},
-                                Point2{image.width * image.resolution_m,
-                                       image.height * image.resolution_m}}) {
+    const Pose2 frame_T_image = frame_T_map * Pose2{image.origin_x_m, image.origin_y_m,
+                                                    image.origin_yaw_rad};
+    const double w = image.width * image.resolution_m, h = image.height * image.resolution_m;
+    for (const Point2 corner : {Point2{0.0, 0.0}, Point2{w, 0.0}, Point2{0.0, h}, Point2{w, h}}) {
       const Point2 p = frame_T_image * corner;
       x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
       y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
     }
   };
   cover(truth, Pose2{});
-  cover(estimate, truth_T_estimate);
+  // The estimate's walls and the paths, not its free cells: dropped readings trace free space to
+  // max range in every direction and would shrink the map to a corner of the picture.
+  auto include = [&](const Point2& p) {
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  };
+  for (int row = 0; row < estimate.height; ++row) {
+    for (int col = 0; col < estimate.width; ++col) {
+      if (dpeval::IsOccupied(estimate, col, row)) {
+        include(truth_T_estimate * dpeval::CellCenter(estimate, col, row));
+      }
+    }
+  }
+  for (const PlotPath& path : paths) {
+    for (const Point2& p : path.points_m) include(p);
+  }
   const double margin_m = 0.03 * std::max(x1 - x0, y1 - y0);
   x0 -= margin_m, x1 += margin_m, y0 -= margin_m, y1 += margin_m;
   const double pixel_m = std::max(x1 - x0, y1 - y0) / std::max(100, max_side_px);
   const int width = std::max(1, static_cast<int>(std::ceil((x1 - x0) / pixel_m)));
   const int height = std::max(1, static_cast<int>(std::ceil((y1 - y0) / pixel_m)));
-  // Title strip above, legend panel to the right, scale bar strip below.
-  const int title_h = 34, legend_w = 220, bottom_h = 36;
-  cv::Mat image(title_h + height + bottom_h, width + legend_w, CV_8UC3, kWhite);
+
+  const cv::Scalar free_colour(236, 236, 236), true_colour(220, 140, 40), est_colour(40, 40, 220),
+      both_colour(30, 30, 30);
+  std::vector<LegendEntry> legend = {
+      {"true wall", true_colour, LegendEntry::Mark::kSwatch},
+      {"estimated wall", est_colour, LegendEntry::Mark::kSwatch},
+      {"both", both_colour, LegendEntry::Mark::kSwatch},
+      {"seen free (estimate)", free_colour, LegendEntry::Mark::kSwatch}};
+  for (LegendEntry& e : PathLegend(paths, marks)) legend.push_back(std::move(e));
+  // Title strip above, then the map, then the scale bar and the legend strip.
+  const int title_h = 32, scale_h = 30;
+  const int legend_h = LegendStripHeight(legend, std::max(width, 500) - 16);
+  const int image_w = std::max(width, 500);
+  cv::Mat image(title_h + height + scale_h + legend_h, image_w, CV_8UC3, kWhite);
   cv::Mat canvas = image(cv::Rect(0, title_h, width, height));
   cv::rectangle(image, cv::Rect(0, title_h, width, height), kGrid, 1);
 
@@ -338,49 +315,50 @@ std::vector<std::uint8_t> DrawMapOverTruthPng(const OccupancyImage& estimate,
   };
   splat(truth, Pose2{}, kTrueWall);
   splat(estimate, truth_T_estimate, kEstWall);
-
-  const cv::Vec3b free_colour(236, 236, 236), true_colour(220, 140, 40), est_colour(40, 40, 220),
-      both_colour(30, 30, 30);
+  auto vec = [](const cv::Scalar& c) {
+    return cv::Vec3b(static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]),
+                     static_cast<std::uint8_t>(c[2]));
+  };
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       const std::uint8_t l = layer[static_cast<std::size_t>(v) * width + u];
       cv::Vec3b& px = canvas.at<cv::Vec3b>(v, u);
       if ((l & kTrueWall) && (l & kEstWall)) {
-        px = both_colour;
+        px = vec(both_colour);
       } else if (l & kEstWall) {
-        px = est_colour;
+        px = vec(est_colour);
       } else if (l & kTrueWall) {
-        px = true_colour;
+        px = vec(true_colour);
       } else if (l & kKnown) {
-        px = free_colour;
+        px = vec(free_colour);
       }
     }
   }
+  auto fixed = [&](const Point2& p) {
+    return cv::Point(static_cast<int>(std::lround((p.x - x0) / pixel_m * 16.0)),
+                     static_cast<int>(std::lround((y1 - p.y) / pixel_m * 16.0)));
+  };
   for (const PlotPath& path : paths) {
     std::vector<cv::Point> points;
-    for (const Point2& p : path.points_m) {
-      points.push_back({static_cast<int>(std::lround((p.x - x0) / pixel_m * 16.0)),
-                        static_cast<int>(std::lround((y1 - p.y) / pixel_m * 16.0))});
-    }
+    for (const Point2& p : path.points_m) points.push_back(fixed(p));
     if (!points.empty()) {
       cv::polylines(canvas, points, false, Bgr(path.colour), path.thickness_px, cv::LINE_AA, 4);
     }
   }
+  DrawPlaceMarks(canvas, paths, marks, [&](const Point2& p) {
+    return cv::Point(static_cast<int>(std::lround((p.x - x0) / pixel_m)),
+                     static_cast<int>(std::lround((y1 - p.y) / pixel_m)));
+  });
   // A scale bar of a round length near a fifth of the width, below the map.
   const double bar_m = NiceStep((x1 - x0) / 5.0, 1);
   const int bar_px = static_cast<int>(std::lround(bar_m / pixel_m));
-  const cv::Point bar_start(12, title_h + height + 22);
+  const cv::Point bar_start(12, title_h + height + 16);
   cv::line(image, bar_start, {bar_start.x + bar_px, bar_start.y}, kBlack, 3);
+  cv::line(image, {bar_start.x, bar_start.y - 5}, {bar_start.x, bar_start.y + 5}, kBlack, 2);
+  cv::line(image, {bar_start.x + bar_px, bar_start.y - 5}, {bar_start.x + bar_px, bar_start.y + 5},
+           kBlack, 2);
   Text(image, TickLabel(bar_m, bar_m) + " m", {bar_start.x + bar_px + 8, bar_start.y + 5});
-
-  auto scalar = [](const cv::Vec3b& c) { return cv::Scalar(c[0], c[1], c[2]); };
-  std::vector<LegendEntry> legend = {
-      {"true wall", scalar(true_colour), LegendEntry::Mark::kSwatch},
-      {"estimated wall", scalar(est_colour), LegendEntry::Mark::kSwatch},
-      {"both", scalar(both_colour), LegendEntry::Mark::kSwatch},
-      {"seen free (estimate)", scalar(free_colour), LegendEntry::Mark::kSwatch}};
-  for (const PlotPath& path : paths) legend.push_back({path.label, Bgr(path.colour)});
-  DrawLegend(image, legend, {width + legend_w - 8, title_h});
+  DrawLegendStrip(image, legend, {8, title_h + height + scale_h, image_w - 16, legend_h});
   Title(image, "Estimated map over ground truth (aligned)");
   return EncodePng(image);
 }
