@@ -50,6 +50,15 @@ dpslam_add_test(eval_track_health_test
   SOURCES eval/track_health_test.cpp
   LIBS dpslam::eval dpslam_reference_filter)
 
+# The detector end to end on a wedged robot (simulator and filter, about 200 scans).
+dpslam_add_test(eval_lost_track_scenario_test
+  SOURCES eval/lost_track_scenario_test.cpp
+  LIBS dpslam::slam nlohmann_json::nlohmann_json
+  LABELS scenario)
+target_compile_definitions(eval_lost_track_scenario_test PRIVATE
+  DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(eval_lost_track_scenario_test dpslam)
+
 dpslam_add_test(eval_motion_fit_test
   SOURCES eval/motion_fit_test.cpp
   LIBS dpslam::eval)
@@ -78,12 +87,12 @@ add_dependencies(sim_scenario_test dpslam)
 
 # The DP-SLAM filter (slam helper).
 add_library(dpslam_reference_filter STATIC
-  testing/reference_filter.cpp
   testing/synthetic_scans.cpp)
 target_link_libraries(dpslam_reference_filter PUBLIC dpslam::slam dpslam_testing)
 dpslam_set_warnings(dpslam_reference_filter)
 dpslam_add_test(slam_model_test
   SOURCES slam/penetration_model_test.cpp slam/motion_model_test.cpp slam/resampler_test.cpp
+          slam/culling_test.cpp slam/filter_steps_test.cpp
   LIBS dpslam::slam)
 dpslam_add_test(slam_ancestry_map_test
   SOURCES slam/ancestry_map_test.cpp
@@ -108,7 +117,7 @@ dpslam_add_test(slam_config_test
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
     stress_encoder_spike stress_wheel_slip stress_bump)
 set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall
-    cluttered_lab image_rooms)
+    cluttered_lab image_rooms stress_wedged)
 foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   set(label scenario)
   if(scenario IN_LIST DPSLAM_SLOW_SCENARIOS)
@@ -133,3 +142,9 @@ dpslam_add_test(slam_golden_output_test
   LIBS dpslam::slam)
 target_compile_definitions(slam_golden_output_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(slam_golden_output_test dpslam)
+
+# The command-line convention of every verb, and usage errors (tools/cli/command_line.hpp).
+dpslam_add_test(cli_convention_test
+  SOURCES tools/cli_convention_test.cpp)
+target_compile_definitions(cli_convention_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(cli_convention_test dpslam)

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "testing/filter_equivalence.hpp"
 #include "testing/synthetic_scans.hpp"
 
@@ -212,7 +212,7 @@ SyntheticRun RunSynthetic(bool recovery) {
     options.filter.recovery_drop = 50.0;
     options.filter.recovery_window = 5;
   }
-  dpslam::DpSlam filter(options);
+  dpslam::FlatFilter filter(options);
   SyntheticRun run;
   run.level.particles = 10;
   for (const dpslam::LaserScan& scan : scans) {

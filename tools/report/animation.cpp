@@ -296,8 +296,9 @@ std::vector<std::uint8_t> DrawAnimationApng(const AnimationInputs& in) {
                                       upto + 1, in.scans.size());
     if (distinct > 0) caption += fmt::format("   particles: {}", distinct);
     if (lost) caption += "   LOST TRACK";
-    caption += with_truth ? "   grey: truth, red: estimate, blue: particles"
-                          : "   red: estimate, blue: particles";
+    const std::string key = with_truth ? "   grey: truth, red: estimate, blue: particles"
+                                       : "   red: estimate, blue: particles";
+    if (TextSize(caption + key).width + 12 <= width) caption += key;
     Text(frame, caption, {6, height + 18}, 0.45, lost ? kLost : kBlack);
 
     // RGBA; after the first frame only the changed pixels (the rest transparent), cropped.

@@ -6,7 +6,7 @@
 // The map that grows is re-rendered from the outputs, not taken from the filter: the scans are
 // laid down in order at the final estimate's poses (hits and traversals counted per cell), so
 // it shows where the final best lineage put each scan; the particles are the filter's own after
-// each iteration (DpSlam::ParticlePoses, recorded by the map job). No filter change is needed.
+// each iteration (FlatFilter::ParticlePoses, recorded by the map job). No filter change is needed.
 //
 // The APNG is written here (PNG frames from OpenCV, re-chunked as acTL / fcTL / fdAT with
 // zlib's CRC-32): OpenCV's VideoWriter on Debian writes no container a browser plays

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "dpeval/track_health.hpp"
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/filter_engine.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 
 namespace dpslam::report {
