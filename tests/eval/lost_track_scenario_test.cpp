@@ -2,7 +2,7 @@
 // robot pushes against a wall for about 3 s while its wheels turn, no recovery): `dpslam run`
 // exits 3, and both the filter-only verdict in run.json and the verdict with the truth in
 // metrics.json date the loss within the first two seconds of the wedge, which is read from the
-// truth (the robot standing still while it was commanded forward).
+// truth (the robot all but standing still while it was commanded forward at 0.5 m/s).
 
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ TEST(LostTrackScenarioTest, AWedgedRobotIsCaughtWhenItIsWedged) {
   EXPECT_NE(run.err.find("LOST TRACK at "), std::string::npos) << run.err;
 
   // The wedge: the commanded drive towards the wall starts at 20 s (scenario file); the robot
-  // stands still from when it meets the wall until it backs off at 24.5 s.
+  // stays at the wall from when it meets it until it backs off at 24.5 s.
   const dpslam::Trajectory truth = dpslam::ReadTum(dir / "truth.tum");
   std::optional<double> wedged_from_s;
   for (std::size_t i = 1; i < truth.size(); ++i) {
@@ -37,7 +37,7 @@ TEST(LostTrackScenarioTest, AWedgedRobotIsCaughtWhenItIsWedged) {
     const double dt = t - truth[i - 1].timestamp_s;
     const double speed = std::hypot(truth[i].pose.x - truth[i - 1].pose.x,
                                     truth[i].pose.y - truth[i - 1].pose.y) / dt;
-    if (speed < 0.02) {
+    if (speed < 0.1) {  // a fifth of the commanded 0.5 m/s: it slides along the wall at most
       wedged_from_s = truth[i - 1].timestamp_s;
       break;
     }
