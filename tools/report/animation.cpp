@@ -11,12 +11,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "report/draw.hpp"
+#include "report/plot_canvas.hpp"
 
 namespace dpslam::report {
 namespace {
 
-using namespace draw;
 
 constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "dpeval/metric_direction.hpp"
 #include "dpslam/io/atomic_file.hpp"
 #include "report/metric_catalog.hpp"
 #include "report/verdict.hpp"
@@ -25,31 +26,6 @@ const std::optional<double>* FindMetric(const std::vector<MetricEntry>& metrics,
   return nullptr;
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-// Numbers as a reader wants them: up to 4 significant decimals, integers without a point.
-std::string FormatValue(const std::optional<double>& value) {
-  if (!value) return "n/a";
-  const double v = *value;
-  if (!std::isfinite(v)) return fmt::format("{}", v);
-  if (v == std::round(v) && std::abs(v) < 1e9) return fmt::format("{:.0f}", v);
-  return fmt::format("{:.4g}", v);
-}
-
 // One table row: readable name (meaning on hover, raw key small), value with unit ("missing"
 // when `value` is null), its bounds and verdicts.
 std::string MetricRow(const std::string& metric, const std::optional<double>* value,
@@ -59,32 +35,35 @@ std::string MetricRow(const std::string& metric, const std::optional<double>* va
   for (const BoundCheck& c : checks) {
     if (c.metric != metric) continue;
     if (!bounds.empty()) bounds += "<br>", results += "<br>";
-    bounds += fmt::format("{} {}", c.lower ? "&ge;" : "&le;", FormatValue(c.bound));
+    bounds += fmt::format("{} {}", c.lower ? "&ge;" : "&le;", FormatMetricValue(c.bound));
     results += c.pass ? "<span class=\"pass\">pass</span>" : "<span class=\"fail\">FAIL</span>";
   }
-  const std::string unit = info.unit.empty() ? "" : " <span class=\"unit\">" + Escape(info.unit) + "</span>";
+  const std::string unit = info.unit.empty() ? "" : " <span class=\"unit\">" + EscapeHtml(info.unit) + "</span>";
   return fmt::format(
       "<tr title=\"{}\"><td>{} <span class=\"key\">{}</span></td><td class=\"num\">{}{}</td>"
       "<td class=\"num\">{}</td><td>{}</td></tr>\n",
-      Escape(info.meaning), Escape(info.name), Escape(metric),
-      value != nullptr ? FormatValue(*value) : "missing", unit, bounds, results);
+      EscapeHtml(info.meaning), EscapeHtml(info.name), EscapeHtml(metric),
+      value != nullptr ? FormatMetricValue(*value) : "missing", unit, bounds, results);
 }
 
 std::string FigureHtml(const ReportFigure& figure, const char* css_class) {
   std::string html = fmt::format(
       "<figure class=\"{}\"><img class=\"zoomable\" alt=\"{}\" title=\"click: full resolution\" "
       "src=\"data:image/png;base64,",
-      css_class, Escape(figure.heading));
+      css_class, EscapeHtml(figure.heading));
   html += Base64Encode(figure.png);
   html += "\">";
   if (!figure.caption.empty()) {
-    html += fmt::format("<figcaption><b>{}.</b> {}</figcaption>", Escape(figure.heading),
-                        Escape(figure.caption));
+    html += fmt::format("<figcaption><b>{}.</b> {}</figcaption>", EscapeHtml(figure.heading),
+                        EscapeHtml(figure.caption));
   }
   return html + "</figure>\n";
 }
 
-constexpr const char* kStyle = R"(
+}  // namespace
+
+const char* ReportCss() {
+  return R"(
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 8px 16px;
        color: #222; line-height: 1.35; }
 header { display: flex; align-items: baseline; gap: 1em; flex-wrap: wrap; }
@@ -118,6 +97,9 @@ table.metrics td.num { text-align: right; font-variant-numeric: tabular-nums; }
         cursor: zoom-out; z-index: 10; }
 #zoom img { display: block; margin: 10px auto; background: #fff; }
 )";
+}
+
+namespace {
 
 // Clicking a picture shows it at its own resolution over the page; a click closes it.
 constexpr const char* kScript = R"(
@@ -134,6 +116,30 @@ document.getElementById('zoom').addEventListener('click', function () {
 )";
 
 }  // namespace
+
+std::string EscapeHtml(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string FormatMetricValue(const std::optional<double>& value) {
+  if (!value) return "n/a";
+  const double v = *value;
+  if (!std::isfinite(v)) return fmt::format("{}", v);
+  if (v == std::round(v) && std::abs(v) < 1e9) return fmt::format("{:.0f}", v);
+  return fmt::format("{:.4g}", v);
+}
 
 std::string Base64Encode(std::span<const std::uint8_t> bytes) {
   static constexpr char kAlphabet[] =
@@ -165,11 +171,6 @@ std::string Base64Encode(std::span<const std::uint8_t> bytes) {
   return out;
 }
 
-bool IsLowerBound(const std::string& expect_key) {
-  return expect_key == "map_f1" || expect_key == "map_precision" || expect_key == "map_recall" ||
-         EndsWith(expect_key, "_min");
-}
-
 std::string BoundedMetric(const std::string& expect_key,
                           const std::vector<MetricEntry>& metrics) {
   if (FindMetric(metrics, expect_key) != nullptr) return expect_key;
@@ -187,7 +188,7 @@ std::vector<BoundCheck> CheckBounds(const std::vector<MetricEntry>& metrics,
     check.expect_key = key;
     check.metric = BoundedMetric(key, metrics);
     check.bound = bound;
-    check.lower = IsLowerBound(key);
+    check.lower = dpeval::IsLowerBound(key);
     if (const std::optional<double>* value = FindMetric(metrics, check.metric)) {
       check.value = *value;
     }
@@ -212,22 +213,22 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += fmt::format("<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n",
-                      Escape(inputs.title + (inputs.scenario_name.empty()
+                      EscapeHtml(inputs.title + (inputs.scenario_name.empty()
                                                  ? std::string()
                                                  : ": " + inputs.scenario_name)),
-                      kStyle);
-  html += fmt::format("<header><h1>{}{}</h1>", Escape(inputs.title),
-                      inputs.scenario_name.empty() ? "" : ": " + Escape(inputs.scenario_name));
+                      ReportCss());
+  html += fmt::format("<header><h1>{}{}</h1>", EscapeHtml(inputs.title),
+                      inputs.scenario_name.empty() ? "" : ": " + EscapeHtml(inputs.scenario_name));
   std::string sub;
   for (const auto& [name, value] : inputs.facts) {
     if (name != "seed" && name != "simulated") continue;
-    sub += (sub.empty() ? "" : " &middot; ") + Escape(name + " " + value);
+    sub += (sub.empty() ? "" : " &middot; ") + EscapeHtml(name + " " + value);
   }
   html += fmt::format("<span class=\"sub\">{}</span></header>\n", sub);
   html += fmt::format(
       "<div class=\"verdict {}\"><div class=\"headline\">{}</div><div class=\"line\">{}</div>"
       "<div class=\"line\">{}</div></div>\n",
-      verdict_class, Escape(verdict.headline), Escape(verdict.track), Escape(verdict.bounds));
+      verdict_class, EscapeHtml(verdict.headline), EscapeHtml(verdict.track), EscapeHtml(verdict.bounds));
   if (!inputs.main_figures.empty()) {
     html += "<div class=\"pair\">\n";
     for (const ReportFigure& figure : inputs.main_figures) html += FigureHtml(figure, "main");
@@ -258,19 +259,19 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   html += "</table>\n";
 
   for (const ReportFigure& figure : inputs.figures) {
-    html += fmt::format("<h2>{}</h2>\n", Escape(figure.heading)) + FigureHtml(figure, "wide");
+    html += fmt::format("<h2>{}</h2>\n", EscapeHtml(figure.heading)) + FigureHtml(figure, "wide");
   }
   if (!inputs.animation_file.empty()) {
     html += fmt::format(
         "<h2>Animation</h2>\n<figure class=\"wide\"><img class=\"zoomable\" alt=\"animation\" "
         "src=\"{}\"><figcaption>The run replayed (<a href=\"{}\">{}</a>, an animated PNG "
         "beside this report).</figcaption></figure>\n",
-        Escape(inputs.animation_file), Escape(inputs.animation_file), Escape(inputs.animation_file));
+        EscapeHtml(inputs.animation_file), EscapeHtml(inputs.animation_file), EscapeHtml(inputs.animation_file));
   }
   if (!inputs.facts.empty()) {
     html += "<h2>Run</h2>\n<table class=\"facts\">\n";
     for (const auto& [name, value] : inputs.facts) {
-      html += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", Escape(name), Escape(value));
+      html += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", EscapeHtml(name), EscapeHtml(value));
     }
     html += "</table>\n";
   }

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "report/draw.hpp"
+#include "report/plot_canvas.hpp"
 
 namespace dpslam::report {
 
-using namespace draw;
 
 std::vector<std::uint8_t> DrawMapPng(const OccupancyImage& image,
                                      const std::vector<MapOverlay>& overlays,

@@ -10,12 +10,11 @@
 
 #include "dpeval/map_metrics.hpp"
 #include "dpslam/io/atomic_file.hpp"
-#include "report/draw.hpp"
+#include "report/plot_canvas.hpp"
 
 namespace dpslam::report {
 namespace {
 
-using namespace draw;
 
 // Kinds with more events than this are drawn as ticks along the top of time plots, not lines.
 constexpr std::size_t kManyEvents = 30;

@@ -1,6 +1,8 @@
 #pragma once
-// Drawing helpers shared by the pictures of tools/report (plots, map.png, the animation).
-// Private to tools/report: it includes OpenCV, so only tools/report sources include it.
+// Drawing helpers shared by the report's pictures (plots.cpp, map_image.cpp, animation.cpp,
+// sweep_report.cpp): text, axes with round grid steps, titles, markers, legends and PNG
+// encoding. OpenCV types appear here, so this header is for the report library's own .cpp
+// files only, never for a public header.
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -9,7 +11,7 @@
 
 #include "report/plots.hpp"
 
-namespace dpslam::report::draw {
+namespace dpslam::report {
 
 inline const cv::Scalar kBlack(0, 0, 0);
 inline const cv::Scalar kGrid(225, 225, 225);
@@ -46,6 +48,9 @@ struct Axes {
 // Grid lines, tick labels (x labels only when `x_labels`), the frame and axis titles.
 void DrawGrid(cv::Mat& image, const Axes& axes, const std::string& x_title,
               const std::string& y_title, bool x_labels = true);
+// Horizontal grid lines and their labels only (for plots whose x axis is categories), the
+// frame and the y title.
+void DrawYGrid(cv::Mat& image, const Axes& axes, const std::string& y_title);
 
 // Marker shapes: rare events have one each, so that they read without colour too.
 enum class Marker { kCircle, kTriangle, kDiamond, kSquare, kPlus, kCross, kStar };
@@ -60,17 +65,19 @@ void DrawMarker(cv::Mat& image, cv::Point centre, Marker marker, const cv::Scala
                 int radius_px = 6, int thickness = 2);
 
 struct LegendEntry {
-  enum class Mark { kLine, kDashed, kSwatch, kMarker };
+  enum class Mark { kLine, kDashed, kSwatch, kCircle, kMarker };
   std::string label;
   cv::Scalar colour;
   Mark mark = Mark::kLine;
   Marker marker = Marker::kCircle;  // for kMarker
   int thickness_px = 2;
 };
+// A legend box with its top-right corner at `top_right` (drawn over the plot).
+void DrawLegend(cv::Mat& image, const std::vector<LegendEntry>& entries, cv::Point top_right);
 // Legend entries laid out left to right in rows inside `area` (outside every plot area);
 // returns the height used.
 int DrawLegendStrip(cv::Mat& image, const std::vector<LegendEntry>& entries, const cv::Rect& area);
 // The height DrawLegendStrip needs for `entries` in `width` pixels.
 int LegendStripHeight(const std::vector<LegendEntry>& entries, int width);
 
-}  // namespace dpslam::report::draw
+}  // namespace dpslam::report

@@ -1,4 +1,4 @@
-#include "report/draw.hpp"
+#include "report/plot_canvas.hpp"
 
 #include <fmt/core.h>
 
@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-namespace dpslam::report::draw {
+namespace dpslam::report {
 namespace {
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
@@ -84,6 +84,16 @@ void DrawGrid(cv::Mat& image, const Axes& axes, const std::string& x_title,
     const cv::Size s = TextSize(label);
     Text(image, label, {u - s.width / 2, axes.area.y + axes.area.height + s.height + 6});
   }
+  DrawYGrid(image, axes, y_title);
+  if (x_labels && !x_title.empty()) {
+    const cv::Size xs = TextSize(x_title);
+    Text(image, x_title,
+         {axes.area.x + axes.area.width - xs.width,
+          axes.area.y + axes.area.height + 2 * xs.height + 14});
+  }
+}
+
+void DrawYGrid(cv::Mat& image, const Axes& axes, const std::string& y_title) {
   auto y_tick = [&](double y, const std::string& label) {
     const int v = static_cast<int>(std::lround(axes.ToPixel(axes.x0, y).y));
     cv::line(image, {axes.area.x, v}, {axes.area.x + axes.area.width, v}, kGrid, 1);
@@ -103,12 +113,6 @@ void DrawGrid(cv::Mat& image, const Axes& axes, const std::string& x_title,
     }
   }
   cv::rectangle(image, axes.area, kAxis, 1);
-  if (x_labels && !x_title.empty()) {
-    const cv::Size xs = TextSize(x_title);
-    Text(image, x_title,
-         {axes.area.x + axes.area.width - xs.width,
-          axes.area.y + axes.area.height + 2 * xs.height + 14});
-  }
   if (!y_title.empty()) Text(image, y_title, {axes.area.x + 6, axes.area.y + 16}, 0.45, kAxis);
 }
 
@@ -158,6 +162,51 @@ void DrawMarker(cv::Mat& image, cv::Point c, Marker marker, const cv::Scalar& co
   }
 }
 
+namespace {
+
+// The mark of a legend entry centred at (x + 17, y), 28 pixels wide.
+void DrawLegendMark(cv::Mat& image, const LegendEntry& e, int x, int y) {
+  switch (e.mark) {
+    case LegendEntry::Mark::kSwatch:
+      cv::rectangle(image, cv::Rect(x + 8, y - 5, 18, 10), e.colour, cv::FILLED);
+      cv::rectangle(image, cv::Rect(x + 8, y - 5, 18, 10), kAxis, 1);
+      break;
+    case LegendEntry::Mark::kCircle:
+      cv::circle(image, {x + 17, y}, 5, e.colour, 2, cv::LINE_AA);
+      break;
+    case LegendEntry::Mark::kMarker:
+      DrawMarker(image, {x + 17, y}, e.marker, e.colour, 5, 2);
+      break;
+    case LegendEntry::Mark::kDashed:
+      for (int d = x + 4; d < x + 32; d += 8) {
+        cv::line(image, {d, y}, {std::min(d + 4, x + 32), y}, e.colour, e.thickness_px,
+                 cv::LINE_AA);
+      }
+      break;
+    case LegendEntry::Mark::kLine:
+      cv::line(image, {x + 4, y}, {x + 32, y}, e.colour, e.thickness_px, cv::LINE_AA);
+      break;
+  }
+}
+
+}  // namespace
+
+void DrawLegend(cv::Mat& image, const std::vector<LegendEntry>& entries, cv::Point top_right) {
+  if (entries.empty()) return;
+  int text_width = 0;
+  for (const LegendEntry& e : entries) text_width = std::max(text_width, TextSize(e.label).width);
+  const int row_h = 18;
+  const cv::Rect box(top_right.x - text_width - 46, top_right.y, text_width + 46,
+                     row_h * static_cast<int>(entries.size()) + 8);
+  cv::rectangle(image, box, kWhite, cv::FILLED);
+  cv::rectangle(image, box, kAxis, 1);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const int y = box.y + 4 + row_h * static_cast<int>(i) + row_h / 2;
+    DrawLegendMark(image, entries[i], box.x + 2, y);
+    Text(image, entries[i].label, {box.x + 40, y + 5});
+  }
+}
+
 int LegendStripHeight(const std::vector<LegendEntry>& entries, int width) {
   if (entries.empty()) return 0;
   int rows = 1, x = 0;
@@ -175,28 +224,11 @@ int DrawLegendStrip(cv::Mat& image, const std::vector<LegendEntry>& entries,
   for (const LegendEntry& e : entries) {
     const int w = EntryWidth(e);
     if (x > area.x && x + w > area.x + area.width) x = area.x, y += kRowHeight;
-    switch (e.mark) {
-      case LegendEntry::Mark::kSwatch:
-        cv::rectangle(image, cv::Rect(x + 8, y - 5, 18, 10), e.colour, cv::FILLED);
-        cv::rectangle(image, cv::Rect(x + 8, y - 5, 18, 10), kAxis, 1);
-        break;
-      case LegendEntry::Mark::kMarker:
-        DrawMarker(image, {x + 17, y}, e.marker, e.colour, 5, 2);
-        break;
-      case LegendEntry::Mark::kDashed:
-        for (int d = x + 4; d < x + 32; d += 8) {
-          cv::line(image, {d, y}, {std::min(d + 4, x + 32), y}, e.colour, e.thickness_px,
-                   cv::LINE_AA);
-        }
-        break;
-      case LegendEntry::Mark::kLine:
-        cv::line(image, {x + 4, y}, {x + 32, y}, e.colour, e.thickness_px, cv::LINE_AA);
-        break;
-    }
+    DrawLegendMark(image, e, x, y);
     Text(image, e.label, {x + 40, y + 5});
     x += w;
   }
   return LegendStripHeight(entries, area.width);
 }
 
-}  // namespace dpslam::report::draw
+}  // namespace dpslam::report
