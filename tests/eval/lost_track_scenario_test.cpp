@@ -1,7 +1,7 @@
 // The lost-track detector end to end on a wedged robot (scenarios/stress_wedged.yaml: the
 // robot pushes against a wall for about 3 s while its wheels turn, no recovery): `dpslam run`
 // exits 3, and both the filter-only verdict in run.json and the verdict with the truth in
-// metrics.json date the loss within the first two seconds of the wedge, which is read from the
+// metrics.json (track_lost, track_lost_at_s) and track_health.json date the loss within the first two seconds of the wedge, which is read from the
 // truth (the robot all but standing still while it was commanded forward at 0.5 m/s).
 
 #include <gtest/gtest.h>
@@ -50,8 +50,11 @@ TEST(LostTrackScenarioTest, AWedgedRobotIsCaughtWhenItIsWedged) {
   const double lost_with_truth_s = metrics["track_lost_at_s"].get<double>();
   EXPECT_GE(lost_with_truth_s, *wedged_from_s - 0.5);
   EXPECT_LE(lost_with_truth_s, *wedged_from_s + 2.0);
-  EXPECT_TRUE(metrics["track_health"]["truth_used"].get<bool>());
-  EXPECT_FALSE(metrics["track_health"]["error_jump"].is_null());
+  std::ifstream health_in(dir / "track_health.json");
+  const nlohmann::json with_truth = nlohmann::json::parse(health_in);
+  EXPECT_TRUE(with_truth["truth_used"].get<bool>());
+  EXPECT_FALSE(with_truth["error_jump"].is_null());
+  EXPECT_DOUBLE_EQ(with_truth["lost_at_s"].get<double>(), lost_with_truth_s);
 
   std::ifstream run_in(dir / "run.json");
   const nlohmann::json filter_only = nlohmann::json::parse(run_in)["track_health"];

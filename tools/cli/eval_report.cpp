@@ -87,13 +87,9 @@ void AddTrackMetrics(std::vector<report::MetricEntry>& metrics, const dpeval::Tr
   metrics.emplace_back("track_collapses_count", static_cast<double>(health.episodes.size()));
 }
 
-std::string RunMetricsJson(const std::vector<report::MetricEntry>& metrics,
-                           const dpeval::TrackHealth* health,
-                           const std::vector<dpeval::FilterLevel>& levels) {
-  if (health == nullptr) return MetricsToJson(metrics);
-  nlohmann::ordered_json json = nlohmann::ordered_json::parse(MetricsToJson(metrics));
-  json["track_health"] = report::TrackHealthToJson(*health, levels);
-  return json.dump(2) + "\n";
+std::string TrackHealthJson(const dpeval::TrackHealth& health,
+                            const std::vector<dpeval::FilterLevel>& levels) {
+  return report::TrackHealthToJson(health, levels).dump(2) + "\n";
 }
 
 void WriteRunAnimation(const std::filesystem::path& log_path, const Trajectory& estimate,

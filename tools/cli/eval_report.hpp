@@ -43,10 +43,10 @@ dpeval::TrackHealth AssessRun(const EvalResult& result, const report::FilterRun&
 // Appends track_lost (0 or 1), track_lost_at_s (null when held) and track_collapses_count.
 void AddTrackMetrics(std::vector<report::MetricEntry>& metrics, const dpeval::TrackHealth& health);
 
-// metrics.json: the metrics (MetricsToJson) and, with a health, its "track_health" object.
-std::string RunMetricsJson(const std::vector<report::MetricEntry>& metrics,
-                           const dpeval::TrackHealth* health,
-                           const std::vector<dpeval::FilterLevel>& levels);
+// track_health.json: the detector's result with the truth (report::TrackHealthToJson).
+// metrics.json stays a flat object of numbers (AddTrackMetrics), as `dpslam sweep` reads it.
+std::string TrackHealthJson(const dpeval::TrackHealth& health,
+                            const std::vector<dpeval::FilterLevel>& levels);
 
 // Writes `png_path` (report::DrawAnimationApng, atomically): the scans of `log_path` at the
 // poses of `estimate` (one per scan, as trajectory.tum), the truth (one pose per scan, or empty),

@@ -2,8 +2,9 @@
 //
 // Everything lands in DIR, side by side: the simulator's files (log.clf, truth.tum,
 // odometry.tum, events.csv, world.pgm/.yaml, truth.relations, scenario.yaml), the filter's
-// (map.pgm/.yaml/.png, trajectory.tum/.clf, run.json), metrics.json and report.html with its
-// pictures. The SLAM options are the scenario's `slam:` block (same sections and keys as
+// (map.pgm/.yaml/.png, trajectory.tum/.clf, run.json), metrics.json, track_health.json (the
+// lost-track detector with the truth), report.html with its pictures and, with --animate,
+// animation.png. The SLAM options are the scenario's `slam:` block (same sections and keys as
 // `dpslam map --config`), then the command-line overrides. Exit 3 when an `expect:` bound fails.
 
 #include <fmt/core.h>
@@ -131,8 +132,8 @@ VerbMain AddRunVerb(CLI::App& app) {
     report::StampIterations(filter_run, result.estimate);
     const dpeval::TrackHealth health = AssessRun(result, filter_run);
     AddTrackMetrics(result.metrics, health);
-    WriteFileAtomically(dir / "metrics.json",
-                        RunMetricsJson(result.metrics, &health, filter_run.levels));
+    WriteFileAtomically(dir / "metrics.json", MetricsToJson(result.metrics));
+    WriteFileAtomically(dir / "track_health.json", TrackHealthJson(health, filter_run.levels));
 
     RunReportOptions report;
     report.scenario_name = simulated.scenario.name;
