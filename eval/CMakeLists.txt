@@ -5,6 +5,7 @@ add_library(dpslam_eval
   src/metric_direction.cpp
   src/motion_fit.cpp
   src/statistics.cpp
+  src/track_health.cpp
   src/trajectory_metrics.cpp
 )
 add_library(dpslam::eval ALIAS dpslam_eval)

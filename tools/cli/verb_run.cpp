@@ -2,8 +2,9 @@
 //
 // Everything lands in DIR, side by side: the simulator's files (log.clf, truth.tum,
 // odometry.tum, events.csv, world.pgm/.yaml, truth.relations, scenario.yaml), the filter's
-// (map.pgm/.yaml/.png, trajectory.tum/.clf, run.json), metrics.json and report.html with its
-// pictures. The SLAM options are the scenario's `slam:` block (same sections and keys as
+// (map.pgm/.yaml/.png, trajectory.tum/.clf, run.json), metrics.json, track_health.json (the
+// lost-track detector with the truth), report.html with its pictures and, with --animate,
+// animation.png. The SLAM options are the scenario's `slam:` block (same sections and keys as
 // `dpslam map --config`), then the command-line overrides. Exit 3 when an `expect:` bound fails.
 
 #include <fmt/core.h>
@@ -26,6 +27,8 @@
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/io/atomic_file.hpp"
+#include "report/run_stats.hpp"
+#include "report/verdict.hpp"
 
 namespace dpslam::cli {
 namespace {
@@ -66,6 +69,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     std::optional<std::uint64_t> sim_seed;
     FilterOverrides overrides;
     bool quiet = false;
+    bool animate = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = AddVerb(
@@ -80,6 +84,9 @@ VerbMain AddRunVerb(CLI::App& app) {
   AddSimSeed(*command, args->sim_seed);
   args->overrides.AddTo(*command, "the scenario's slam: block");
   AddQuiet(*command, args->quiet, "no progress lines and no summary");
+  command->add_flag("--animate", args->animate,
+                    "also write DIR/animation.png (animated PNG: the map growing, the particles, "
+                    "the estimate against the truth), shown in the report");
   return [args] {
     // The scenario and its filter options are checked before anything is simulated.
     dpsim::Scenario scenario = dpsim::LoadScenario(args->scenario);
@@ -106,6 +113,7 @@ VerbMain AddRunVerb(CLI::App& app) {
 
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
+    map.record_particles = args->animate;
     const MapJobResult mapped = RunMapJob(map);
 
     EvalJobOptions eval;
@@ -116,17 +124,29 @@ VerbMain AddRunVerb(CLI::App& app) {
     eval.map_path = mapped.map_yaml;
     eval.truth_map_path = dir / "world.yaml";
     eval.log_path = dir / "log.clf";  // map recall counts the walls the laser truly saw
-    const EvalResult result = RunEval(eval);
+    EvalResult result = RunEval(eval);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);
     }
+    report::FilterRun filter_run = report::ReadRunJson(mapped.run_json);
+    report::StampIterations(filter_run, result.estimate);
+    const dpeval::TrackHealth health = AssessRun(result, filter_run);
+    AddTrackMetrics(result.metrics, health);
     WriteFileAtomically(dir / "metrics.json", MetricsToJson(result.metrics));
+    WriteFileAtomically(dir / "track_health.json", TrackHealthJson(health, filter_run.levels));
 
     RunReportOptions report;
     report.scenario_name = simulated.scenario.name;
     report.expect = simulated.scenario.expect;
     report.events = ReadEventsCsv(dir / "events.csv");
     report.map_png = ReadBytes(dir / "map.png");
+    report.filter_run = filter_run;
+    report.health = health;
+    if (args->animate) {
+      WriteRunAnimation(dir / "log.clf", result.estimate, result.truth, mapped.particle_history,
+                        report.events, health.lost_at_s, dir / "animation.png");
+      report.animation_file = "animation.png";
+    }
     report.facts = {
         {"scenario", args->scenario},
         {"sim seed", std::to_string(simulated.seed)},
@@ -146,9 +166,14 @@ VerbMain AddRunVerb(CLI::App& app) {
     const std::vector<report::BoundCheck> checks =
         report::CheckBounds(result.metrics, simulated.scenario.expect);
     const bool pass = report::AllPass(checks);
+    const report::Verdict verdict = report::MakeVerdict(checks, &health, filter_run.levels);
+    if (health.lost) {
+      fmt::print(stderr, "dpslam run {}: {}\n", simulated.scenario.name, report::VerdictLine(verdict));
+    }
     if (!args->quiet) {
-      fmt::print("dpslam run {}: {}\n", simulated.scenario.name,
-                 pass ? "all bounds met" : "BOUNDS FAILED");
+      if (!health.lost) {
+        fmt::print("dpslam run {}: {}\n", simulated.scenario.name, report::VerdictLine(verdict));
+      }
       fmt::print("  map:     {}\n", (dir / "map.png").string());
       fmt::print("  metrics: {}\n", (dir / "metrics.json").string());
       fmt::print("  report:  {}\n", (dir / "report.html").string());
