@@ -15,13 +15,15 @@ add_library(dpslam_slam
   src/io/trajectory_io.cpp
   # The filter: models, tree, grid, cache, engine (include/dpslam/filter, src/filter).
   src/filter/ancestry_map.cpp
-  src/filter/filter_steps.cpp
-  src/filter/motion_model.cpp
   src/filter/culling.cpp
+  src/filter/filter_steps.cpp
   src/filter/flat_filter.cpp
+  src/filter/hierarchical_filter.cpp
+  src/filter/motion_model.cpp
   src/filter/parallel.cpp
   src/filter/penetration_model.cpp
   src/filter/resampler.cpp
+  src/filter/slam_filter.cpp
   src/filter/slam_options.cpp
 )
 add_library(dpslam::slam ALIAS dpslam_slam)

@@ -63,7 +63,7 @@ TEST(GoldenOutput, Loop5First100ScansFlatDefaultFilter) {
 
 TEST(GoldenOutput, TinyRoomScenarioFlat) {
   const auto dir = FreshDir("tiny_room");
-  const auto result = RunDpslam("run scenarios/tiny_room.yaml -o '" + dir.string() + "' -q");
+  const auto result = RunDpslam("run scenarios/tiny_room.yaml --flat -o '" + dir.string() + "' -q");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   ExpectDigest(dir, "trajectory.tum", 0x3403362ddd57ed6dULL);
   ExpectDigest(dir, "map.pgm", 0x0b2fa3e914126cb8ULL);

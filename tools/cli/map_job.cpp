@@ -3,8 +3,10 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <ctime>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -15,7 +17,7 @@
 #include "dpslam/error.hpp"
 #include "dpslam/io/log_io.hpp"
 #include "dpslam/io/occupancy_image_io.hpp"
-#include "dpslam/filter/flat_filter.hpp"
+#include "dpslam/filter/slam_filter.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 
@@ -35,6 +37,80 @@ long PeakMemoryKb() {
   return usage.ru_maxrss;  // kilobytes on Linux
 }
 
+// The statistics of every step of one level, as run.json keeps them.
+nlohmann::json LevelJson(const SlamOptions& slam, const SlamFilter& filter, std::size_t level) {
+  const bool scan_level = level == 0;
+  nlohmann::json iterations = nlohmann::json::array();
+  for (const IterationStats& s : filter.Statistics(level)) {
+    iterations.push_back({{"iteration", s.iteration},
+                          {"scan", s.scan_index},
+                          {"proposals", s.proposals},
+                          {"recovery_proposals", s.recovery_proposals},
+                          {"after_cheap", s.after_cheap},
+                          {"after_full", s.after_full},
+                          {"kept_distinct", s.kept_distinct},
+                          {"ancestry_nodes", s.ancestry_nodes},
+                          {"grid_entries", s.grid_entries},
+                          {"cache_rows", s.cache_rows},
+                          {"best_log_weight", s.best_log_weight},
+                          {"ms", s.ms}});
+  }
+  return {{"level", level},
+          {"name", scan_level ? "low" : (level == 1 ? "high" : "high" + std::to_string(level))},
+          {"particles", scan_level ? slam.filter.particles : slam.hierarchy.particles},
+          {"samples", scan_level ? slam.filter.Samples() : slam.hierarchy.Samples()},
+          {"iterations", std::move(iterations)}};
+}
+
+// trajectory.tum (one pose per scan, stamped with its timestamp or index) and trajectory.clf.
+void WriteTrajectories(const std::vector<LaserScan>& scans, const std::vector<Pose2>& poses,
+                       const std::filesystem::path& tum_path,
+                       const std::filesystem::path& clf_path) {
+  Trajectory trajectory;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const double t = scans[i].has_timestamp ? scans[i].stamp.ipc_timestamp_s
+                                            : static_cast<double>(i);
+    trajectory.push_back({t, poses[i]});
+  }
+  {
+    AtomicOutputFile out(tum_path);
+    WriteTum(out.stream(), trajectory);
+    out.Commit();
+  }
+  AtomicOutputFile out(clf_path);
+  CarmenWriter writer(out.stream());
+  writer.WriteComment("dpslam map: estimated poses (both pose triples) with the log's beams");
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    LaserScan estimate = scans[i];
+    if (estimate.kind == LaserMessageKind::kNative) estimate.kind = LaserMessageKind::kFlaser;
+    estimate.logged_laser_pose = poses[i];
+    estimate.odom_T_robot = poses[i];
+    estimate.has_odometry = true;
+    if (!estimate.has_timestamp) {
+      estimate.stamp.ipc_timestamp_s = static_cast<double>(i);
+      estimate.stamp.logger_timestamp_s = static_cast<double>(i);
+    }
+    writer.Write(LogRecord{estimate});
+  }
+  out.Commit();
+}
+
+// Mean milliseconds per processed scan over all levels (a segment's high-level step counts
+// towards its scans), and the 95th percentile of the scan level's steps.
+void FillScanTimes(const SlamFilter& filter, MapJobResult& result) {
+  std::vector<double> ms;
+  for (const IterationStats& s : filter.Statistics(0)) ms.push_back(s.ms);
+  if (ms.empty()) return;
+  double total = 0.0;
+  for (std::size_t level = 0; level < filter.LevelCount(); ++level) {
+    for (const IterationStats& s : filter.Statistics(level)) total += s.ms;
+  }
+  result.ms_per_scan_mean = total / static_cast<double>(ms.size());
+  std::sort(ms.begin(), ms.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(ms.size())));
+  result.ms_per_scan_p95 = ms[std::min(ms.size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+
 }  // namespace
 
 MapJobResult RunMapJob(const MapJobOptions& options) {
@@ -47,7 +123,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   const double cpu_start = CpuSeconds();
 
   auto reader = OpenLog(options.log_path);
-  FlatFilter filter(options.slam);
+  const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(options.slam);
   std::vector<LaserScan> scans;
   MapJobResult result;
   ProgressLine progress("map", options.max_scans, options.quiet);
@@ -55,69 +131,28 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;
     result.no_return_readings += scan->CountNoReturn();
-    filter.ProcessScan(*scan);
+    filter->ProcessScan(*scan);
     scans.push_back(std::move(*scan));
     progress.Update(scans.size());
   }
   progress.Finish();
   if (scans.empty()) throw InputError(options.log_path.string(), 0, "", "the log has no scans");
+  filter->Finish();
   result.scans = scans.size();
-  result.iterations = filter.Statistics().size();
+  result.iterations = filter->Statistics(0).size();
 
   std::filesystem::create_directories(options.output_dir);
-  const std::vector<Pose2> poses = filter.EstimatedPoses();
-
-  // Trajectory: one pose per scan, stamped with its timestamp (or index).
-  Trajectory trajectory;
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    const double t = scans[i].has_timestamp ? scans[i].stamp.ipc_timestamp_s
-                                            : static_cast<double>(i);
-    trajectory.push_back({t, poses[i]});
-  }
+  const std::vector<Pose2> poses = filter->EstimatedPoses();
   result.trajectory_tum = options.output_dir / "trajectory.tum";
-  {
-    AtomicOutputFile out(result.trajectory_tum);
-    WriteTum(out.stream(), trajectory);
-    out.Commit();
-  }
-  {
-    AtomicOutputFile out(options.output_dir / "trajectory.clf");
-    CarmenWriter writer(out.stream());
-    writer.WriteComment("dpslam map: estimated poses (both pose triples) with the log's beams");
-    for (std::size_t i = 0; i < scans.size(); ++i) {
-      LaserScan estimate = scans[i];
-      if (estimate.kind == LaserMessageKind::kNative) estimate.kind = LaserMessageKind::kFlaser;
-      estimate.logged_laser_pose = poses[i];
-      estimate.odom_T_robot = poses[i];
-      estimate.has_odometry = true;
-      if (!estimate.has_timestamp) {
-        estimate.stamp.ipc_timestamp_s = static_cast<double>(i);
-        estimate.stamp.logger_timestamp_s = static_cast<double>(i);
-      }
-      writer.Write(LogRecord{estimate});
-    }
-    out.Commit();
-  }
+  WriteTrajectories(scans, poses, result.trajectory_tum, options.output_dir / "trajectory.clf");
 
-  // Map.
-  const OccupancyImage map = filter.BestMap();
+  const OccupancyImage map = filter->BestMap();
   result.map_yaml = options.output_dir / "map.yaml";
   WriteOccupancyImage(map, options.output_dir / "map.pgm", result.map_yaml);
   report::WriteMapPng(map, {report::MapOverlay{poses, {220, 30, 30}, 1}},
                       options.output_dir / "map.png");
 
-  // Statistics.
-  std::vector<double> ms;
-  for (const IterationStats& s : filter.Statistics()) ms.push_back(s.ms);
-  if (!ms.empty()) {
-    double sum = 0.0;
-    for (double v : ms) sum += v;
-    result.ms_per_scan_mean = sum / static_cast<double>(ms.size());
-    std::vector<double> sorted = ms;
-    std::sort(sorted.begin(), sorted.end());
-    const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(sorted.size())));
-    result.ms_per_scan_p95 = sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
-  }
+  FillScanTimes(*filter, result);
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   result.cpu_s = CpuSeconds() - cpu_start;
@@ -125,7 +160,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   nlohmann::json json;
   json["version"] = DPSLAM_VERSION;
   json["log"] = options.log_path.string();
-  json["mode"] = "flat";
+  json["mode"] = FilterModeName(options.slam.filter.mode);
   json["config"] = SlamOptionsToJson(options.slam);
   json["config"]["filter"]["samples_resolved"] = options.slam.filter.Samples();
   json["max_scans"] = options.max_scans;
@@ -140,22 +175,11 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["map"] = {{"width", map.width}, {"height", map.height},
                  {"resolution_m", map.resolution_m},
                  {"origin_m", {map.origin_x_m, map.origin_y_m}}};
-  nlohmann::json iterations = nlohmann::json::array();
-  for (const IterationStats& s : filter.Statistics()) {
-    iterations.push_back({{"iteration", s.iteration},
-                          {"scan", s.scan_index},
-                          {"proposals", s.proposals},
-                          {"recovery_proposals", s.recovery_proposals},
-                          {"after_cheap", s.after_cheap},
-                          {"after_full", s.after_full},
-                          {"kept_distinct", s.kept_distinct},
-                          {"ancestry_nodes", s.ancestry_nodes},
-                          {"grid_entries", s.grid_entries},
-                          {"cache_rows", s.cache_rows},
-                          {"best_log_weight", s.best_log_weight},
-                          {"ms", s.ms}});
+  nlohmann::json levels = nlohmann::json::array();
+  for (std::size_t level = 0; level < filter->LevelCount(); ++level) {
+    levels.push_back(LevelJson(options.slam, *filter, level));
   }
-  json["iterations"] = std::move(iterations);
+  json["levels"] = std::move(levels);
   result.run_json = options.output_dir / "run.json";
   WriteFileAtomically(result.run_json, json.dump(2) + "\n");
   return result;

@@ -1,6 +1,6 @@
 #pragma once
 // The work of `dpslam map` (DESIGN.md section 2), callable from `dpslam run`: reads a log,
-// runs the flat DP-SLAM filter over it and writes, atomically, into the output directory:
+// runs the filter of slam.filter.mode (hierarchical or flat) over it and writes, atomically, into the output directory:
 // map.pgm + map.yaml, map.png (map with the trajectory), trajectory.tum (one pose per scan),
 // trajectory.clf (FLASER lines with both pose triples set to the estimate) and run.json.
 

@@ -29,7 +29,13 @@ Field MakeField(const char* section_name, const char* key, Section SlamOptions::
   field.section = section_name;
   field.key = key;
   field.parse = [section, member](SlamOptions& options, const YAML::Node& node) {
-    if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
+    if constexpr (std::is_same_v<T, FilterMode>) {
+      const auto text = node.as<std::string>();
+      if (text != "flat" && text != "hierarchical") {
+        throw std::invalid_argument("must be flat or hierarchical");
+      }
+      (options.*section).*member = text == "flat" ? FilterMode::kFlat : FilterMode::kHierarchical;
+    } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
       const auto value = node.as<long long>();
       if (value < 0) throw std::invalid_argument("must not be negative");
       (options.*section).*member = static_cast<T>(value);
@@ -38,7 +44,11 @@ Field MakeField(const char* section_name, const char* key, Section SlamOptions::
     }
   };
   field.to_json = [section, member](const SlamOptions& options) {
-    return nlohmann::json((options.*section).*member);
+    if constexpr (std::is_same_v<T, FilterMode>) {
+      return nlohmann::json(FilterModeName((options.*section).*member));
+    } else {
+      return nlohmann::json((options.*section).*member);
+    }
   };
   return field;
 }
@@ -48,9 +58,11 @@ const std::vector<Field>& Fields() {
     using L = LaserModelOptions;
     using M = MotionModelOptions;
     using F = FilterOptions;
+    using H = HierarchyOptions;
     const auto laser = &SlamOptions::laser;
     const auto motion = &SlamOptions::motion;
     const auto filter = &SlamOptions::filter;
+    const auto hierarchy = &SlamOptions::hierarchy;
     return std::vector<Field>{
         MakeField("laser", "cells_per_m", laser, &L::cells_per_m),
         MakeField("laser", "sigma_m", laser, &L::sigma_m),
@@ -88,6 +100,7 @@ const std::vector<Field>& Fields() {
         MakeField("motion", "outlier_sigma_c_cells", motion, &M::outlier_sigma_c_cells),
         MakeField("motion", "outlier_sigma_d_cells", motion, &M::outlier_sigma_d_cells),
         MakeField("motion", "outlier_sigma_t_rad", motion, &M::outlier_sigma_t_rad),
+        MakeField("filter", "mode", filter, &F::mode),
         MakeField("filter", "particles", filter, &F::particles),
         MakeField("filter", "samples", filter, &F::samples),
         MakeField("filter", "culling_passes", filter, &F::culling_passes),
@@ -100,6 +113,15 @@ const std::vector<Field>& Fields() {
         MakeField("filter", "recovery_drop", filter, &F::recovery_drop),
         MakeField("filter", "recovery_window", filter, &F::recovery_window),
         MakeField("filter", "recovery_factor", filter, &F::recovery_factor),
+        MakeField("hierarchy", "levels", hierarchy, &H::levels),
+        MakeField("hierarchy", "segment_scans", hierarchy, &H::segment_scans),
+        MakeField("hierarchy", "segments_per_step", hierarchy, &H::segments_per_step),
+        MakeField("hierarchy", "particles", hierarchy, &H::particles),
+        MakeField("hierarchy", "samples", hierarchy, &H::samples),
+        MakeField("hierarchy", "sigma_m", hierarchy, &H::sigma_m),
+        MakeField("hierarchy", "cull_threshold", hierarchy, &H::cull_threshold),
+        MakeField("hierarchy", "drift_sigma_xy_cells", hierarchy, &H::drift_sigma_xy_cells),
+        MakeField("hierarchy", "drift_sigma_theta_rad", hierarchy, &H::drift_sigma_theta_rad),
     };
   }();
   return kFields;
@@ -125,7 +147,7 @@ SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string&
     for (const Field& f : Fields()) known_section = known_section || f.section == section_name;
     if (!known_section) {
       throw InputError(source_name, LineOf(section.first), section_name,
-                       "unknown section (expected laser, motion or filter)");
+                       "unknown section (expected laser, motion, filter or hierarchy)");
     }
     if (!section.second.IsMap()) {
       throw InputError(source_name, LineOf(section.second), section_name, "expected a mapping");

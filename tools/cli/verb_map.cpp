@@ -20,28 +20,26 @@ VerbMain AddMapVerb(CLI::App& app) {
     std::string output;
     std::string config;
     FilterOverrides overrides;
-    bool flat = false;
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
       "map",
       "Run DP-SLAM over a log (CARMEN .clf/.log, gzipped or not, or DP-SLAM native) and write "
-      "DIR/map.pgm, map.yaml, map.png, trajectory.tum, trajectory.clf and run.json. Only the "
-      "flat filter is built so far: --flat is accepted and is the only mode.");
+      "DIR/map.pgm, map.yaml, map.png, trajectory.tum, trajectory.clf and run.json. The filter is "
+      "filter.mode of the config (flat or hierarchical); --flat forces the flat filter.");
   command->add_option("log", args->log, "input log")->required();
   command->add_option("-o,--output", args->output, "output directory")->required();
   command->add_option("--config", args->config,
-                      "SLAM options YAML (sections laser, motion, filter; unknown keys rejected)");
+                      "SLAM options YAML (sections laser, motion, filter, hierarchy; unknown keys rejected)");
   args->overrides.AddTo(*command, "--seed");
-  command->add_flag("--flat", args->flat, "flat DP-SLAM (the only mode built so far)");
   command->add_flag("-q,--quiet", args->quiet, "no progress line");
   return [args] {
     MapJobOptions job;
     job.log_path = args->log;
     job.output_dir = args->output;
     if (!args->config.empty()) job.slam = LoadSlamConfig(args->config);
-    args->overrides.ApplyTo(job.slam.filter);
+    args->overrides.ApplyTo(job.slam);
     if (args->overrides.max_scans) job.max_scans = *args->overrides.max_scans;
     job.quiet = args->quiet;
     const MapJobResult result = RunMapJob(job);

@@ -31,8 +31,15 @@ namespace {
 
 // One line on the filter for the report: size, and the rare-event options when they are on.
 std::string FilterSummary(const SlamOptions& slam) {
-  std::string line = fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles,
-                                 slam.filter.Samples());
+  std::string line =
+      slam.filter.mode == FilterMode::kFlat
+          ? fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles,
+                        slam.filter.Samples())
+          : fmt::format("hierarchical DP-SLAM, {} levels: low P = {}, S = {}; high P = {}, "
+                        "S = {}; segments of {} scans",
+                        slam.hierarchy.levels, slam.filter.particles, slam.filter.Samples(),
+                        slam.hierarchy.particles, slam.hierarchy.Samples(),
+                        slam.hierarchy.segment_scans);
   if (slam.motion.outlier_share > 0.0) {
     line += fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)",
                         slam.motion.outlier_share, slam.motion.outlier_sigma_c_cells,
@@ -94,7 +101,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     map.slam = ParseSlamConfigYaml(scenario.slam_config_yaml,
                                    scenario.source.empty() ? args->scenario
                                                            : scenario.source.string());
-    args->overrides.ApplyTo(map.slam.filter);
+    args->overrides.ApplyTo(map.slam);
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
     const MapJobResult mapped = RunMapJob(map);

@@ -73,10 +73,25 @@ void FilterOptions::Validate() const {
   Require(recovery_factor > 0, "filter.recovery_factor", "must be at least 1");
 }
 
+void HierarchyOptions::Validate() const {
+  Require(levels >= 2 && levels <= 4, "hierarchy.levels", "must be 2, 3 or 4");
+  Require(segment_scans >= 2, "hierarchy.segment_scans", "must be at least 2");
+  Require(segments_per_step >= 2, "hierarchy.segments_per_step", "must be at least 2");
+  Require(particles > 0, "hierarchy.particles", "must be at least 1");
+  Require(particles <= 1000000, "hierarchy.particles", "must be at most 1000000");
+  Require(samples == 0 || samples >= particles, "hierarchy.samples",
+          "must be 0 (= 10 particles) or at least the number of particles");
+  RequirePositive(sigma_m, "hierarchy.sigma_m");
+  RequirePositive(cull_threshold, "hierarchy.cull_threshold");
+  RequireNonNegative(drift_sigma_xy_cells, "hierarchy.drift_sigma_xy_cells");
+  RequireNonNegative(drift_sigma_theta_rad, "hierarchy.drift_sigma_theta_rad");
+}
+
 void SlamOptions::Validate() const {
   laser.Validate();
   motion.Validate();
   filter.Validate();
+  if (filter.mode == FilterMode::kHierarchical) hierarchy.Validate();
 }
 
 }  // namespace dpslam

@@ -72,8 +72,17 @@ struct MotionModelOptions {
   void Validate() const;
 };
 
-// Particles, culling, resampling, gating, threads (DESIGN.md section 5).
+// Which filter maps the log: the hierarchical filter (paper section 5, as in the authors'
+// release) or the flat filter alone.
+enum class FilterMode { kHierarchical, kFlat };
+// "hierarchical" or "flat", as in the `filter: {mode: ...}` option.
+inline const char* FilterModeName(FilterMode mode) {
+  return mode == FilterMode::kFlat ? "flat" : "hierarchical";
+}
+
+// Particles, culling, resampling, gating, threads of the scan level (DESIGN.md section 5).
 struct FilterOptions {
+  FilterMode mode = FilterMode::kFlat;
   std::size_t particles = 50;         // P, kept particles
   std::size_t samples = 0;            // S, proposals per iteration; 0 means 10 P
   std::size_t culling_passes = 9;     // k interleaved beam subsets
@@ -96,10 +105,31 @@ struct FilterOptions {
   void Validate() const;
 };
 
+// The levels above the scan level (DESIGN.md section 5, "Hierarchical SLAM"; the released
+// code's HIGH_* constants): each segment of segment_scans processed scans becomes one step of the
+// first level, whose proposals perturb the segment's start by the drift deviations and whose
+// scans are scored with sigma_m. With levels = 3 (or more), every segments_per_step steps of a
+// level become one step of the next, which uses the same options.
+struct HierarchyOptions {
+  std::size_t levels = 2;              // the scan level and one level above it
+  std::size_t segment_scans = 40;      // processed scans per low-level segment (LOW_DURATION)
+  std::size_t segments_per_step = 10;  // level >= 2 only: steps of the level below per step
+  std::size_t particles = 50;          // P of each level above the scan level
+  std::size_t samples = 0;             // S; 0 means 10 P
+  double sigma_m = 0.41;               // laser sigma at the high levels (HIGH_VARIANCE)
+  double cull_threshold = 12.0;        // culling after each scan of a segment
+  double drift_sigma_xy_cells = 0.8;   // drift of a segment's start, x and y
+  double drift_sigma_theta_rad = 0.025;  // ... and heading
+
+  std::size_t Samples() const { return samples == 0 ? 10 * particles : samples; }
+  void Validate() const;
+};
+
 struct SlamOptions {
   LaserModelOptions laser;
   MotionModelOptions motion;
   FilterOptions filter;
+  HierarchyOptions hierarchy;
 
   void Validate() const;
 };
