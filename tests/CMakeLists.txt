@@ -46,6 +46,20 @@ dpslam_add_test(eval_metrics_test
           eval/metric_direction_test.cpp eval/statistics_test.cpp
   LIBS dpslam::eval)
 
+# The lost-track detector, also on the library filter over the synthetic log.
+dpslam_add_test(eval_track_health_test
+  SOURCES eval/track_health_test.cpp
+  LIBS dpslam::eval dpslam_reference_filter)
+
+# The detector end to end on a wedged robot (simulator and filter, about 200 scans).
+dpslam_add_test(eval_lost_track_scenario_test
+  SOURCES eval/lost_track_scenario_test.cpp
+  LIBS dpslam::slam nlohmann_json::nlohmann_json
+  LABELS scenario)
+target_compile_definitions(eval_lost_track_scenario_test PRIVATE
+  DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(eval_lost_track_scenario_test dpslam)
+
 dpslam_add_test(eval_motion_fit_test
   SOURCES eval/motion_fit_test.cpp
   LIBS dpslam::eval)
@@ -104,7 +118,7 @@ dpslam_add_test(slam_config_test
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
     stress_encoder_spike stress_wheel_slip stress_bump)
 set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall warehouse
-    cluttered_lab image_rooms)
+    cluttered_lab image_rooms stress_wedged)
 foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   set(label scenario)
   if(scenario IN_LIST DPSLAM_SLOW_SCENARIOS)

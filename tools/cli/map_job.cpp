@@ -20,6 +20,7 @@
 #include "dpslam/filter/slam_filter.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
+#include "report/run_stats.hpp"
 
 namespace dpslam::cli {
 namespace {
@@ -35,6 +36,13 @@ long PeakMemoryKb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return usage.ru_maxrss;  // kilobytes on Linux
+}
+
+// "low" for the scan level, "high" above it (and "high2", ... further up).
+std::string LevelName(const SlamOptions& slam, std::size_t level) {
+  if (slam.filter.mode == FilterMode::kFlat) return "flat";
+  if (level == 0) return "low";
+  return level == 1 ? "high" : "high" + std::to_string(level);
 }
 
 // The statistics of every step of one level, as run.json keeps them.
@@ -56,10 +64,20 @@ nlohmann::json LevelJson(const SlamOptions& slam, const SlamFilter& filter, std:
                           {"ms", s.ms}});
   }
   return {{"level", level},
-          {"name", scan_level ? "low" : (level == 1 ? "high" : "high" + std::to_string(level))},
+          {"name", LevelName(slam, level)},
           {"particles", scan_level ? slam.filter.particles : slam.hierarchy.particles},
           {"samples", scan_level ? slam.filter.Samples() : slam.hierarchy.Samples()},
           {"iterations", std::move(iterations)}};
+}
+
+// Each scan's timestamp, or its index where the log has none.
+std::vector<double> ScanTimes(const std::vector<LaserScan>& scans) {
+  std::vector<double> times;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    times.push_back(scans[i].has_timestamp ? scans[i].stamp.ipc_timestamp_s
+                                           : static_cast<double>(i));
+  }
+  return times;
 }
 
 // trajectory.tum (one pose per scan, stamped with its timestamp or index) and trajectory.clf.
@@ -67,11 +85,8 @@ void WriteTrajectories(const std::vector<LaserScan>& scans, const std::vector<Po
                        const std::filesystem::path& tum_path,
                        const std::filesystem::path& clf_path) {
   Trajectory trajectory;
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    const double t = scans[i].has_timestamp ? scans[i].stamp.ipc_timestamp_s
-                                            : static_cast<double>(i);
-    trajectory.push_back({t, poses[i]});
-  }
+  const std::vector<double> times = ScanTimes(scans);
+  for (std::size_t i = 0; i < scans.size(); ++i) trajectory.push_back({times[i], poses[i]});
   {
     AtomicOutputFile out(tum_path);
     WriteTum(out.stream(), trajectory);
@@ -131,7 +146,10 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;
     result.no_return_readings += scan->CountNoReturn();
-    filter->ProcessScan(*scan);
+    const std::optional<IterationStats> stats = filter->ProcessScan(*scan);
+    if (stats && options.record_particles) {
+      result.particle_history.push_back({stats->scan_index, filter->ParticlePoses()});
+    }
     scans.push_back(std::move(*scan));
     progress.Update(scans.size());
   }
@@ -149,7 +167,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   const OccupancyImage map = filter->BestMap();
   result.map_yaml = options.output_dir / "map.yaml";
   WriteOccupancyImage(map, options.output_dir / "map.pgm", result.map_yaml);
-  report::WriteMapPng(map, {report::MapOverlay{poses, {220, 30, 30}, 1}},
+  report::WriteMapPng(map, {report::MapOverlay{poses, {220, 30, 30}, 2, "estimate"}},
                       options.output_dir / "map.png");
 
   FillScanTimes(*filter, result);
@@ -180,6 +198,19 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     levels.push_back(LevelJson(options.slam, *filter, level));
   }
   json["levels"] = std::move(levels);
+  // Track health from the filter's statistics alone (dpeval/track_health.hpp).
+  const std::vector<double> scan_times_s = ScanTimes(scans);
+  for (std::size_t level = 0; level < filter->LevelCount(); ++level) {
+    const bool scan_level = level == 0;
+    result.levels.push_back(report::LevelFromStatistics(
+        filter->Statistics(level), scan_times_s,
+        scan_level ? options.slam.filter.particles : options.slam.hierarchy.particles,
+        scan_level ? options.slam.filter.Samples() : options.slam.hierarchy.Samples(),
+        LevelName(options.slam, level)));
+  }
+  result.health = dpeval::AssessTrackHealth(result.levels, {});
+  json["track_health"] = nlohmann::json::parse(
+      report::TrackHealthToJson(result.health, result.levels).dump());
   result.run_json = options.output_dir / "run.json";
   WriteFileAtomically(result.run_json, json.dump(2) + "\n");
   return result;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "cli/eval_report.hpp"
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
@@ -13,6 +14,8 @@
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/io/trajectory_io.hpp"
+#include "report/verdict.hpp"
 
 namespace dpslam::cli {
 
@@ -23,6 +26,7 @@ VerbMain AddMapVerb(CLI::App& app) {
     std::string config;
     FilterOverrides overrides;
     bool quiet = false;
+    bool animate = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = AddVerb(
@@ -41,6 +45,9 @@ VerbMain AddMapVerb(CLI::App& app) {
       ->type_name("SLAM.yaml");
   args->overrides.AddTo(*command, "the config");
   AddQuiet(*command, args->quiet, "no progress line and no summary");
+  command->add_flag("--animate", args->animate,
+                    "also write DIR/animation.png (animated PNG: the map growing, the particles, "
+                    "the estimate)");
   return [args] {
     MapJobOptions job;
     job.log_path = args->log;
@@ -53,8 +60,16 @@ VerbMain AddMapVerb(CLI::App& app) {
     }
     if (args->overrides.max_scans) job.max_scans = *args->overrides.max_scans;
     job.quiet = args->quiet;
+    job.record_particles = args->animate;
     const MapJobResult result = RunMapJob(job);
+    if (args->animate) {
+      WriteRunAnimation(job.log_path, ReadTum(result.trajectory_tum), {}, result.particle_history,
+                        {}, result.health.lost_at_s, job.output_dir / "animation.png");
+    }
+    const std::string track = report::TrackHealthLine(result.health, result.levels);
+    if (result.health.lost) fmt::print(stderr, "dpslam map: {}\n", track);
     if (!args->quiet) {
+      if (!result.health.lost) fmt::print("dpslam map: {}\n", track);
       fmt::print(
           "dpslam map: {} scans ({} processed), {:.1f} ms per processed scan (p95 {:.1f}), "
           "{:.1f} s wall; wrote {}\n",

@@ -17,6 +17,7 @@ class FlatSlamFilter final : public SlamFilter {
   void Finish() override {}
   std::vector<Pose2> EstimatedPoses() const override { return filter_.EstimatedPoses(); }
   OccupancyImage BestMap() const override { return filter_.BestMap(); }
+  const std::vector<Pose2>& ParticlePoses() const override { return filter_.ParticlePoses(); }
   std::size_t LevelCount() const override { return 1; }
   const std::vector<IterationStats>& Statistics(std::size_t level) const override {
     if (level != 0) throw std::out_of_range("the flat filter has one level");
@@ -36,6 +37,9 @@ class HierarchicalSlamFilter final : public SlamFilter {
   void Finish() override { filter_.Finish(); }
   std::vector<Pose2> EstimatedPoses() const override { return filter_.EstimatedPoses(); }
   OccupancyImage BestMap() const override { return filter_.BestMap(); }
+  const std::vector<Pose2>& ParticlePoses() const override {
+    return filter_.ScanLevelParticlePoses();
+  }
   std::size_t LevelCount() const override { return filter_.LevelCount(); }
   const std::vector<IterationStats>& Statistics(std::size_t level) const override {
     return filter_.Statistics(level);

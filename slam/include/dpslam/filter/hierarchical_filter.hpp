@@ -96,6 +96,12 @@ class BasicHierarchicalFilter {
     return levels_.at(level).stats;
   }
   const SlamOptions& options() const { return options_; }
+  // The scan level's current particles (in its own frame); empty before the first scan.
+  const std::vector<Pose2>& ScanLevelParticlePoses() const {
+    static const std::vector<Pose2> kNone;
+    const auto& engine = levels_.front().engine;
+    return engine == nullptr ? kNone : engine->ParticlePoses();
+  }
 
   // --- For tests ---
   // The top level's engine (null before the first segment reached it) and its steps, in order

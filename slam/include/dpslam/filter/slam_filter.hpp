@@ -26,6 +26,9 @@ class SlamFilter {
   // After Finish(): one pose for every scan fed, and the map.
   virtual std::vector<Pose2> EstimatedPoses() const = 0;
   virtual OccupancyImage BestMap() const = 0;
+  // The scan level's current particle poses (in the hierarchical filter, in the frame of the
+  // scan level, which the levels above correct only at the end).
+  virtual const std::vector<Pose2>& ParticlePoses() const = 0;
   // Level 0 is the scan level; the flat filter has only it.
   virtual std::size_t LevelCount() const = 0;
   virtual const std::vector<IterationStats>& Statistics(std::size_t level) const = 0;
