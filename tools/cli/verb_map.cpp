@@ -25,7 +25,6 @@ VerbMain AddMapVerb(CLI::App& app) {
     std::filesystem::path output;
     std::string config;
     FilterOverrides overrides;
-    bool flat = false;
     bool quiet = false;
     bool animate = false;
   };
@@ -33,8 +32,8 @@ VerbMain AddMapVerb(CLI::App& app) {
   CLI::App* command = AddVerb(
       app, "map",
       "Run DP-SLAM over a log (CARMEN .clf/.log, gzipped or not, or DP-SLAM native) and write "
-      "DIR/map.pgm, map.yaml, map.png, trajectory.tum, trajectory.clf and run.json. Only the "
-      "flat filter is built so far: --flat is accepted and is the only mode.",
+      "DIR/map.pgm, map.yaml, map.png, trajectory.tum, trajectory.clf and run.json. The filter is "
+      "the config's filter.mode (flat or hierarchical); --flat forces the flat filter.",
       "dpslam map ../shared/data/dpslam/loop5.log -o out/loop5 --particles 30");
   command->add_option("log", args->log, "input log")->required()->type_name("LOG");
   AddOutputFolder(*command, args->output, "output folder");
@@ -45,7 +44,6 @@ VerbMain AddMapVerb(CLI::App& app) {
                                "none: the defaults of slam_options.hpp"))
       ->type_name("SLAM.yaml");
   args->overrides.AddTo(*command, "the config");
-  command->add_flag("--flat", args->flat, "flat DP-SLAM (the only mode built so far)");
   AddQuiet(*command, args->quiet, "no progress line and no summary");
   command->add_flag("--animate", args->animate,
                     "also write DIR/animation.png (animated PNG: the map growing, the particles, "
@@ -55,7 +53,7 @@ VerbMain AddMapVerb(CLI::App& app) {
     job.log_path = args->log;
     job.output_dir = args->output;
     if (!args->config.empty()) job.slam = LoadSlamConfig(args->config);
-    args->overrides.ApplyTo(job.slam.filter);
+    args->overrides.ApplyTo(job.slam);
     if (const std::string problem = args->overrides.UsageProblem(job.slam); !problem.empty()) {
       fmt::print(stderr, "dpslam map: {}\n", problem);
       return kExitBadUsage;
