@@ -3,7 +3,6 @@ add_library(dpslam_eval
   src/distance_transform.cpp
   src/map_metrics.cpp
   src/metric_direction.cpp
-  src/motion_fit.cpp
   src/statistics.cpp
   src/track_health.cpp
   src/trajectory_metrics.cpp

@@ -19,6 +19,8 @@ add_library(dpslam_slam
   src/filter/filter_steps.cpp
   src/filter/flat_filter.cpp
   src/filter/hierarchical_filter.cpp
+  src/filter/motion_fit.cpp
+  src/filter/motion_learner.cpp
   src/filter/motion_model.cpp
   src/filter/parallel.cpp
   src/filter/penetration_model.cpp

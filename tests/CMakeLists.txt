@@ -60,10 +60,6 @@ target_compile_definitions(eval_lost_track_scenario_test PRIVATE
   DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(eval_lost_track_scenario_test dpslam)
 
-dpslam_add_test(eval_motion_fit_test
-  SOURCES eval/motion_fit_test.cpp
-  LIBS dpslam::eval)
-
 dpslam_add_test(eval_report_test
   SOURCES eval/report_test.cpp
   LIBS dpslam_report)
@@ -93,7 +89,7 @@ target_link_libraries(dpslam_reference_filter PUBLIC dpslam::slam dpslam_testing
 dpslam_set_warnings(dpslam_reference_filter)
 dpslam_add_test(slam_model_test
   SOURCES slam/penetration_model_test.cpp slam/motion_model_test.cpp slam/resampler_test.cpp
-          slam/culling_test.cpp slam/filter_steps_test.cpp
+          slam/culling_test.cpp slam/filter_steps_test.cpp slam/motion_fit_test.cpp
   LIBS dpslam::slam)
 dpslam_add_test(slam_ancestry_map_test
   SOURCES slam/ancestry_map_test.cpp
@@ -101,6 +97,7 @@ dpslam_add_test(slam_ancestry_map_test
 dpslam_add_test(slam_filter_test
   SOURCES slam/filter_equivalence_test.cpp slam/filter_determinism_test.cpp
           slam/filter_recovery_test.cpp slam/hierarchical_filter_test.cpp
+          slam/motion_learner_test.cpp
   LIBS dpslam_reference_filter)
 dpslam_add_test(slam_filter_loop5_test
   SOURCES slam/filter_loop5_equivalence_test.cpp

@@ -29,7 +29,7 @@ TEST(MotionModelTest, IncrementIsSignedAndTurnsAreNotClipped) {
 }
 
 TEST(MotionModelTest, DistributionMatchesTheDukeNumbers) {
-  const MotionModelOptions o;
+  const MotionModelOptions o = DukeMotionModel();
   const auto dist = ComputeMotionDistribution(o, {35.0, 0.1});
   EXPECT_DOUBLE_EQ(dist.mean.c_cells, -0.0107 * 35 + 0.0061 * 0.1);
   EXPECT_DOUBLE_EQ(dist.mean.d_cells, 0.9577 * 35 - 0.1731 * 0.1);

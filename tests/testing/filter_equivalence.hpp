@@ -131,6 +131,7 @@ inline SlamOptions EquivalenceOptions(std::size_t particles, std::size_t samples
 // each increment), so that a jump of the odometry is far outside the normal proposals.
 inline MotionModelOptions TightMotionModel() {
   MotionModelOptions m;
+  m.prior = MotionPrior::kGiven;
   m.mean_c_d = 0.0, m.mean_c_t = 0.0, m.mean_d_d = 1.0, m.mean_d_t = 0.0;
   m.mean_t_d = 0.0, m.mean_t_t = 1.0;
   m.sigma_c_d = 0.05, m.sigma_c_t = 0.0, m.sigma_d_d = 0.06, m.sigma_d_t = 0.0;

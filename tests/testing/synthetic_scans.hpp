@@ -17,6 +17,8 @@ struct SyntheticLogOptions {
   double step_m = 0.12;             // forward motion per scan on straight legs
   double range_noise_m = 0.01;      // Gaussian range noise
   double odometry_noise = 0.03;     // relative noise of odometry increments
+  double odometry_distance_factor = 1.0;  // the odometry reports this x the true travel ...
+  double odometry_turn_factor = 1.0;      // ... and this x the true turn (a biased robot)
   double max_range_m = 8.18;        // reported for no return (as loop5)
   double laser_x_m = 0.40;          // laser ahead of the pivot (the filter's default)
   bool state_mounting = false;      // scans carry robot_T_laser with has_mounting set

@@ -13,7 +13,8 @@ TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
   SlamOptions base;
   base.filter.seed = 99;
   const SlamOptions o = ParseSlamConfigYaml(
-      "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\n  mounting_from_log: false\nmotion:\n  mean_d_d: 1.0\n"
+      "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\n  mounting_from_log: false\nmotion:\n  mean_d_d: "
+      "1.0\n"
       "filter:\n  particles: 7\n  samples: 70\n  cheap_score_first: false\n",
       "test.yaml", base);
   EXPECT_EQ(o.laser.sigma_m, 0.2);
@@ -23,8 +24,8 @@ TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
   EXPECT_EQ(o.filter.particles, 7u);
   EXPECT_EQ(o.filter.samples, 70u);
   EXPECT_FALSE(o.filter.cheap_score_first);
-  EXPECT_EQ(o.filter.seed, 99u);            // kept from the base
-  EXPECT_EQ(o.laser.cells_per_m, 35.0);     // default
+  EXPECT_EQ(o.filter.seed, 99u);         // kept from the base
+  EXPECT_EQ(o.laser.cells_per_m, 35.0);  // default
   const auto json = SlamOptionsToJson(o);
   EXPECT_EQ(json["filter"]["particles"], 7);
   EXPECT_EQ(json["laser"]["max_range_m"], 7.95);
@@ -51,6 +52,45 @@ TEST(SlamConfigTest, RejectsUnknownKeysBadTypesAndBadValues) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("laser.sigma_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SlamConfigTest, MotionPriorAndLearning) {
+  const SlamOptions defaults = ParseSlamConfigYaml("", "empty.yaml");
+  EXPECT_EQ(defaults.motion.prior, MotionPrior::kByLogFormat);
+  EXPECT_EQ(defaults.motion.learn.enabled, LearnMode::kAuto);
+  // The model's numbers without a prior: the model is given (a fitted block).
+  EXPECT_EQ(ParseSlamConfigYaml("motion:\n  mean_d_d: 0.98\n", "t.yaml").motion.prior,
+            MotionPrior::kGiven);
+  EXPECT_EQ(ParseSlamConfigYaml("motion:\n  outlier_share: 0.1\n", "t.yaml").motion.prior,
+            MotionPrior::kByLogFormat);
+  const SlamOptions learn = ParseSlamConfigYaml(
+      "motion:\n  prior: unbiased\n  learn: {enabled: false, every: 7, window: 50, "
+      "min_sigma_share: 0.5}\n",
+      "t.yaml");
+  EXPECT_EQ(learn.motion.prior, MotionPrior::kUnbiased);
+  EXPECT_EQ(learn.motion.learn.enabled, LearnMode::kOff);
+  EXPECT_EQ(learn.motion.learn.every, 7u);
+  EXPECT_EQ(learn.motion.learn.window, 50u);
+  EXPECT_EQ(learn.motion.learn.min_sigma_share, 0.5);
+  const auto json = SlamOptionsToJson(learn);
+  EXPECT_EQ(json["motion"]["prior"], "unbiased");
+  EXPECT_EQ(json["motion"]["learn"]["enabled"], "false");
+  EXPECT_EQ(json["motion"]["learn"]["every"], 7);
+}
+
+TEST(SlamConfigTest, RejectsBadMotionLearning) {
+  ExpectError("motion:\n  prior: duck\n", 2, "motion.prior");
+  ExpectError("motion:\n  learn:\n    enabled: maybe\n", 3, "motion.learn.enabled");
+  ExpectError("motion:\n  learn:\n    evry: 3\n", 3, "motion.learn.evry");
+  ExpectError("motion:\n  learn: 3\n", 2, "motion.learn");
+  ExpectError("motion:\n  prior: duke\n  mean_d_d: 1.0\n", 2, "motion.prior");
+  ExpectError("learn:\n  every: 3\n", 1, "learn");
+  try {
+    ParseSlamConfigYaml("motion:\n  learn: {every: 0}\n", "bad.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("motion.learn.every"), std::string::npos) << e.what();
   }
 }
 

@@ -3,8 +3,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <map>
 #include <memory>
@@ -15,10 +15,10 @@
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/filter/slam_filter.hpp"
 #include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/log_io.hpp"
 #include "dpslam/io/occupancy_image_io.hpp"
-#include "dpslam/filter/slam_filter.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 #include "report/run_stats.hpp"
@@ -127,6 +127,22 @@ void FillScanTimes(const SlamFilter& filter, MapJobResult& result) {
   result.ms_per_scan_p95 = ms[std::min(ms.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
+// run.json's `motion`: the model the run started from, why, and every update of the learner.
+nlohmann::json MotionJson(const SlamFilter& filter) {
+  const MotionLearner* learner = filter.Motion();
+  if (learner == nullptr) return nullptr;
+  nlohmann::json updates = nlohmann::json::array();
+  for (const MotionModelUpdate& u : learner->updates()) {
+    updates.push_back(
+        {{"step", u.step}, {"pairs", u.pairs}, {"model", MotionNumbersToJson(u.model)}});
+  }
+  return {{"source", learner->start().source},
+          {"learn", learner->start().learn},
+          {"start", MotionNumbersToJson(learner->start().model)},
+          {"final", MotionNumbersToJson(learner->model())},
+          {"updates", std::move(updates)}};
+}
+
 }  // namespace
 
 MapJobResult RunMapJob(const MapJobOptions& options) {
@@ -201,7 +217,9 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     beams.push_back(std::move(entry));
   }
   json["beams"] = std::move(beams);
-  json["map"] = {{"width", map.width}, {"height", map.height},
+  json["motion"] = MotionJson(*filter);
+  json["map"] = {{"width", map.width},
+                 {"height", map.height},
                  {"resolution_m", map.resolution_m},
                  {"origin_m", {map.origin_x_m, map.origin_y_m}}};
   nlohmann::json levels = nlohmann::json::array();
@@ -220,8 +238,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
         LevelName(options.slam, level)));
   }
   result.health = dpeval::AssessTrackHealth(result.levels, {});
-  json["track_health"] = nlohmann::json::parse(
-      report::TrackHealthToJson(result.health, result.levels).dump());
+  json["track_health"] =
+      nlohmann::json::parse(report::TrackHealthToJson(result.health, result.levels).dump());
   result.run_json = options.output_dir / "run.json";
   WriteFileAtomically(result.run_json, json.dump(2) + "\n");
   return result;

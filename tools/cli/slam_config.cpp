@@ -23,35 +23,74 @@ struct Field {
   std::function<nlohmann::json(const SlamOptions&)> to_json;
 };
 
-template <class Section, class T>
-Field MakeField(const char* section_name, const char* key, Section SlamOptions::*section,
-                T Section::*member) {
+// Reads one value of type T; std::invalid_argument says what is wrong with it.
+template <class T>
+T ParseValue(const YAML::Node& node) {
+  if constexpr (std::is_same_v<T, FilterMode>) {
+    const auto text = node.as<std::string>();
+    if (text != "flat" && text != "hierarchical") {
+      throw std::invalid_argument("must be flat or hierarchical");
+    }
+    return text == "flat" ? FilterMode::kFlat : FilterMode::kHierarchical;
+  } else if constexpr (std::is_same_v<T, MotionPrior>) {
+    const auto text = node.as<std::string>();
+    for (MotionPrior p : {MotionPrior::kByLogFormat, MotionPrior::kDuke, MotionPrior::kUnbiased,
+                          MotionPrior::kGiven}) {
+      if (text == MotionPriorName(p)) return p;
+    }
+    throw std::invalid_argument("must be auto, duke, unbiased or given");
+  } else if constexpr (std::is_same_v<T, LearnMode>) {
+    const auto text = node.as<std::string>();
+    if (text == "auto") return LearnMode::kAuto;
+    if (text == "true") return LearnMode::kOn;
+    if (text == "false") return LearnMode::kOff;
+    throw std::invalid_argument("must be true, false or auto");
+  } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
+    const auto value = node.as<long long>();
+    if (value < 0) throw std::invalid_argument("must not be negative");
+    return static_cast<T>(value);
+  } else {
+    return node.as<T>();
+  }
+}
+
+template <class T>
+nlohmann::json ValueToJson(const T& value) {
+  if constexpr (std::is_same_v<T, FilterMode>) {
+    return FilterModeName(value);
+  } else if constexpr (std::is_same_v<T, MotionPrior>) {
+    return MotionPriorName(value);
+  } else if constexpr (std::is_same_v<T, LearnMode>) {
+    return LearnModeName(value);
+  } else {
+    return value;
+  }
+}
+
+// A field whose value `access` finds in the options.
+template <class T, class Access>
+Field MakeFieldAt(const char* section_name, const char* key, Access access) {
   Field field;
   field.section = section_name;
   field.key = key;
-  field.parse = [section, member](SlamOptions& options, const YAML::Node& node) {
-    if constexpr (std::is_same_v<T, FilterMode>) {
-      const auto text = node.as<std::string>();
-      if (text != "flat" && text != "hierarchical") {
-        throw std::invalid_argument("must be flat or hierarchical");
-      }
-      (options.*section).*member = text == "flat" ? FilterMode::kFlat : FilterMode::kHierarchical;
-    } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
-      const auto value = node.as<long long>();
-      if (value < 0) throw std::invalid_argument("must not be negative");
-      (options.*section).*member = static_cast<T>(value);
-    } else {
-      (options.*section).*member = node.as<T>();
-    }
+  field.parse = [access](SlamOptions& options, const YAML::Node& node) {
+    access(options) = ParseValue<T>(node);
   };
-  field.to_json = [section, member](const SlamOptions& options) {
-    if constexpr (std::is_same_v<T, FilterMode>) {
-      return nlohmann::json(FilterModeName((options.*section).*member));
-    } else {
-      return nlohmann::json((options.*section).*member);
-    }
-  };
+  field.to_json = [access](const SlamOptions& options) { return ValueToJson<T>(access(options)); };
   return field;
+}
+
+template <class Section, class T>
+Field MakeField(const char* section_name, const char* key, Section SlamOptions::*section,
+                T Section::*member) {
+  return MakeFieldAt<T>(
+      section_name, key, [ section, member ](auto& o) -> auto& { return (o.*section).*member; });
+}
+
+template <class T>
+Field MakeLearnField(const char* key, T MotionLearnOptions::*member) {
+  return MakeFieldAt<T>(
+      "motion.learn", key, [member](auto& o) -> auto& { return o.motion.learn.*member; });
 }
 
 const std::vector<Field>& Fields() {
@@ -82,6 +121,7 @@ const std::vector<Field>& Fields() {
         MakeField("laser", "laser_x_m", laser, &L::laser_x_m),
         MakeField("laser", "laser_y_m", laser, &L::laser_y_m),
         MakeField("laser", "laser_yaw_rad", laser, &L::laser_yaw_rad),
+        MakeField("motion", "prior", motion, &M::prior),
         MakeField("motion", "mean_c_d", motion, &M::mean_c_d),
         MakeField("motion", "mean_c_t", motion, &M::mean_c_t),
         MakeField("motion", "mean_d_d", motion, &M::mean_d_d),
@@ -101,6 +141,14 @@ const std::vector<Field>& Fields() {
         MakeField("motion", "outlier_sigma_c_cells", motion, &M::outlier_sigma_c_cells),
         MakeField("motion", "outlier_sigma_d_cells", motion, &M::outlier_sigma_d_cells),
         MakeField("motion", "outlier_sigma_t_rad", motion, &M::outlier_sigma_t_rad),
+        MakeLearnField("enabled", &MotionLearnOptions::enabled),
+        MakeLearnField("every", &MotionLearnOptions::every),
+        MakeLearnField("window", &MotionLearnOptions::window),
+        MakeLearnField("prior_weight", &MotionLearnOptions::prior_weight),
+        MakeLearnField("inflate", &MotionLearnOptions::inflate),
+        MakeLearnField("max_mean_change", &MotionLearnOptions::max_mean_change),
+        MakeLearnField("min_sigma_share", &MotionLearnOptions::min_sigma_share),
+        MakeLearnField("max_sigma_factor", &MotionLearnOptions::max_sigma_factor),
         MakeField("filter", "mode", filter, &F::mode),
         MakeField("filter", "particles", filter, &F::particles),
         MakeField("filter", "samples", filter, &F::samples),
@@ -130,6 +178,52 @@ const std::vector<Field>& Fields() {
 
 int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
+// The model's own numbers: given without motion.prior, they make the prior `given`.
+bool IsMotionNumber(const std::string& key) {
+  return key.starts_with("mean_") || key.starts_with("sigma_") || key.starts_with("min_sigma_");
+}
+
+// Parses the mapping `node` of `section_name` ("motion", or "motion.learn" inside it).
+void ParseSection(const std::string& section_name, const YAML::Node& node,
+                  const std::string& source_name, SlamOptions& options) {
+  if (!node.IsMap()) {
+    throw InputError(source_name, LineOf(node), section_name, "expected a mapping");
+  }
+  int prior_line = -1;  // where motion.prior was given, if it was
+  bool numbers_given = false;
+  for (const auto& entry : node) {
+    const auto key = entry.first.as<std::string>();
+    const std::string name = section_name + "." + key;
+    const Field* field = nullptr;
+    bool subsection = false;
+    for (const Field& f : Fields()) {
+      if (f.section == section_name && f.key == key) field = &f;
+      subsection = subsection || f.section == name;
+    }
+    if (subsection) {
+      ParseSection(name, entry.second, source_name, options);
+      continue;
+    }
+    if (field == nullptr) throw InputError(source_name, LineOf(entry.first), name, "unknown key");
+    try {
+      field->parse(options, entry.second);
+    } catch (const YAML::Exception&) {
+      throw InputError(source_name, LineOf(entry.second), name, "value has the wrong type");
+    } catch (const std::invalid_argument& e) {
+      throw InputError(source_name, LineOf(entry.second), name, e.what());
+    }
+    if (section_name == "motion" && key == "prior") prior_line = LineOf(entry.first);
+    numbers_given = numbers_given || (section_name == "motion" && IsMotionNumber(key));
+  }
+  if (!numbers_given) return;
+  if (prior_line < 0) {
+    options.motion.prior = MotionPrior::kGiven;
+  } else if (options.motion.prior != MotionPrior::kGiven) {
+    throw InputError(source_name, prior_line, "motion.prior",
+                     "the model's numbers are given: prior must be given (or left out)");
+  }
+}
+
 }  // namespace
 
 SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
@@ -146,29 +240,11 @@ SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string&
     const auto section_name = section.first.as<std::string>();
     bool known_section = false;
     for (const Field& f : Fields()) known_section = known_section || f.section == section_name;
-    if (!known_section) {
+    if (!known_section || section_name.find('.') != std::string::npos) {
       throw InputError(source_name, LineOf(section.first), section_name,
                        "unknown section (expected laser, motion, filter or hierarchy)");
     }
-    if (!section.second.IsMap()) {
-      throw InputError(source_name, LineOf(section.second), section_name, "expected a mapping");
-    }
-    for (const auto& entry : section.second) {
-      const auto key = entry.first.as<std::string>();
-      const Field* field = nullptr;
-      for (const Field& f : Fields()) {
-        if (f.section == section_name && f.key == key) field = &f;
-      }
-      const std::string name = section_name + "." + key;
-      if (field == nullptr) throw InputError(source_name, LineOf(entry.first), name, "unknown key");
-      try {
-        field->parse(base, entry.second);
-      } catch (const YAML::Exception&) {
-        throw InputError(source_name, LineOf(entry.second), name, "value has the wrong type");
-      } catch (const std::invalid_argument& e) {
-        throw InputError(source_name, LineOf(entry.second), name, e.what());
-      }
-    }
+    ParseSection(section_name, section.second, source_name, base);
   }
   try {
     base.Validate();
@@ -188,7 +264,23 @@ SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base) 
 
 nlohmann::json SlamOptionsToJson(const SlamOptions& options) {
   nlohmann::json json = nlohmann::json::object();
-  for (const Field& f : Fields()) json[f.section][f.key] = f.to_json(options);
+  for (const Field& f : Fields()) {
+    const std::size_t dot = f.section.find('.');
+    nlohmann::json& section = dot == std::string::npos
+                                  ? json[f.section]
+                                  : json[f.section.substr(0, dot)][f.section.substr(dot + 1)];
+    section[f.key] = f.to_json(options);
+  }
+  return json;
+}
+
+nlohmann::json MotionNumbersToJson(const MotionModelOptions& model) {
+  SlamOptions options;
+  options.motion = model;
+  nlohmann::json json = nlohmann::json::object();
+  for (const Field& f : Fields()) {
+    if (f.section == "motion" && IsMotionNumber(f.key)) json[f.key] = f.to_json(options);
+  }
   return json;
 }
 

@@ -28,6 +28,9 @@ SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base =
 // The options as JSON, with the same section and key names as the YAML.
 nlohmann::json SlamOptionsToJson(const SlamOptions& options);
 
+// The model's numbers (means, deviations, floors) under their YAML keys.
+nlohmann::json MotionNumbersToJson(const MotionModelOptions& model);
+
 // Which beams of a scan the filter uses, and why (run.json, `dpslam info --json`):
 // {scan_beams, used, first, stride, last, reason, why}.
 nlohmann::json BeamSelectionToJson(const BeamSelection& selection,

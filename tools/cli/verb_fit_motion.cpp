@@ -1,6 +1,8 @@
-// `dpslam fit-motion LOG --truth TRUTH.tum [--gate-m M] [--gate-rad R] [--inflate K] [-o FILE]`:
-// fits the DP-SLAM motion model (DESIGN.md section 5) to a log and its ground truth and prints a
-// YAML `motion:` block for a scenario's `slam:` block or `dpslam map --config`.
+// `dpslam fit-motion LOG [--truth TRUTH.tum | --config SLAM.yaml ...] [--gate-m M] [--gate-rad R]
+// [--inflate K] [-o FILE]`: fits the DP-SLAM motion model (DESIGN.md section 5) to a log and the
+// robot's path and prints a YAML `motion:` block for a scenario's `slam:` block or `dpslam map
+// --config`. The path is the ground truth with --truth; without, the log is mapped first (the
+// config's filter, default options: the learning motion model) and the SLAM path is the truth.
 
 #include <fmt/core.h>
 
@@ -12,11 +14,14 @@
 
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/filter_overrides.hpp"
 #include "cli/progress.hpp"
+#include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
-#include "dpeval/motion_fit.hpp"
 #include "dpeval/trajectory_metrics.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/filter/motion_fit.hpp"
+#include "dpslam/filter/slam_filter.hpp"
 #include "dpslam/filter/slam_options.hpp"
 #include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/log_io.hpp"
@@ -27,7 +32,9 @@ namespace {
 
 struct FitMotionArgs {
   std::string log;
-  std::string truth;
+  std::string truth;   // empty: fit against the SLAM path
+  std::string config;  // the SLAM options of that mapping
+  FilterOverrides overrides;
   FilterOptions gate;  // gate_distance_m, gate_angle_rad: the filter's defaults
   double cells_per_m = LaserModelOptions{}.cells_per_m;
   double inflate = 1.0;
@@ -35,41 +42,97 @@ struct FitMotionArgs {
   bool quiet = false;
 };
 
-int RunFitMotion(const FitMotionArgs& args) {
+// The odometry and the path (truth, or SLAM's) at every scan that has both.
+struct PosePairs {
+  std::vector<Pose2> odometry, path;
+  std::size_t scans = 0, skipped = 0;
+};
+
+PosePairs AgainstTruth(const FitMotionArgs& args) {
   const Trajectory truth = ReadTum(args.truth);
   std::unique_ptr<LogReader> reader = OpenLog(args.log);
-  std::vector<Pose2> odometry_poses, truth_poses;
-  std::size_t scans = 0, skipped = 0;
+  PosePairs poses;
   ProgressLine progress("fit-motion", 0, args.quiet);
   while (std::optional<LaserScan> scan = NextScan(*reader)) {
-    progress.Update(++scans);
+    progress.Update(++poses.scans);
     const std::optional<Pose2> true_pose =
         scan->has_odometry ? dpeval::PoseAt(truth, scan->stamp.ipc_timestamp_s) : std::nullopt;
     if (!true_pose) {
-      ++skipped;
+      ++poses.skipped;
       continue;
     }
-    odometry_poses.push_back(scan->odom_T_robot);
-    truth_poses.push_back(*true_pose);
+    poses.odometry.push_back(scan->odom_T_robot);
+    poses.path.push_back(*true_pose);
   }
   progress.Finish();
-  const std::vector<dpeval::MotionPair> pairs =
-      dpeval::GatedMotionPairs(odometry_poses, truth_poses, args.gate.gate_distance_m,
+  return poses;
+}
+
+// Maps the log (every scan; FilterOverrides' --max-scans too) and pairs SLAM's pose of each scan
+// with its odometry.
+PosePairs AgainstSlam(const FitMotionArgs& args, const SlamOptions& slam) {
+  std::unique_ptr<LogReader> reader = OpenLog(args.log);
+  const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(slam);
+  std::vector<LaserScan> scans;
+  const std::size_t max_scans = args.overrides.max_scans.value_or(0);
+  ProgressLine progress("fit-motion: map", max_scans, args.quiet);
+  while (max_scans == 0 || scans.size() < max_scans) {
+    std::optional<LaserScan> scan = NextScan(*reader);
+    if (!scan) break;
+    filter->ProcessScan(*scan);
+    scan->ranges_m = {};  // only the odometry is needed from here on
+    scans.push_back(std::move(*scan));
+    progress.Update(scans.size());
+  }
+  progress.Finish();
+  filter->Finish();
+  const std::vector<Pose2> estimate = filter->EstimatedPoses();
+  PosePairs poses;
+  poses.scans = scans.size();
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    if (!scans[i].has_odometry) {
+      ++poses.skipped;
+      continue;
+    }
+    poses.odometry.push_back(scans[i].odom_T_robot);
+    poses.path.push_back(estimate.at(i));
+  }
+  return poses;
+}
+
+int RunFitMotion(const FitMotionArgs& args) {
+  SlamOptions slam;
+  if (!args.config.empty()) slam = LoadSlamConfig(args.config);
+  args.overrides.ApplyTo(slam);
+  if (const std::string problem = args.overrides.UsageProblem(slam); !problem.empty()) {
+    fmt::print(stderr, "dpslam fit-motion: {}\n", problem);
+    return kExitBadUsage;
+  }
+  const PosePairs poses = args.truth.empty() ? AgainstSlam(args, slam) : AgainstTruth(args);
+  const std::size_t scans = poses.scans, skipped = poses.skipped;
+  const std::vector<MotionPair> pairs =
+      dpslam::GatedMotionPairs(poses.odometry, poses.path, args.gate.gate_distance_m,
                                args.gate.gate_angle_rad, args.cells_per_m);
   if (pairs.size() < 3) {
     throw InputError(
         args.log, 0, "scans",
-        fmt::format("only {} gated steps with odometry and truth; need 3", pairs.size()));
+        fmt::format("only {} gated steps with odometry and a path; need 3", pairs.size()));
   }
-  dpeval::MotionFitOptions options;
+  dpslam::MotionFitOptions options;
   options.sigma_scale = args.inflate;
-  const dpeval::MotionFitResult fit = dpeval::FitMotionModel(pairs, options);
+  const dpslam::MotionFitResult fit = dpslam::FitMotionModel(pairs, options);
   const MotionModelOptions& m = fit.model;
   std::string text;
   const auto out = std::back_inserter(text);
-  fmt::format_to(out, "# dpslam fit-motion {} --truth {}\n", args.log, args.truth);
+  if (args.truth.empty()) {
+    fmt::format_to(out, "# dpslam fit-motion {}: against the SLAM path ({} filter{})\n", args.log,
+                   FilterModeName(slam.filter.mode),
+                   args.config.empty() ? "" : ", config " + args.config);
+  } else {
+    fmt::format_to(out, "# dpslam fit-motion {} --truth {}\n", args.log, args.truth);
+  }
   fmt::format_to(out,
-                 "# {} steps from {} scans ({} without odometry or truth), gate {} m / {} rad,\n"
+                 "# {} steps from {} scans ({} without odometry or path), gate {} m / {} rad,\n"
                  "# {} cells per m, deviations and floors x {}\n",
                  fit.pairs, scans, skipped, args.gate.gate_distance_m, args.gate.gate_angle_rad,
                  args.cells_per_m, args.inflate);
@@ -110,14 +173,23 @@ VerbMain AddFitMotionVerb(CLI::App& app) {
   CLI::App* command = AddVerb(
       app, "fit-motion",
       "Fit the motion model (means linear in d and t, deviations linear in |d| and |t| with "
-      "floors) to a log and its ground truth; prints a YAML motion: block",
+      "floors) to a log and its ground truth, or without --truth to the path DP-SLAM maps from "
+      "the log; prints a YAML motion: block",
       "dpslam fit-motion out/x/log.clf --truth out/x/truth.tum -o motion.yaml");
   command->add_option("log", args->log, "log (CARMEN or native, .gz allowed)")
       ->required()
       ->type_name("LOG");
-  command->add_option("--truth", args->truth, "ground-truth trajectory (TUM), e.g. truth.tum")
-      ->required()
+  command
+      ->add_option("--truth", args->truth,
+                   WithDefault("ground-truth trajectory (TUM), e.g. truth.tum",
+                               "none: map the log and fit against the SLAM path"))
       ->type_name("FILE");
+  command
+      ->add_option("--config", args->config,
+                   WithDefault("SLAM options YAML of the mapping without --truth",
+                               "none: the defaults of slam_options.hpp"))
+      ->type_name("SLAM.yaml");
+  args->overrides.AddTo(*command, "the config");
   AddNumber(*command, "--gate-m", args->gate.gate_distance_m,
             "process a scan after this much odometry motion, metres", "M", NumberAbove(0.0, true),
             "filter.gate_distance_m");

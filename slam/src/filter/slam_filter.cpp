@@ -23,6 +23,7 @@ class FlatSlamFilter final : public SlamFilter {
     if (level != 0) throw std::out_of_range("the flat filter has one level");
     return filter_.Statistics();
   }
+  const MotionLearner* Motion() const override { return filter_.Motion(); }
 
  private:
   FlatFilter filter_;
@@ -44,6 +45,7 @@ class HierarchicalSlamFilter final : public SlamFilter {
   const std::vector<IterationStats>& Statistics(std::size_t level) const override {
     return filter_.Statistics(level);
   }
+  const MotionLearner* Motion() const override { return filter_.Motion(); }
 
  private:
   HierarchicalFilter filter_;

@@ -40,6 +40,62 @@ void LaserModelOptions::Validate() const {
   RequireFinite(laser_yaw_rad, "laser.laser_yaw_rad");
 }
 
+const char* MotionPriorName(MotionPrior prior) {
+  switch (prior) {
+    case MotionPrior::kByLogFormat:
+      return "auto";
+    case MotionPrior::kDuke:
+      return "duke";
+    case MotionPrior::kUnbiased:
+      return "unbiased";
+    case MotionPrior::kGiven:
+      return "given";
+  }
+  return "";
+}
+
+const char* LearnModeName(LearnMode mode) {
+  switch (mode) {
+    case LearnMode::kAuto:
+      return "auto";
+    case LearnMode::kOn:
+      return "true";
+    case LearnMode::kOff:
+      return "false";
+  }
+  return "";
+}
+
+void MotionLearnOptions::Validate() const {
+  Require(every > 0, "motion.learn.every", "must be at least 1");
+  Require(window >= 3, "motion.learn.window", "must be at least 3");
+  RequireNonNegative(prior_weight, "motion.learn.prior_weight");
+  RequirePositive(inflate, "motion.learn.inflate");
+  RequireNonNegative(max_mean_change, "motion.learn.max_mean_change");
+  Require(std::isfinite(min_sigma_share) && min_sigma_share > 0.0 && min_sigma_share <= 1.0,
+          "motion.learn.min_sigma_share", "must be a number in (0, 1]");
+  Require(std::isfinite(max_sigma_factor) && max_sigma_factor >= 1.0,
+          "motion.learn.max_sigma_factor", "must be a number of at least 1");
+}
+
+void MotionModelOptions::SetNumbers(const MotionModelOptions& n) {
+  mean_c_d = n.mean_c_d, mean_c_t = n.mean_c_t, mean_d_d = n.mean_d_d, mean_d_t = n.mean_d_t;
+  mean_t_d = n.mean_t_d, mean_t_t = n.mean_t_t;
+  sigma_c_d = n.sigma_c_d, sigma_c_t = n.sigma_c_t, sigma_d_d = n.sigma_d_d;
+  sigma_d_t = n.sigma_d_t, sigma_t_d = n.sigma_t_d, sigma_t_t = n.sigma_t_t;
+  min_sigma_c_cells = n.min_sigma_c_cells, min_sigma_d_cells = n.min_sigma_d_cells;
+  min_sigma_t_rad = n.min_sigma_t_rad;
+}
+
+MotionModelOptions DukeMotionModel() {
+  MotionModelOptions m;
+  m.prior = MotionPrior::kDuke;
+  m.mean_c_d = -0.0107, m.mean_c_t = 0.0061;
+  m.mean_d_d = 0.9577, m.mean_d_t = -0.1731;
+  m.mean_t_d = -0.0003, m.mean_t_t = 0.9437;
+  return m;  // the deviations and floors are the defaults' (the same robot's)
+}
+
 void MotionModelOptions::Validate() const {
   const double means[] = {mean_c_d, mean_c_t, mean_d_d, mean_d_t, mean_t_d, mean_t_t};
   const char* mean_names[] = {"motion.mean_c_d", "motion.mean_c_t", "motion.mean_d_d",
@@ -57,6 +113,7 @@ void MotionModelOptions::Validate() const {
   RequireNonNegative(outlier_sigma_c_cells, "motion.outlier_sigma_c_cells");
   RequireNonNegative(outlier_sigma_d_cells, "motion.outlier_sigma_d_cells");
   RequireNonNegative(outlier_sigma_t_rad, "motion.outlier_sigma_t_rad");
+  learn.Validate();
 }
 
 void FilterOptions::Validate() const {

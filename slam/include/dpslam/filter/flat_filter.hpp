@@ -3,7 +3,8 @@
 // the scan level, one scan per step. P particles over one map backend, S proposals per step drawn
 // with the motion model from the odometry increment, culled in k interleaved passes (cheap window
 // score first, then the full penetration likelihood), resampled in linear time with the
-// P-distinct cap; the survivors add their scan to the map. A scan is processed after
+// P-distinct cap; the survivors add their scan to the map. The motion model is the
+// MotionLearner's (its start resolved at the first scan, learning online where enabled). A scan is processed after
 // gate_distance_m or gate_angle_rad of odometry motion; every scan fed gets a pose.
 //
 // FlatFilter runs on the ancestry-tree map (the product; proposals are scored in parallel on all
@@ -23,6 +24,7 @@
 #include "dpslam/filter/filter_engine.hpp"
 #include "dpslam/filter/filter_steps.hpp"
 #include "dpslam/filter/map_image.hpp"
+#include "dpslam/filter/motion_learner.hpp"
 #include "dpslam/filter/motion_model.hpp"
 #include "dpslam/filter/parallel.hpp"
 #include "dpslam/filter/penetration_model.hpp"
@@ -59,6 +61,8 @@ class BasicFlatFilter {
   std::size_t ScansFed() const { return book_.size(); }
   const std::vector<IterationStats>& Statistics() const { return stats_; }
   const SlamOptions& options() const { return options_; }
+  // The motion model in use and how it moved (null before the first scan).
+  const MotionLearner* Motion() const { return learner_ ? &*learner_ : nullptr; }
   // A callback for diagnostics (one line per step); the library never prints.
   void SetLogger(std::function<void(const std::string&)> logger) { logger_ = std::move(logger); }
 
@@ -79,6 +83,7 @@ class BasicFlatFilter {
   CullingPlan plan_;  // for scans of plan_beams_ beams
   std::size_t plan_beams_ = 0;
   std::vector<IterationStats> stats_;
+  std::optional<MotionLearner> learner_;  // from the first scan on
   std::function<void(const std::string&)> logger_;
 };
 
@@ -113,11 +118,13 @@ std::optional<IterationStats> BasicFlatFilter<Backend>::ProcessScan(const LaserS
   const StepObservation observation{
       {ObservedScan{PrepareBeams(scan, options_.laser), LaserMounting(scan, options_.laser), {}}}};
   if (!gate_.started()) {
+    learner_.emplace(options_, scan.kind);
     engine_.Start(odometry, observation, stats);
   } else {
     const double cpm = options_.laser.cells_per_m;
-    const MotionDistribution motion = ComputeMotionDistribution(
-        options_.motion, ComputeOdometryIncrement(gate_.last_processed_odometry(), odometry, cpm));
+    const OdometryIncrement increment =
+        ComputeOdometryIncrement(gate_.last_processed_odometry(), odometry, cpm);
+    const MotionDistribution motion = ComputeMotionDistribution(learner_->model(), increment);
     const std::size_t beams = observation.scans[0].beams.size();
     if (plan_.passes.empty() || plan_beams_ != beams) {
       plan_ = CullingPlan::Interleaved(beams, options_.filter.culling_passes,
@@ -126,6 +133,8 @@ std::optional<IterationStats> BasicFlatFilter<Backend>::ProcessScan(const LaserS
     }
     engine_.Step(observation, plan_, MotionSampler{motion, cpm},
                  MotionSampler{RecoveryDistribution(motion), cpm}, stats);
+    learner_->AddStep(increment);
+    if (learner_->Due()) learner_->Learn(engine_.BestPath());
   }
   gate_.MarkProcessed(scan);
   gate_.MarkSeen(scan);

@@ -31,6 +31,7 @@
 #include "dpslam/filter/filter_steps.hpp"
 #include "dpslam/filter/flat_filter.hpp"
 #include "dpslam/filter/map_image.hpp"
+#include "dpslam/filter/motion_learner.hpp"
 #include "dpslam/filter/motion_model.hpp"
 #include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/filter/slam_options.hpp"
@@ -96,6 +97,8 @@ class BasicHierarchicalFilter {
     return levels_.at(level).stats;
   }
   const SlamOptions& options() const { return options_; }
+  // The scan level's motion model and how it moved (null before the first scan).
+  const MotionLearner* Motion() const { return learner_ ? &*learner_ : nullptr; }
   // The scan level's current particles (in its own frame); empty before the first scan.
   const std::vector<Pose2>& ScanLevelParticlePoses() const {
     static const std::vector<Pose2> kNone;
@@ -139,6 +142,9 @@ class BasicHierarchicalFilter {
   std::vector<std::size_t> scan_index_of_;  // processed number -> index among the scans fed
   CullingPlan scan_plan_;
   std::size_t scan_plan_beams_ = 0;
+  // The scan level's motion model: one for the run, learning across segments (each segment's
+  // best path settles into its window when the segment closes).
+  std::optional<MotionLearner> learner_;
   bool finished_ = false;
 };
 
@@ -188,6 +194,7 @@ std::optional<IterationStats> BasicHierarchicalFilter<Backend>::ProcessScan(
   unit.scan_ids = {processed_};
   const Pose2 from = gate_.last_processed_odometry();
   const bool first = !gate_.started();
+  if (first) learner_.emplace(options_, scan.kind);
   Receive(0, std::move(unit), first ? nullptr : &from, scan_index);
   gate_.MarkProcessed(scan);
   gate_.MarkSeen(scan);
@@ -211,9 +218,8 @@ void BasicHierarchicalFilter<Backend>::Receive(std::size_t level_index, Segment 
   } else if (level_index == 0) {
     // The scan level: the motion model over the odometry increment (FlatFilter's step).
     const double cpm = options_.laser.cells_per_m;
-    const Pose2& to = unit.end_pose;
-    const MotionDistribution motion = ComputeMotionDistribution(
-        options_.motion, ComputeOdometryIncrement(*odometry_from, to, cpm));
+    const OdometryIncrement increment = ComputeOdometryIncrement(*odometry_from, unit.end_pose, cpm);
+    const MotionDistribution motion = ComputeMotionDistribution(learner_->model(), increment);
     const std::size_t beams = unit.observation.scans[0].beams.size();
     if (scan_plan_.passes.empty() || scan_plan_beams_ != beams) {
       scan_plan_ = CullingPlan::Interleaved(beams, options_.filter.culling_passes,
@@ -222,6 +228,8 @@ void BasicHierarchicalFilter<Backend>::Receive(std::size_t level_index, Segment 
     }
     level.engine->Step(unit.observation, scan_plan_, MotionSampler{motion, cpm},
                        MotionSampler{RecoveryDistribution(motion), cpm}, stats);
+    learner_->AddStep(increment);
+    if (learner_->Due()) learner_->Learn(level.engine->BestPath());
   } else {
     // A level of the hierarchy: drift proposals, one culling pass per scan.
     std::vector<std::size_t> beams_per_scan;
@@ -241,6 +249,7 @@ void BasicHierarchicalFilter<Backend>::Receive(std::size_t level_index, Segment 
   level.units.push_back(std::move(unit));
   if (!IsTop(level_index) && level.units.size() == UnitsPerSegment(level_index)) {
     Segment closed = CloseSegment(level);
+    if (level_index == 0) learner_->Settle(level.engine->BestPath());
     StartByReplay(level_index, closed);
     Receive(level_index + 1, std::move(closed), nullptr, scan_index);
   }

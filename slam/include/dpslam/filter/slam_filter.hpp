@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dpslam/filter/filter_engine.hpp"
+#include "dpslam/filter/motion_learner.hpp"
 #include "dpslam/filter/slam_options.hpp"
 #include "dpslam/occupancy_image.hpp"
 #include "dpslam/pose.hpp"
@@ -32,6 +33,8 @@ class SlamFilter {
   // Level 0 is the scan level; the flat filter has only it.
   virtual std::size_t LevelCount() const = 0;
   virtual const std::vector<IterationStats>& Statistics(std::size_t level) const = 0;
+  // The scan level's motion model: where it started and how it moved (null before a scan).
+  virtual const MotionLearner* Motion() const = 0;
 };
 
 // Throws std::invalid_argument naming the field if `options` cannot be used.

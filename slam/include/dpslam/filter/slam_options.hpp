@@ -14,16 +14,16 @@ namespace dpslam {
 
 // The laser penetration model and the grid (DESIGN.md section 5, "Map cells").
 struct LaserModelOptions {
-  double cells_per_m = 35.0;          // grid resolution (MAP_SCALE)
-  double sigma_m = 0.13;              // std. deviation of a range reading (LOW_VARIANCE)
-  double max_range_m = 7.95;          // readings at or beyond are "no return" (MAX_SENSE_RANGE)
-  double prior_stop_distance_m = 8.0; // unseen cells stop one trace per 8 m (L_PRIOR)
-  double prior_distance_cells = 4.0;  // a lineage's first entry starts with 4 cells of distance
-  double trace_past_cells = 20.0;     // full score traces this far past the reading
-  double error_cutoff_cells = 20.0;   // terms 20 or more cells off the reading are skipped
-  double floor_exponent = 24.0;       // per-beam floor exp(-floor_exponent / variance_cells2)
-  double cheap_before_cells = 3.5;    // cheap score window starts this far before the reading
-  double cheap_after_cells = 3.0;     // ... and ends this far past it
+  double cells_per_m = 35.0;           // grid resolution (MAP_SCALE)
+  double sigma_m = 0.13;               // std. deviation of a range reading (LOW_VARIANCE)
+  double max_range_m = 7.95;           // readings at or beyond are "no return" (MAX_SENSE_RANGE)
+  double prior_stop_distance_m = 8.0;  // unseen cells stop one trace per 8 m (L_PRIOR)
+  double prior_distance_cells = 4.0;   // a lineage's first entry starts with 4 cells of distance
+  double trace_past_cells = 20.0;      // full score traces this far past the reading
+  double error_cutoff_cells = 20.0;    // terms 20 or more cells off the reading are skipped
+  double floor_exponent = 24.0;        // per-beam floor exp(-floor_exponent / variance_cells2)
+  double cheap_before_cells = 3.5;     // cheap score window starts this far before the reading
+  double cheap_after_cells = 3.0;      // ... and ends this far past it
   // Where a stop in a crossed cell is taken to be when it is compared with the reading. The
   // released code uses the distance at which the ray leaves the cell (score_at_cell_exit); that
   // predicts every wall half a cell beyond its surface on average, the filter pulls each pose
@@ -41,39 +41,75 @@ struct LaserModelOptions {
   // robot_T_laser, and laser_x_m/_y_m/_yaw_rad are only the fallback for logs that state
   // nothing (e.g. the Duke loop5 log); set it false to force the three fields below.
   bool mounting_from_log = true;
-  double laser_x_m = 0.40;            // laser position ahead of the pivot (TURN_RADIUS)
-  double laser_y_m = 0.0;             // laser position left of the pivot
-  double laser_yaw_rad = 0.0;         // laser heading relative to the robot
+  double laser_x_m = 0.40;     // laser position ahead of the pivot (TURN_RADIUS)
+  double laser_y_m = 0.0;      // laser position left of the pivot
+  double laser_yaw_rad = 0.0;  // laser heading relative to the robot
 
   // Throws std::invalid_argument naming the field when an option cannot be used.
   void Validate() const;
 };
 
+// Which motion model a run starts from (MotionLearner, ResolveMotionModel).
+enum class MotionPrior {
+  kByLogFormat,  // the Duke ATRV Jr's for DP-SLAM native logs, else unbiased (numbers ignored)
+  kDuke,         // DukeMotionModel()
+  kUnbiased,     // MotionModelOptions{}'s numbers
+  kGiven,        // the numbers of the options (a fitted model)
+};
+// "auto", "duke", "unbiased" or "given", as in the `motion: {prior: ...}` option.
+const char* MotionPriorName(MotionPrior prior);
+
+enum class LearnMode { kAuto, kOn, kOff };
+// "auto", "true" or "false", as in the `motion: {learn: {enabled: ...}}` option.
+const char* LearnModeName(LearnMode mode);
+
+// Online learning of the motion model (motion_learner.hpp): every `every` processed scans the
+// model is refitted to the motion the best lineage chose over the last `window` steps, blended
+// with the model before (prior_weight steps), means bounded, deviations floored and capped.
+struct MotionLearnOptions {
+  LearnMode enabled = LearnMode::kAuto;  // auto: learn when the run starts unbiased
+  std::size_t every = 20;                // processed scans between updates
+  std::size_t window = 200;              // steps of the best lineage fitted at each update
+  double prior_weight = 100.0;           // the model before an update counts as this many steps
+  double inflate = 1.0;                  // fitted deviations x this (FitMotionModel sigma_scale)
+  // Each mean stays within this of the starting model's: as a ratio for distance to distance
+  // and turn to turn, in metres per radian for turn to distance, radians per metre the other way.
+  double max_mean_change = 0.2;
+  double min_sigma_share = 0.25;  // every deviation and floor >= this x the starting model's
+  double max_sigma_factor = 4.0;  // ... and <= this x the starting model's (where it is > 0)
+
+  void Validate() const;
+};
+
 // The motion model (DESIGN.md section 5): D along the mean heading, C across it, T the turn,
 // means linear in the odometry distance d (cells, signed) and turn t (rad); deviations linear in
-// |d| and |t| with floors. The defaults are the Duke ATRV Jr's numbers.
+// |d| and |t| with floors. The numbers here are the unbiased model (identity means, the Duke
+// robot's deviations and floors); DukeMotionModel() has the Duke ATRV Jr's. Which numbers a run
+// uses is `prior`'s choice (by default the log format's), and `learn` adapts them online.
 struct MotionModelOptions {
-  double mean_c_d = -0.0107, mean_c_t = 0.0061;   // C mean = mean_c_d d + mean_c_t t  (cells)
-  double mean_d_d = 0.9577, mean_d_t = -0.1731;   // D mean (cells)
-  double mean_t_d = -0.0003, mean_t_t = 0.9437;   // T mean (rad)
+  MotionPrior prior = MotionPrior::kByLogFormat;
+  double mean_c_d = 0.0, mean_c_t = 0.0;          // C mean = mean_c_d d + mean_c_t t  (cells)
+  double mean_d_d = 1.0, mean_d_t = 0.0;          // D mean (cells)
+  double mean_t_d = 0.0, mean_t_t = 1.0;          // T mean (rad)
   double sigma_c_d = 0.0630, sigma_c_t = 2.2992;  // C sigma = |sigma_c_d d| + |sigma_c_t t|
   double sigma_d_d = 0.1560, sigma_d_t = 1.9924;
   double sigma_t_d = 0.0008, sigma_t_t = 0.1405;
   double min_sigma_c_cells = 0.8;
   double min_sigma_d_cells = 0.8;
   double min_sigma_t_rad = 0.10;
-  // Rare motion errors (wheel slip, bumps, encoder spikes): each of C, D and T is, with
-  // probability outlier_share, drawn with the outlier deviation instead of its own (same mean),
-  // i.e. the model is a two-component mixture per variable. The laser weighs the proposals as
-  // usual: after a jump the wide ones match and win, otherwise they are culled in the cheap
-  // passes. 0 (the released code's model) draws exactly the Gaussians above.
   double outlier_share = 0.0;
   double outlier_sigma_c_cells = 5.0;
   double outlier_sigma_d_cells = 5.0;
   double outlier_sigma_t_rad = 0.15;
+  MotionLearnOptions learn;
 
+  // Copies the means, deviations and floors of `numbers` (not prior, outliers or learn).
+  void SetNumbers(const MotionModelOptions& numbers);
   void Validate() const;
 };
+
+// The Duke ATRV Jr's model (DESIGN.md section 5): the default of DP-SLAM native logs.
+MotionModelOptions DukeMotionModel();
 
 // Which filter maps the log: the hierarchical filter (paper section 5, as in the authors'
 // release) or the flat filter alone.
@@ -86,15 +122,15 @@ inline const char* FilterModeName(FilterMode mode) {
 // Particles, culling, resampling, gating, threads of the scan level (DESIGN.md section 5).
 struct FilterOptions {
   FilterMode mode = FilterMode::kFlat;
-  std::size_t particles = 50;         // P, kept particles
-  std::size_t samples = 0;            // S, proposals per iteration; 0 means 10 P
-  std::size_t culling_passes = 9;     // k interleaved beam subsets
-  double cull_threshold = 13.0;       // drop proposals this far (log units) below the best
-  bool cheap_score_first = true;      // run the k passes with the cheap window score first
-  std::uint64_t seed = 1;             // one seed drives every random stream
-  std::size_t threads = 0;            // 0 means all cores; results do not depend on it
-  double gate_distance_m = 0.05;      // process a scan after this much motion ...
-  double gate_angle_rad = 0.03;       // ... or this much turn since the last processed scan
+  std::size_t particles = 50;      // P, kept particles
+  std::size_t samples = 0;         // S, proposals per iteration; 0 means 10 P
+  std::size_t culling_passes = 9;  // k interleaved beam subsets
+  double cull_threshold = 13.0;    // drop proposals this far (log units) below the best
+  bool cheap_score_first = true;   // run the k passes with the cheap window score first
+  std::uint64_t seed = 1;          // one seed drives every random stream
+  std::size_t threads = 0;         // 0 means all cores; results do not depend on it
+  double gate_distance_m = 0.05;   // process a scan after this much motion ...
+  double gate_angle_rad = 0.03;    // ... or this much turn since the last processed scan
   // Recovery from rare motion errors (bumps): when the best proposal's log weight falls more
   // than recovery_drop below the median best of the last recovery_window iterations, the
   // iteration also draws recovery_factor x S proposals from the parents with every motion
@@ -114,14 +150,14 @@ struct FilterOptions {
 // scans are scored with sigma_m. With levels = 3 (or more), every segments_per_step steps of a
 // level become one step of the next, which uses the same options.
 struct HierarchyOptions {
-  std::size_t levels = 2;              // the scan level and one level above it
-  std::size_t segment_scans = 40;      // processed scans per low-level segment (LOW_DURATION)
-  std::size_t segments_per_step = 10;  // level >= 2 only: steps of the level below per step
-  std::size_t particles = 50;          // P of each level above the scan level
-  std::size_t samples = 0;             // S; 0 means 10 P
-  double sigma_m = 0.41;               // laser sigma at the high levels (HIGH_VARIANCE)
-  double cull_threshold = 12.0;        // culling after each scan of a segment
-  double drift_sigma_xy_cells = 0.8;   // drift of a segment's start, x and y
+  std::size_t levels = 2;                // the scan level and one level above it
+  std::size_t segment_scans = 40;        // processed scans per low-level segment (LOW_DURATION)
+  std::size_t segments_per_step = 10;    // level >= 2 only: steps of the level below per step
+  std::size_t particles = 50;            // P of each level above the scan level
+  std::size_t samples = 0;               // S; 0 means 10 P
+  double sigma_m = 0.41;                 // laser sigma at the high levels (HIGH_VARIANCE)
+  double cull_threshold = 12.0;          // culling after each scan of a segment
+  double drift_sigma_xy_cells = 0.8;     // drift of a segment's start, x and y
   double drift_sigma_theta_rad = 0.025;  // ... and heading
 
   std::size_t Samples() const { return samples == 0 ? 10 * particles : samples; }

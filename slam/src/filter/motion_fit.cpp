@@ -1,4 +1,4 @@
-#include "dpeval/motion_fit.hpp"
+#include "dpslam/filter/motion_fit.hpp"
 
 #include "dpslam/filter/filter_steps.hpp"
 
@@ -10,7 +10,7 @@
 #include <optional>
 #include <stdexcept>
 
-namespace dpeval {
+namespace dpslam {
 namespace {
 
 // sqrt(pi/2): sigma of a zero-mean Gaussian over the mean of its magnitude.
@@ -181,9 +181,9 @@ std::vector<MotionPair> GatedMotionPairs(const std::vector<Pose2>& odometry,
   if (odometry.empty()) return pairs;
   std::size_t last = 0;
   for (std::size_t i = 1; i < odometry.size(); ++i) {
-    if (!dpslam::PastGate(odometry[last], odometry[i], gate_distance_m, gate_angle_rad)) continue;
-    pairs.push_back({dpslam::ComputeOdometryIncrement(odometry[last], odometry[i], cells_per_m),
-                     dpslam::MotionBetween(truth[last], truth[i], cells_per_m)});
+    if (!PastGate(odometry[last], odometry[i], gate_distance_m, gate_angle_rad)) continue;
+    pairs.push_back({ComputeOdometryIncrement(odometry[last], odometry[i], cells_per_m),
+                     MotionBetween(truth[last], truth[i], cells_per_m)});
     last = i;
   }
   return pairs;
@@ -206,7 +206,7 @@ MotionFitResult FitMotionModel(const std::vector<MotionPair>& pairs,
       options.sigma_scale);
   MotionFitResult result;
   result.pairs = pairs.size();
-  dpslam::MotionModelOptions& m = result.model;
+  MotionModelOptions& m = result.model;
   m.mean_c_d = c.mean_d;
   m.mean_c_t = c.mean_t;
   m.mean_d_d = d.mean_d;
@@ -227,4 +227,4 @@ MotionFitResult FitMotionModel(const std::vector<MotionPair>& pairs,
   return result;
 }
 
-}  // namespace dpeval
+}  // namespace dpslam

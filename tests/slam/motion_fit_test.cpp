@@ -1,6 +1,6 @@
-// dpeval::FitMotionModel on synthetic increments drawn from known motion models.
+// dpslam::FitMotionModel on synthetic increments drawn from known motion models.
 
-#include "dpeval/motion_fit.hpp"
+#include "dpslam/filter/motion_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 namespace {
 
-using dpeval::MotionPair;
+using dpslam::MotionPair;
 using dpslam::MotionModelOptions;
 using dpslam::OdometryIncrement;
 using dpslam::Pose2;
@@ -47,8 +47,8 @@ MotionModelOptions KnownModel() {
   return m;
 }
 
-dpeval::MotionFitOptions NoMinimumFloors() {
-  dpeval::MotionFitOptions o;
+dpslam::MotionFitOptions NoMinimumFloors() {
+  dpslam::MotionFitOptions o;
   o.min_floor_c_cells = o.min_floor_d_cells = o.min_floor_t_rad = 0.0;
   return o;
 }
@@ -70,8 +70,8 @@ TEST(MotionFitTest, MotionBetweenInvertsApplyMotion) {
 
 TEST(MotionFitTest, RecoversKnownMeansAndDeviations) {
   const MotionModelOptions known = KnownModel();
-  const dpeval::MotionFitResult fit =
-      dpeval::FitMotionModel(Synthetic(known, 40000, 7), NoMinimumFloors());
+  const dpslam::MotionFitResult fit =
+      dpslam::FitMotionModel(Synthetic(known, 40000, 7), NoMinimumFloors());
   const MotionModelOptions& m = fit.model;
   EXPECT_EQ(fit.pairs, 40000u);
   EXPECT_NEAR(m.mean_c_d, known.mean_c_d, 0.002);
@@ -100,7 +100,7 @@ TEST(MotionFitTest, ConstantNoiseBecomesTheFloor) {
   known.min_sigma_d_cells = 0.6;
   known.min_sigma_t_rad = 0.01;
   const MotionModelOptions m =
-      dpeval::FitMotionModel(Synthetic(known, 40000, 11), NoMinimumFloors()).model;
+      dpslam::FitMotionModel(Synthetic(known, 40000, 11), NoMinimumFloors()).model;
   EXPECT_NEAR(m.min_sigma_c_cells, 0.4, 0.02);
   EXPECT_NEAR(m.min_sigma_d_cells, 0.6, 0.03);
   EXPECT_NEAR(m.min_sigma_t_rad, 0.01, 0.0005);
@@ -110,25 +110,25 @@ TEST(MotionFitTest, ConstantNoiseBecomesTheFloor) {
 
 TEST(MotionFitTest, InflationScalesDeviationsAndFloorsNotMeans) {
   const std::vector<MotionPair> pairs = Synthetic(KnownModel(), 5000, 3);
-  dpeval::MotionFitOptions twice;
+  dpslam::MotionFitOptions twice;
   twice.sigma_scale = 2.0;
-  const MotionModelOptions one = dpeval::FitMotionModel(pairs).model;
-  const MotionModelOptions two = dpeval::FitMotionModel(pairs, twice).model;
+  const MotionModelOptions one = dpslam::FitMotionModel(pairs).model;
+  const MotionModelOptions two = dpslam::FitMotionModel(pairs, twice).model;
   EXPECT_DOUBLE_EQ(two.mean_d_d, one.mean_d_d);
   EXPECT_DOUBLE_EQ(two.mean_t_t, one.mean_t_t);
   EXPECT_DOUBLE_EQ(two.sigma_d_d, 2.0 * one.sigma_d_d);
   EXPECT_DOUBLE_EQ(two.sigma_c_t, 2.0 * one.sigma_c_t);
   EXPECT_DOUBLE_EQ(two.min_sigma_t_rad, 2.0 * one.min_sigma_t_rad);
   // The default minimum floors hold.
-  EXPECT_GE(one.min_sigma_d_cells, dpeval::MotionFitOptions{}.min_floor_d_cells);
-  EXPECT_GE(one.min_sigma_t_rad, dpeval::MotionFitOptions{}.min_floor_t_rad);
+  EXPECT_GE(one.min_sigma_d_cells, dpslam::MotionFitOptions{}.min_floor_d_cells);
+  EXPECT_GE(one.min_sigma_t_rad, dpslam::MotionFitOptions{}.min_floor_t_rad);
 }
 
 TEST(MotionFitTest, HeavyTailsWidenTheModel) {
   std::vector<MotionPair> pairs = Synthetic(KnownModel(), 5000, 5);
-  const double before = dpeval::FitMotionModel(pairs, NoMinimumFloors()).model.sigma_d_d;
+  const double before = dpslam::FitMotionModel(pairs, NoMinimumFloors()).model.sigma_d_d;
   for (std::size_t i = 0; i < pairs.size(); i += 50) pairs[i].truth.d_cells += 3.0;  // slips
-  const dpeval::MotionFitResult fit = dpeval::FitMotionModel(pairs, NoMinimumFloors());
+  const dpslam::MotionFitResult fit = dpslam::FitMotionModel(pairs, NoMinimumFloors());
   EXPECT_GT(fit.consistency.d_cells, 1.0);
   EXPECT_GT(fit.model.sigma_d_d, before);
 }
@@ -139,7 +139,7 @@ TEST(MotionFitTest, StraightMotionWithoutTurnsStillFits) {
     OdometryIncrement inc{2.0 + 0.1 * i, 0.0};
     pairs.push_back({inc, {0.0, 0.99 * inc.distance_cells, 0.0}});
   }
-  const MotionModelOptions m = dpeval::FitMotionModel(pairs).model;
+  const MotionModelOptions m = dpslam::FitMotionModel(pairs).model;
   EXPECT_NEAR(m.mean_d_d, 0.99, 1e-12);
   EXPECT_EQ(m.mean_d_t, 0.0);
   EXPECT_NO_THROW(m.Validate());
@@ -153,18 +153,18 @@ TEST(MotionFitTest, GatedPairsFollowTheFiltersGate) {
     truth.push_back({0.0102 * i, 0.0, 0.0});
   }
   const std::vector<MotionPair> pairs =
-      dpeval::GatedMotionPairs(odometry, truth, 0.045, 0.03, kCellsPerM);
+      dpslam::GatedMotionPairs(odometry, truth, 0.045, 0.03, kCellsPerM);
   ASSERT_EQ(pairs.size(), 10u);
   EXPECT_NEAR(pairs[0].odometry.distance_cells, 0.05 * kCellsPerM, 1e-9);
   EXPECT_NEAR(pairs[0].truth.d_cells, 0.051 * kCellsPerM, 1e-9);
-  EXPECT_NEAR(dpeval::FitMotionModel(pairs).model.mean_d_d, 1.02, 1e-9);
+  EXPECT_NEAR(dpslam::FitMotionModel(pairs).model.mean_d_d, 1.02, 1e-9);
   truth.pop_back();
-  EXPECT_THROW(dpeval::GatedMotionPairs(odometry, truth, 0.045, 0.03, kCellsPerM),
+  EXPECT_THROW(dpslam::GatedMotionPairs(odometry, truth, 0.045, 0.03, kCellsPerM),
                std::invalid_argument);
 }
 
 TEST(MotionFitTest, TooFewPairsThrow) {
-  EXPECT_THROW(dpeval::FitMotionModel(Synthetic(KnownModel(), 2, 1)), std::invalid_argument);
+  EXPECT_THROW(dpslam::FitMotionModel(Synthetic(KnownModel(), 2, 1)), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,30 +1,28 @@
 #pragma once
 // Fitting the DP-SLAM motion model (DESIGN.md section 5, "Motion model") to a robot from a log
-// and its ground truth: pairs of (odometry increment d, t; true motion C, D, T) between the
-// scans the filter would process, least squares for the linear means and a regression of the
-// residuals' magnitudes on |d| and |t| for the deviations. The paper (section 2) describes a
-// motion model as "a shift, to account for systematic errors and Gaussian noise"; DESIGN.md
-// section 5 gives the linear form and notes that each robot needs its own numbers.
+// and its ground truth (`dpslam fit-motion --truth`) or the path SLAM estimated (MotionLearner
+// online, `dpslam fit-motion` without --truth): pairs of (odometry increment d, t; true motion C,
+// D, T) between the scans the filter would process, least squares for the linear means and a
+// regression of the residuals' magnitudes on |d| and |t| for the deviations. The paper (section 2)
+// describes a motion model as "a shift, to account for systematic errors and Gaussian noise";
+// DESIGN.md section 5 gives the linear form and notes that each robot needs its own numbers.
 
 #include <cstddef>
 #include <vector>
 
 #include "dpslam/filter/motion_model.hpp"
-#include "dpslam/pose.hpp"
 #include "dpslam/filter/slam_options.hpp"
+#include "dpslam/pose.hpp"
 
-namespace dpeval {
-
-using dpslam::Pose2;
+namespace dpslam {
 
 // One step between two processed scans: what the odometry reported and what the robot did.
 struct MotionPair {
-  dpslam::OdometryIncrement odometry;  // d (cells, signed) and t (rad)
-  dpslam::MotionSample truth;          // C, D (cells) and T (rad) of the true motion
+  OdometryIncrement odometry;  // d (cells, signed) and t (rad)
+  MotionSample truth;          // C, D (cells) and T (rad) of the true motion
 };
 
-
-// Pairs for the scans a filter would process with this gate (dpslam::ScanGate's rule: the first
+// Pairs for the scans a filter would process with this gate (ScanGate's rule: the first
 // scan, then each scan after gate_distance_m of odometry motion or gate_angle_rad of odometry
 // turn since the last processed one). odometry[i] and truth[i] are scan i's poses; throws
 // std::invalid_argument when the sizes differ.
@@ -40,10 +38,10 @@ struct MotionFitOptions {
 };
 
 struct MotionFitResult {
-  dpslam::MotionModelOptions model;  // means, deviations (scaled) and floors (scaled)
+  MotionModelOptions model;  // means, deviations (scaled) and floors (scaled)
   std::size_t pairs = 0;
-  dpslam::MotionSample residual_rms;  // RMS of truth minus fitted mean, per component
-  dpslam::MotionSample consistency;   // RMS of residual / unscaled sigma (1 = consistent)
+  MotionSample residual_rms;  // RMS of truth minus fitted mean, per component
+  MotionSample consistency;   // RMS of residual / unscaled sigma (1 = consistent)
 };
 
 // Fits the model to `pairs` (at least 3). Means: per component y in {C, D, T}, least squares
@@ -56,4 +54,4 @@ struct MotionFitResult {
 MotionFitResult FitMotionModel(const std::vector<MotionPair>& pairs,
                                const MotionFitOptions& options = {});
 
-}  // namespace dpeval
+}  // namespace dpslam
