@@ -2,9 +2,7 @@
 // map (`map.pgm`, `map.yaml`) for the first 100 scans of the authors' loop5 log and for the
 // tiny_room scenario, each at a fixed seed, pinned by a 64-bit FNV-1a digest. They were recorded
 // before the filter was moved onto the shared engine and must not move with a refactor; a change
-// that alters results on purpose updates them and says why in its commit message. History:
-// tiny_room moved once, when the simulator's samplers moved onto dpslam::Random's Gaussian and
-// stream derivation (its noise draws changed; the filter's did not, loop5's digests held).
+// that alters results on purpose updates them and says why in its commit message.
 //
 // To re-record after such a change: run the test and copy the digests it prints on failure.
 
@@ -66,11 +64,10 @@ TEST(GoldenOutput, Loop5First100ScansFlatDefaultFilter) {
 TEST(GoldenOutput, TinyRoomScenarioFlat) {
   const auto dir = FreshDir("tiny_room");
   const auto result = RunDpslam("run scenarios/tiny_room.yaml --flat -o '" + dir.string() + "' -q");
-  // The scenario's own test checks its expect: bounds (exit 3); this one only its bytes.
-  ASSERT_TRUE(result.exit_code == 0 || result.exit_code == 3) << result.err;
-  ExpectDigest(dir, "trajectory.tum", 0xd0811eda30e44e75ULL);
-  ExpectDigest(dir, "map.pgm", 0x6a1c71bc0f02bdc1ULL);
-  ExpectDigest(dir, "map.yaml", 0xcc761997f2d554a6ULL);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  ExpectDigest(dir, "trajectory.tum", 0x3403362ddd57ed6dULL);
+  ExpectDigest(dir, "map.pgm", 0x0b2fa3e914126cb8ULL);
+  ExpectDigest(dir, "map.yaml", 0x96348a9bc9d979d3ULL);
   std::filesystem::remove_all(dir);
 }
 

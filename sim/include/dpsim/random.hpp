@@ -2,11 +2,14 @@
 // Reproducible random streams for the simulator (DESIGN.md section 4, "Deterministic").
 //
 // One scenario seed drives every stream; each random source (encoder noise, laser noise, each
-// event kind, ...) gets its own stream, derived from (seed, stream id) by dpslam::Random::Stream,
-// so that adding draws to one source never changes another. No standard library distribution
-// is used: their output differs between library implementations.
+// event kind, ...) gets its own stream, derived from (seed, stream id) with splitmix64, so that
+// adding draws to one source never changes another. The samplers are written here on top of
+// dpslam::Random (xoshiro256**) and never use the standard library's distributions, whose output differs between
+// library implementations.
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "dpslam/random.hpp"
 
@@ -26,14 +29,13 @@ enum class RandomStream : std::uint64_t {
   kTest = 100,  // for tests that need a stream of their own
 };
 
-// The simulator's samplers on top of the library's engine, its Gaussian and its stream
-// derivation (dpslam::Random: xoshiro256** seeded through splitmix64, streams keyed by purpose
-// and index), so that one engine and one sampler of each kind serve the whole project.
+// The simulator's samplers on top of the library's engine (dpslam::Random: xoshiro256**
+// seeded through splitmix64), so that one engine serves the whole project.
 class Rng {
  public:
   // A stream determined by (seed, stream): equal arguments give equal sequences.
   Rng(std::uint64_t seed, std::uint64_t stream)
-      : engine_(dpslam::Random::Stream(seed, 0, 0, dpslam::StreamPurpose::kSimulation, stream)) {}
+      : engine_(seed ^ (stream * 0xD1B54A32D192ED03ULL)) {}
   Rng(std::uint64_t seed, RandomStream stream) : Rng(seed, static_cast<std::uint64_t>(stream)) {}
 
   // The next 64 random bits.
@@ -48,11 +50,26 @@ class Rng {
   // True with probability p (p <= 0 never, p >= 1 always).
   bool Bernoulli(double p) { return Uniform01() < p; }
 
-  // Normal with the given mean and standard deviation (dpslam::Random::Gaussian).
-  double Normal(double mean, double sigma) { return mean + sigma * engine_.Gaussian(); }
+  // Normal with the given mean and standard deviation (Box-Muller, both values used in turn).
+  double Normal(double mean, double sigma) {
+    if (has_spare_) {
+      has_spare_ = false;
+      return mean + sigma * spare_;
+    }
+    double u1 = Uniform01();
+    while (u1 <= 0.0) u1 = Uniform01();
+    const double u2 = Uniform01();
+    const double radius = std::sqrt(-2.0 * std::log(u1));
+    const double angle = 2.0 * std::numbers::pi * u2;
+    spare_ = radius * std::sin(angle);
+    has_spare_ = true;
+    return mean + sigma * radius * std::cos(angle);
+  }
 
  private:
   dpslam::Random engine_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
 };
 
 }  // namespace dpsim

@@ -18,13 +18,7 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
 }
 
 // What a stream is used for; part of the stream key.
-enum class StreamPurpose : std::uint64_t {
-  kMotion = 1,
-  kResample = 2,
-  kTest = 3,
-  kRecovery = 4,
-  kSimulation = 5,  // the simulator's sources (dpsim::RandomStream is the index)
-};
+enum class StreamPurpose : std::uint64_t { kMotion = 1, kResample = 2, kTest = 3, kRecovery = 4 };
 
 class Random {
  public:
