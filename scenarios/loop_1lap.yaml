@@ -23,6 +23,6 @@ slam:
            sigma_c_d: 6.2437e-05, sigma_c_t: 0.26734, sigma_d_d: 0.0064406,
            sigma_d_t: 0, sigma_t_d: 0.0024378, sigma_t_t: 0.030007,
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002}
-  filter: {particles: 30, samples: 300}
+  filter: {mode: flat, particles: 30, samples: 300}
 expect: {ate_rmse_m: 0.06, loop_closure_error_max_m: 0.035, map_f1: 0.93,
          map_ghost_share: 0.01, ate_ratio_to_odometry: 0.036}

@@ -32,6 +32,6 @@ slam:
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002,
            outlier_share: 0.25, outlier_sigma_c_cells: 3, outlier_sigma_d_cells: 3,
            outlier_sigma_t_rad: 0.15}
-  filter: {particles: 30, samples: 300, recovery_drop: 100}
+  filter: {mode: flat, particles: 30, samples: 300, recovery_drop: 100}
 expect: {ate_rmse_m: 0.098, loop_closure_error_max_m: 0.227, map_f1: 0.85,
          map_ghost_share: 0.01, ate_ratio_to_odometry: 0.059}

@@ -23,6 +23,6 @@ slam:
            sigma_c_d: 0.0013433, sigma_c_t: 0.085741, sigma_d_d: 0.013241,
            sigma_d_t: 0.16419, sigma_t_d: 0.00044965, sigma_t_t: 0,
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.0082506}
-  filter: {particles: 20, samples: 200}
+  filter: {mode: flat, particles: 20, samples: 200}
 expect: {ate_rmse_m: 0.018, map_f1: 0.93, map_ghost_share: 0.01,
          ate_ratio_to_odometry: 0.333}

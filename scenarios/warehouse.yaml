@@ -25,6 +25,6 @@ slam:
            sigma_c_d: 6.2437e-05, sigma_c_t: 0.26734, sigma_d_d: 0.0064406,
            sigma_d_t: 0, sigma_t_d: 0.0024378, sigma_t_t: 0.030007,
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002}
-  filter: {particles: 30, samples: 300}
+  filter: {mode: flat, particles: 30, samples: 300}
 # Goals set before the first run (not from what the filter achieved).
 expect: {ate_rmse_m: 0.10, map_f1: 0.85, map_ghost_share: 0.02}

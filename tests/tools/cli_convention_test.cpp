@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -167,6 +168,35 @@ TEST(CliConventionTest, UsageErrorsExit2AndSayWhat) {
       "--sim-seed -1");
   EXPECT_EQ(seed.exit_code, 2);
   EXPECT_NE(seed.err.find("--sim-seed: '-1' is negative"), std::string::npos) << seed.err;
+}
+
+// Hierarchical by default (issue 10); --flat and a scenario's filter: {mode: flat} turn it off,
+// --hierarchical turns it back on; the two flags exclude each other.
+TEST(CliConventionTest, TheFilterModeFollowsTheDefaultTheBlockAndTheFlags) {
+  const fs::path dir = TempDir("modes");
+  const auto mode_of = [&dir](const std::string& command, const std::string& name) {
+    const CommandResult result = RunDpslam(command + " -q -o '" + (dir / name).string() + "'");
+    EXPECT_TRUE(result.exit_code == 0 || result.exit_code == 3) << result.err;
+    std::ifstream in(dir / name / "run.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::smatch match;
+    const std::string json = text.str();
+    return std::regex_search(json, match, std::regex(R"re("mode": "([a-z]+)")re"))
+               ? match[1].str()
+               : std::string("none");
+  };
+  const std::string loop5 = "map '" + kLoop5 + "' --max-scans 5 --particles 5";
+  EXPECT_EQ(mode_of(loop5, "default"), "hierarchical");
+  EXPECT_EQ(mode_of(loop5 + " --flat", "flat"), "flat");
+  const std::string tiny = "run scenarios/tiny_room.yaml --max-scans 5 --particles 5";
+  EXPECT_EQ(mode_of(tiny, "block"), "flat");
+  EXPECT_EQ(mode_of(tiny + " --hierarchical", "flag"), "hierarchical");
+  const CommandResult both =
+      RunDpslam(loop5 + " --flat --hierarchical -o '" + (dir / "both").string() + "'");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
+  fs::remove_all(dir);
 }
 
 }  // namespace

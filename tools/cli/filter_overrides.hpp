@@ -26,13 +26,14 @@ struct FilterOverrides {
   std::optional<std::size_t> high_particles;
   std::optional<std::size_t> high_samples;
   bool flat = false;
+  bool hierarchical = false;
 
   // The most threads a command line may ask for.
   static constexpr std::uint64_t kMaxThreads = 1024;
 
   // Registers --particles, --samples, --threads, --filter-seed, --max-scans, --flat,
-  // --high-particles and --high-samples; `source` names where the defaults come from ("the
-  // config", "the scenario's slam: block").
+  // --hierarchical, --high-particles and --high-samples; `source` names where the defaults come
+  // from ("the config", "the scenario's slam: block").
   void AddTo(CLI::App& command, const std::string& source) {
     const FilterOptions defaults;
     const auto from = [&source](const char* key, const std::string& value) {
@@ -59,14 +60,20 @@ struct FilterOverrides {
     command.add_option("--max-scans", max_scans, WithDefault("map only the first K scans", "all"))
         ->type_name("K")
         ->check(CountIn(1, UINT64_MAX));
-    command.add_flag("--flat", flat,
-                     fmt::format("the flat filter alone (else {}'s filter.mode)", source));
+    auto* flat_flag = command.add_flag(
+        "--flat", flat, fmt::format("the flat filter alone (else {}'s filter.mode)", source));
+    command
+        .add_flag("--hierarchical", hierarchical,
+                  fmt::format("the hierarchical filter (the default, unless {}'s filter.mode "
+                              "says flat)",
+                              source))
+        ->excludes(flat_flag);
     const HierarchyOptions high;
     command
-        .add_option("--high-particles", high_particles,
-                    WithDefault("kept particles of each level above the scan level",
-                                fmt::format("{}'s hierarchy.particles, else {}", source,
-                                            high.particles)))
+        .add_option(
+            "--high-particles", high_particles,
+            WithDefault("kept particles of each level above the scan level",
+                        fmt::format("{}'s hierarchy.particles, else {}", source, high.particles)))
         ->type_name("P")
         ->check(CountIn(1, UINT64_MAX));
     command
@@ -84,6 +91,7 @@ struct FilterOverrides {
     if (threads) slam.filter.threads = *threads;
     if (seed) slam.filter.seed = *seed;
     if (flat) slam.filter.mode = FilterMode::kFlat;
+    if (hierarchical) slam.filter.mode = FilterMode::kHierarchical;
     if (high_particles) slam.hierarchy.particles = *high_particles;
     if (high_samples) slam.hierarchy.samples = *high_samples;
   }
@@ -97,8 +105,10 @@ struct FilterOverrides {
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
       const std::pair<const char*, std::optional<std::size_t>> given[] = {
-          {"filter.particles", particles}, {"filter.samples", samples},
-          {"filter.threads", threads}, {"hierarchy.particles", high_particles},
+          {"filter.particles", particles},
+          {"filter.samples", samples},
+          {"filter.threads", threads},
+          {"hierarchy.particles", high_particles},
           {"hierarchy.samples", high_samples}};
       const char* flags[] = {"--particles", "--samples", "--threads", "--high-particles",
                              "--high-samples"};

@@ -82,7 +82,7 @@ inline const char* FilterModeName(FilterMode mode) {
 
 // Particles, culling, resampling, gating, threads of the scan level (DESIGN.md section 5).
 struct FilterOptions {
-  FilterMode mode = FilterMode::kFlat;
+  FilterMode mode = FilterMode::kHierarchical;
   std::size_t particles = 50;         // P, kept particles
   std::size_t samples = 0;            // S, proposals per iteration; 0 means 10 P
   std::size_t culling_passes = 9;     // k interleaved beam subsets
