@@ -3,13 +3,16 @@
 add_library(dpslam_slam
   # Core data types shared by both halves.
   src/error.cpp
+  src/memory_budget.cpp
   # Log formats and file I/O (include/dpslam/io, src/io).
   src/io/atomic_file.cpp
   src/io/carmen_reader.cpp
   src/io/carmen_writer.cpp
+  src/io/input_file.cpp
   src/io/line_reader.cpp
   src/io/log_open.cpp
   src/io/log_summary.cpp
+  src/io/message_lines.cpp
   src/io/native_reader.cpp
   src/io/occupancy_image_io.cpp
   src/io/trajectory_io.cpp

@@ -56,7 +56,8 @@ bool SameScan(const LaserScan& a, const LaserScan& b) {
          SameDouble(a.max_range_m, b.max_range_m) && SamePose(a.robot_T_laser, b.robot_T_laser) &&
          SamePose(a.odom_T_robot, b.odom_T_robot) && a.has_odometry == b.has_odometry &&
          SamePose(a.logged_laser_pose, b.logged_laser_pose) && a.has_timestamp == b.has_timestamp &&
-         SameStamp(a.stamp, b.stamp) && a.kind == b.kind && a.laser_type == b.laser_type &&
+         SameStamp(a.stamp, b.stamp) && a.kind == b.kind && a.mounting == b.mounting &&
+         a.laser_type == b.laser_type &&
          SameDouble(a.fov_rad, b.fov_rad) && SameDouble(a.accuracy_m, b.accuracy_m) &&
          a.remission_mode == b.remission_mode && SameVector(a.remissions, b.remissions) &&
          SameDouble(a.translational_velocity_mps, b.translational_velocity_mps) &&
@@ -109,6 +110,11 @@ class Random {
         return Uniform(-500.0, 500.0);
     }
   }
+  // Like Any, within the readers' coordinate limit (log_io.hpp).
+  double Coordinate() {
+    const double v = Any();
+    return std::abs(v) > 1e6 ? v * 1e-294 : v;  // the 1e300 case at 1e6
+  }
   double Range(double max_range_m) {
     switch (Index(20)) {
       case 0:
@@ -157,7 +163,7 @@ std::vector<LogRecord> ReadAll(const fs::path& path, LogFormat format = LogForma
 }
 
 // Random records that a CARMEN file can hold exactly: FLASER geometry and robot_T_laser follow
-// the PARAMs written before them.
+// the PARAMs written before them (the first record states the laser offset).
 std::vector<LogRecord> RandomRecords(std::uint64_t seed, std::size_t count) {
   Random random(seed);
   std::vector<LogRecord> records;
@@ -169,7 +175,10 @@ std::vector<LogRecord> RandomRecords(std::uint64_t seed, std::size_t count) {
     time_s += random.Uniform(0.0, 0.2);
     return MessageStamp{time_s, hosts[random.Index(hosts.size())], time_s + random.Uniform()};
   };
-  auto pose = [&] { return Pose2{random.Any(), random.Any(), random.Uniform(-4.0, 4.0)}; };
+  auto pose = [&] {
+    return Pose2{random.Coordinate(), random.Coordinate(), random.Uniform(-4.0, 4.0)};
+  };
+  records.push_back(ParamRecord{kParamFrontLaserOffset, "0", stamp()});
   for (std::size_t k = 0; k < count; ++k) {
     switch (random.Index(6)) {
       case 0: {
@@ -211,6 +220,7 @@ std::vector<LogRecord> RandomRecords(std::uint64_t seed, std::size_t count) {
                                                 : std::numbers::pi / static_cast<double>(n - 1);
         scan.max_range_m = max_range_m;
         scan.robot_T_laser = {offset_m, 0.0, 0.0};
+        scan.mounting = MountingSource::kParam;
         scan.logged_laser_pose = pose();
         scan.odom_T_robot = pose();
         scan.has_odometry = true;
@@ -229,10 +239,11 @@ std::vector<LogRecord> RandomRecords(std::uint64_t seed, std::size_t count) {
         for (double& r : scan.remissions) r = random.Uniform();
         scan.start_angle_rad = random.Uniform(-3.0, 0.0);
         scan.fov_rad = random.Uniform(0.0, 6.0);
-        scan.angle_increment_rad = random.Uniform(0.001, 0.1);
+        scan.angle_increment_rad = random.Uniform(0.001, 0.015);  // 400 beams within a turn
         scan.accuracy_m = random.Uniform(0.0, 0.1);
         scan.remission_mode = static_cast<int>(random.Index(3));
         scan.robot_T_laser = {offset_m, 0.0, 0.0};
+        scan.mounting = MountingSource::kParam;
         scan.logged_laser_pose = pose();
         scan.odom_T_robot = pose();
         scan.has_odometry = true;
@@ -344,7 +355,7 @@ TEST_F(LogIo, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   EXPECT_EQ(first.max_range_m, kDefaultFlaserMaxRange_m);
   EXPECT_EQ(first.CountNoReturn(), 0u);
   EXPECT_EQ(first.robot_T_laser, (Pose2{0.25, 0.0, 0.0}));
-  EXPECT_TRUE(first.has_mounting);
+  EXPECT_EQ(first.mounting, MountingSource::kParam);
   EXPECT_EQ(first.logged_laser_pose, (Pose2{1.0, 2.0, 0.5}));
   EXPECT_EQ(first.odom_T_robot, (Pose2{1.5, 2.5, 0.25}));
   const auto& second = std::get<LaserScan>(records[3]);
@@ -353,20 +364,94 @@ TEST_F(LogIo, ParamsSetMaxRangeAndLaserOffsetAndOldParamLinesRead) {
   EXPECT_EQ(std::get<ParamRecord>(records[2]).stamp.ipc_timestamp_s, 2.0);
 }
 
-TEST_F(LogIo, ScansBeforeAnyOffsetParamDoNotClaimAMounting) {
-  const fs::path path = Write("no_offset.clf",
-                              "FLASER 3 1.0 8.0 9.0 1 2 0.5 1.5 2.5 0.25 1.0 sim 1.0\n"
-                              "ROBOTLASER1 0 -1.5 3.1 0.7 81.9 0.01 0 2 1.0 2.0 0 0.5 0.5 0 "
-                              "0.5 0.5 0 0 0 0 0 0 2.0 sim 2.0\n"
-                              "PARAM robot_frontlaser_offset 0.0 sim 3.0\n"
-                              "FLASER 3 1.0 8.0 9.0 1 2 0.5 1.5 2.5 0.25 4.0 sim 4.0\n");
-  const std::vector<LogRecord> records = ReadAll(path);
+// The laser mounting, source by source in the reader's order (log_io.hpp; issue 11).
+// A FLASER line of one beam with laser pose `laser` and robot pose `robot` at time `t`.
+std::string FlaserLine(const Pose2& laser, const Pose2& robot, double t) {
+  std::ostringstream line;
+  line.precision(17);
+  line << "FLASER 1 2.0 " << laser.x << ' ' << laser.y << ' ' << laser.theta << ' ' << robot.x
+       << ' ' << robot.y << ' ' << robot.theta << ' ' << t << " h " << t << '\n';
+  return line.str();
+}
+
+TEST_F(LogIo, MountingComesFromTheParamFirst) {
+  // A consistent laser-pose offset too, but the PARAM is stated: it wins from its line on.
+  const Pose2 mounting{0.3, 0.0, 0.0};
+  std::string text;
+  for (int i = 0; i < 3; ++i) {
+    const Pose2 robot{0.1 * i, 2.0, 0.7 * i};
+    text += FlaserLine(robot * mounting, robot, i + 1.0);
+    if (i == 0) text += "PARAM robot_frontlaser_offset 0.25 nohost 0\n";
+  }
+  const std::vector<LogRecord> records = ReadAll(Write("param.clf", text));
   ASSERT_EQ(records.size(), 4u);
-  EXPECT_FALSE(std::get<LaserScan>(records[0]).has_mounting);
-  EXPECT_FALSE(std::get<LaserScan>(records[1]).has_mounting);
-  // A stated offset of zero is a statement too.
-  EXPECT_TRUE(std::get<LaserScan>(records[3]).has_mounting);
-  EXPECT_EQ(std::get<LaserScan>(records[3]).robot_T_laser, Pose2{});
+  const auto& before = std::get<LaserScan>(records[0]);
+  EXPECT_EQ(before.mounting, MountingSource::kLaserPose);
+  for (const std::size_t i : {2u, 3u}) {
+    const auto& scan = std::get<LaserScan>(records[i]);
+    EXPECT_EQ(scan.mounting, MountingSource::kParam);
+    EXPECT_EQ(scan.robot_T_laser, (Pose2{0.25, 0.0, 0.0}));
+  }
+}
+
+TEST_F(LogIo, MountingComesFromTheLaserPoseInTheRobotFrameWhenConsistent) {
+  // The laser 0.2 m ahead and 0.05 m left, turned 0.1 rad: the logged laser pose is the robot
+  // pose composed with that, whatever the robot's heading; FLASER and ROBOTLASER1 alike.
+  const Pose2 mounting{0.2, 0.05, 0.1};
+  std::string text;
+  for (int i = 0; i < 5; ++i) {
+    const Pose2 robot{1.0 + i, -2.0 * i, -3.0 + 1.3 * i};
+    text += FlaserLine(robot * mounting, robot, i + 1.0);
+  }
+  const Pose2 robot{4.0, 1.0, 2.5};
+  const Pose2 laser = robot * mounting;
+  std::ostringstream rl;
+  rl.precision(17);
+  rl << "ROBOTLASER1 0 -1.5 3.1 0.7 81.9 0.01 0 1 1.0 0 " << laser.x << ' ' << laser.y << ' '
+     << laser.theta << ' ' << robot.x << ' ' << robot.y << ' ' << robot.theta
+     << " 0 0 0 0 0 9.0 h 9.0\n";
+  text += rl.str();
+  const std::vector<LogRecord> records = ReadAll(Write("laser_pose.clf", text));
+  ASSERT_EQ(records.size(), 6u);
+  for (const LogRecord& record : records) {
+    const auto& scan = std::get<LaserScan>(record);
+    EXPECT_EQ(scan.mounting, MountingSource::kLaserPose);
+    EXPECT_NEAR(scan.robot_T_laser.x, 0.2, 1e-12);
+    EXPECT_NEAR(scan.robot_T_laser.y, 0.05, 1e-12);
+    EXPECT_NEAR(scan.robot_T_laser.theta, 0.1, 1e-12);
+  }
+}
+
+TEST_F(LogIo, MountingIsThePivotWhenTheLaserPoseSaysNothingOrDisagrees) {
+  // Equal poses (raw B21 logs), an offset below the threshold, and a corrected log whose
+  // laser pose wanders against the odometry: all at the pivot.
+  std::string equal, tiny, corrected;
+  for (int i = 0; i < 4; ++i) {
+    const Pose2 robot{0.5 * i, 0.1 * i, 0.3 * i};
+    equal += FlaserLine(robot, robot, i + 1.0);
+    tiny += FlaserLine(robot * Pose2{0.004, 0.0, 0.0}, robot, i + 1.0);
+    corrected += FlaserLine(Pose2{robot.x + 0.3 * i * i, robot.y, robot.theta}, robot, i + 1.0);
+  }
+  for (const auto& [name, text] : {std::pair{"equal.clf", equal}, std::pair{"tiny.clf", tiny},
+                                   std::pair{"corrected.clf", corrected}}) {
+    SCOPED_TRACE(name);
+    for (const LogRecord& record : ReadAll(Write(name, text))) {
+      const auto& scan = std::get<LaserScan>(record);
+      EXPECT_EQ(scan.mounting, MountingSource::kDefaultPivot);
+      EXPECT_EQ(scan.robot_T_laser, Pose2{});
+      EXPECT_TRUE(scan.StatesMounting());
+    }
+  }
+}
+
+TEST_F(LogIo, NativeScansStateNoMountingSoTheFilterDefaultApplies) {
+  const std::vector<LogRecord> records =
+      ReadAll(Write("native.log", "Odometry 0 0 0\nLaser 3 1 2 3\n"));
+  ASSERT_EQ(records.size(), 2u);
+  const auto& scan = std::get<LaserScan>(records[1]);
+  EXPECT_EQ(scan.mounting, MountingSource::kNativeDefault);
+  EXPECT_FALSE(scan.StatesMounting());
+  EXPECT_STREQ(MountingSourceName(scan.mounting), "native_default");
 }
 
 TEST_F(LogIo, StatedLaserResolutionOverridesTheHalfCircleRule) {

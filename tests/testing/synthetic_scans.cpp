@@ -103,7 +103,7 @@ SyntheticLog MakeSyntheticLog(const SyntheticLogOptions& options) {
     scan.logged_laser_pose = odometry;
     if (options.state_mounting) {
       scan.robot_T_laser = Pose2{options.laser_x_m, 0.0, 0.0};
-      scan.has_mounting = true;
+      scan.mounting = MountingSource::kParam;
     }
     const Pose2 laser = truth * Pose2{options.laser_x_m, 0.0, 0.0};
     for (int i = 0; i < 181; ++i) {

@@ -19,7 +19,7 @@ struct SyntheticLogOptions {
   double odometry_noise = 0.03;     // relative noise of odometry increments
   double max_range_m = 8.18;        // reported for no return (as loop5)
   double laser_x_m = 0.40;          // laser ahead of the pivot (the filter's default)
-  bool state_mounting = false;      // scans carry robot_T_laser with has_mounting set
+  bool state_mounting = false;      // scans carry robot_T_laser stated (MountingSource::kParam)
   std::uint64_t seed = 7;
 };
 

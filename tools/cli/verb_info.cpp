@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cli/exit_codes.hpp"
 #include "cli/progress.hpp"
@@ -21,12 +22,50 @@ struct InfoOptions {
   std::string format = "auto";
   bool json = false;
   bool quiet = false;
+  bool ignore_timestamps = false;
 };
 
 LogFormat ParseFormat(const std::string& name) {
   if (name == "carmen") return LogFormat::kCarmen;
   if (name == "native") return LogFormat::kNative;
   return LogFormat::kAuto;
+}
+
+std::string FormatMounting(const Pose2& mounting) {
+  return fmt::format("x {:.3f} m, y {:.3f} m, yaw {:.2f} deg", mounting.x, mounting.y,
+                     mounting.theta * 180.0 / 3.14159265358979323846);
+}
+
+// The laser mounting per source (log_io.hpp), one entry a source.
+std::vector<std::string> MountingLines(const LogSummary& s) {
+  std::vector<std::string> lines;
+  for (const auto& [source, count] : s.scans_by_mounting) {
+    if (source == MountingSource::kNativeDefault) {
+      lines.push_back(fmt::format("{} ({} scans): the log states none; the filter's "
+                                  "laser.laser_x_m/_y_m/_yaw_rad apply (0.40 m ahead by default, "
+                                  "the Duke robot)",
+                                  MountingSourceName(source), count));
+    } else {
+      lines.push_back(fmt::format("{} ({} scans): {}", MountingSourceName(source), count,
+                                  FormatMounting(s.first_mounting.at(source))));
+    }
+  }
+  return lines;
+}
+
+// What is wrong with the time stamps, or "" when nothing is.
+std::string StampProblems(const LogSummary& s) {
+  std::string text;
+  if (s.stats.zero_timestamps > 0) {
+    text += fmt::format("{} stamped 0 (not stamped)", s.stats.zero_timestamps);
+  }
+  if (s.stats.backward_timestamps > 0) {
+    if (!text.empty()) text += "; ";
+    text += fmt::format("{} go back by more than {:g} s within their stream (largest step {:g} s)",
+                        s.stats.backward_timestamps, kLogTimeTolerance_s,
+                        s.stats.max_backward_step_s);
+  }
+  return text;
 }
 
 std::string Counts(const std::map<std::string, std::size_t>& counts) {
@@ -61,7 +100,17 @@ nlohmann::json ToJson(const LogSummary& s) {
       {"has_timestamps", s.has_timestamps},
       {"odometry_source", OdometrySourceName(s.odometry_source)},
       {"odometry_poses", s.odometry_poses},
+      {"zero_timestamps", s.stats.zero_timestamps},
+      {"backward_timestamps", s.stats.backward_timestamps},
+      {"max_backward_step_s", s.stats.max_backward_step_s},
   };
+  nlohmann::json mounting = nlohmann::json::object();
+  for (const auto& [source, count] : s.scans_by_mounting) {
+    const Pose2& m = s.first_mounting.at(source);
+    mounting[MountingSourceName(source)] = {{"scans", count}, {"x_m", m.x}, {"y_m", m.y},
+                                            {"yaw_rad", m.theta}};
+  }
+  j["mounting"] = mounting;
   if (s.stats.scans > 0) {
     j["fov_deg"] = {{"min", s.min_fov_deg}, {"max", s.max_fov_deg}};
     j["max_range_m"] = {{"min", s.min_max_range_m}, {"max", s.max_max_range_m}};
@@ -112,11 +161,18 @@ void PrintText(const LogSummary& s) {
     fmt::print("readings:        {}, no return {} ({:.2f} %: NaN, inf, <= 0 or >= max range)\n",
                s.stats.readings, s.stats.no_return_readings, 100.0 * s.no_return_share());
   }
+  for (const std::string& line : MountingLines(s)) fmt::print("laser mounting:  {}\n", line);
   if (s.has_timestamps) {
     fmt::print("duration:        {:.3f} s (ipc timestamps {:.6f} to {:.6f})\n", s.duration_s(),
                s.first_timestamp_s, s.last_timestamp_s);
   } else {
-    fmt::print("duration:        no timestamps\n");
+    fmt::print("duration:        no timestamps{}\n",
+               s.format == LogFormat::kCarmen ? " (ignored: records in file order, scans "
+                                                "stamped by their index)"
+                                              : "");
+  }
+  if (const std::string problems = StampProblems(s); !problems.empty()) {
+    fmt::print("time stamps:     {}\n", problems);
   }
   if (s.true_poses > 0) fmt::print("true poses:      {}\n", s.true_poses);
   if (s.odometry_poses > 0) {
@@ -143,11 +199,16 @@ VerbMain AddInfoVerb(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "carmen", "native"}));
   command->add_flag("--json", options->json, "Print the summary as JSON");
   command->add_flag("--quiet", options->quiet, "No progress line");
+  command->add_flag("--ignore-timestamps", options->ignore_timestamps,
+                    "Read the records in file order and count what is wrong with their time "
+                    "stamps instead of refusing them (zero, garbage or going backwards)");
   return [options] {
     ProgressLine progress("info", 0, options->quiet);
-    const LogSummary summary =
-        SummarizeLog(options->log, ParseFormat(options->format),
-                     [&progress](std::size_t scans) { progress.Update(scans); });
+    LogReadOptions read;
+    read.format = ParseFormat(options->format);
+    read.ignore_timestamps = options->ignore_timestamps;
+    const LogSummary summary = SummarizeLog(
+        options->log, read, [&progress](std::size_t scans) { progress.Update(scans); });
     progress.Finish();
     if (options->json) {
       fmt::print("{}\n", ToJson(summary).dump(2));

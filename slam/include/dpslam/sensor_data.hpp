@@ -49,6 +49,26 @@ struct TruePoseReading {
 // Which line type a scan came from (so that a writer can reproduce it).
 enum class LaserMessageKind { kFlaser, kRobotLaser1, kNative };
 
+// Where a scan's robot_T_laser comes from (log_io.hpp states the readers' rule).
+enum class MountingSource {
+  kNativeDefault,  // the log states nothing (DP-SLAM native, scans built in code): the
+                   // filter's configured mounting applies
+  kParam,          // CARMEN `PARAM robot_frontlaser_offset`
+  kLaserPose,      // CARMEN: the laser pose against the robot pose of the laser lines
+  kDefaultPivot,   // CARMEN stating neither: the laser at the pivot
+};
+
+// "native_default", "param", "laser_pose", "default_pivot".
+inline const char* MountingSourceName(MountingSource source) {
+  switch (source) {
+    case MountingSource::kNativeDefault: return "native_default";
+    case MountingSource::kParam: return "param";
+    case MountingSource::kLaserPose: return "laser_pose";
+    case MountingSource::kDefaultPivot: return "default_pivot";
+  }
+  return "native_default";
+}
+
 // One sweep of a planar laser range finder.
 //
 // Beam i points at start_angle_rad + i * angle_increment_rad in the laser's frame (0 = ahead,
@@ -60,9 +80,9 @@ struct LaserScan {
   double angle_increment_rad = std::numbers::pi / 180.0;
   double max_range_m = 81.91;
   Pose2 robot_T_laser;        // mounting offset of the laser on the robot
-  // True when the log stated robot_T_laser (CARMEN: a `PARAM robot_frontlaser_offset` line
-  // before the scan); false when robot_T_laser is only the reader's default (identity).
-  bool has_mounting = false;
+  // Where robot_T_laser comes from; kNativeDefault: nowhere (robot_T_laser is the identity
+  // and means nothing).
+  MountingSource mounting = MountingSource::kNativeDefault;
   Pose2 odom_T_robot;         // odometry pose of the robot when the scan was taken
   bool has_odometry = false;  // false when the log gives no odometry for this scan
   // The pose triple a CARMEN FLASER/ROBOTLASER1 line carries before the odometry triple (the
@@ -85,6 +105,7 @@ struct LaserScan {
   double turn_axis = 0.0;
 
   std::size_t size() const { return ranges_m.size(); }
+  bool StatesMounting() const { return mounting != MountingSource::kNativeDefault; }
   double BeamAngle(std::size_t i) const {
     return start_angle_rad + static_cast<double>(i) * angle_increment_rad;
   }

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "dpslam/error.hpp"
+#include "dpslam/io/input_file.hpp"
 
 namespace dpslam::detail {
 namespace {
@@ -19,11 +20,7 @@ gzFile Gz(void* handle) { return static_cast<gzFile>(handle); }
 }  // namespace
 
 LineSource::LineSource(const std::filesystem::path& path) : file_(path.string()) {
-  std::error_code error;
-  if (!std::filesystem::exists(path, error)) throw InputError(file_, 0, "", "no such file");
-  if (std::filesystem::is_directory(path, error)) {
-    throw InputError(file_, 0, "", "is a directory, not a file");
-  }
+  CheckInputFile(path);
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(file_, 0, "", "cannot open for reading");

@@ -15,7 +15,7 @@ namespace dpslam::detail {
 // (control bytes other than tab, CR, VT, FF), a line longer than kMaxLineBytes, a damaged gzip.
 class LineSource {
  public:
-  static constexpr std::size_t kMaxLineBytes = std::size_t{64} << 20;
+  static constexpr std::size_t kMaxLineBytes = std::size_t{4} << 20;
 
   explicit LineSource(const std::filesystem::path& path);
   ~LineSource();

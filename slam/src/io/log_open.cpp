@@ -65,9 +65,17 @@ LogFormat DetectLogFormat(const std::filesystem::path& path) {
 }
 
 std::unique_ptr<LogReader> OpenLog(const std::filesystem::path& path, LogFormat format) {
-  if (format == LogFormat::kAuto) format = DetectLogFormat(path);
+  LogReadOptions options;
+  options.format = format;
+  return OpenLog(path, options);
+}
+
+std::unique_ptr<LogReader> OpenLog(const std::filesystem::path& path,
+                                   const LogReadOptions& options) {
+  const LogFormat format =
+      options.format == LogFormat::kAuto ? DetectLogFormat(path) : options.format;
   if (format == LogFormat::kNative) return detail::MakeNativeReader(path);
-  return detail::MakeCarmenReader(path);
+  return detail::MakeCarmenReader(path, options);
 }
 
 std::optional<LaserScan> NextScan(LogReader& reader) {

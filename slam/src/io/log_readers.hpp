@@ -8,10 +8,9 @@
 
 namespace dpslam::detail {
 
-std::unique_ptr<LogReader> MakeCarmenReader(const std::filesystem::path& path);
+std::unique_ptr<LogReader> MakeCarmenReader(const std::filesystem::path& path,
+                                            const LogReadOptions& options);
+// Native logs have no time stamps: LogReadOptions::ignore_timestamps changes nothing.
 std::unique_ptr<LogReader> MakeNativeReader(const std::filesystem::path& path);
-
-// FLASER/native beam geometry: 180 degrees centred on the heading (log_io.hpp).
-void SetHalfCircleBeams(LaserScan& scan);
 
 }  // namespace dpslam::detail

@@ -55,9 +55,9 @@ const char* OdometrySourceName(LogSummary::OdometrySource source) {
   return "none";
 }
 
-LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format,
+LogSummary SummarizeLog(const std::filesystem::path& path, const LogReadOptions& options,
                         const std::function<void(std::size_t scans)>& on_progress) {
-  std::unique_ptr<LogReader> reader = OpenLog(path, format);
+  std::unique_ptr<LogReader> reader = OpenLog(path, options);
   LogSummary summary;
   summary.path = path;
   summary.format = reader->format();
@@ -90,6 +90,9 @@ LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format,
       summary.max_fov_deg = std::max(summary.max_fov_deg, fov_deg);
       summary.min_max_range_m = std::min(summary.min_max_range_m, scan->max_range_m);
       summary.max_max_range_m = std::max(summary.max_max_range_m, scan->max_range_m);
+      if (summary.scans_by_mounting[scan->mounting]++ == 0) {
+        summary.first_mounting[scan->mounting] = scan->robot_T_laser;
+      }
       if (scan->has_odometry) {
         ++summary.scans_with_odometry;
         scan_path.Add(scan->odom_T_robot);
@@ -98,10 +101,10 @@ LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format,
       ++scans;
     } else if (const auto* odom = std::get_if<OdometryReading>(&*record)) {
       odom_path.Add(odom->odom_T_robot);
-      if (summary.format == LogFormat::kCarmen) stamp(odom->stamp);
+      if (summary.format == LogFormat::kCarmen && !options.ignore_timestamps) stamp(odom->stamp);
     } else if (const auto* truth = std::get_if<TruePoseReading>(&*record)) {
       ++summary.true_poses;
-      stamp(truth->stamp);
+      if (!options.ignore_timestamps) stamp(truth->stamp);
     }
     if (on_progress && ++records % 256 == 0) on_progress(scans);
   }

@@ -10,6 +10,8 @@
 
 #include "dpslam/io/atomic_file.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/io/input_file.hpp"
+#include "dpslam/memory_budget.hpp"
 #include "number_parsing.hpp"
 
 namespace dpslam {
@@ -120,14 +122,11 @@ void WriteOccupancyImage(const OccupancyImage& image, const std::filesystem::pat
   WriteFileAtomically(yaml_path, yaml);
 }
 
-OccupancyImage ReadPgm(const std::filesystem::path& path) {
+OccupancyImage ReadPgm(const std::filesystem::path& path, std::uint64_t max_bytes) {
   const std::string file = path.string();
-  std::error_code error;
-  if (!std::filesystem::exists(path, error)) throw InputError(file, 0, "", "no such file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file, 0, "", "cannot open for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes = ReadSmallFile(path, max_bytes);
   if (bytes.empty()) throw InputError(file, 0, "", "empty file: not a PGM");
+  const std::size_t bytes_read = bytes.size();
   PgmCursor cursor(file, std::move(bytes));
   const std::string magic = cursor.Token();
   if (magic != "P5" && magic != "P2") {
@@ -143,7 +142,12 @@ OccupancyImage ReadPgm(const std::filesystem::path& path) {
     cursor.Fail("maxval", "maxval " + std::to_string(maxval) + " is not in 1..255 (8-bit PGM)");
   }
   const std::size_t count = static_cast<std::size_t>(image.width) * image.height;
-  if (count > (std::size_t{1} << 32)) cursor.Fail("width", "image too large");
+  if (count + bytes_read > max_bytes) {
+    cursor.Fail("width", std::to_string(image.width) + " x " + std::to_string(image.height) +
+                             " pixels (" + FormatBytes(static_cast<double>(count)) +
+                             ") exceed the memory budget of " +
+                             FormatBytes(static_cast<double>(max_bytes)) + " (--max-memory)");
+  }
   image.pixels.resize(count);
   if (magic == "P5") {
     cursor.SkipOneSpace();

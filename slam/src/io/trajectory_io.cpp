@@ -3,11 +3,13 @@
 #include "dpslam/io/trajectory_io.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "dpslam/error.hpp"
+#include "dpslam/io/log_io.hpp"
 #include "line_reader.hpp"
 #include "number_parsing.hpp"
 
@@ -22,31 +24,53 @@ constexpr double kQuaternionTolerance = 1e-3;
 // Relations: roll and pitch must be below this, radians.
 constexpr double kPlanarTolerance_rad = 1e-3;
 
-// Reads every data line of a whitespace-separated numeric table with `names.size()` columns.
+// One column of a table: its name and the values it allows (the readers' limits, log_io.hpp).
+struct Column {
+  const char* name;
+  double limit;  // |value| <= limit; time columns: 0 <= value <= limit
+  const char* unit;
+  bool time = false;
+};
+constexpr Column Time(const char* name) { return {name, kMaxLogTimestamp_s, "s", true}; }
+constexpr Column Length(const char* name) { return {name, kMaxLogCoordinate_m, "m"}; }
+constexpr Column Angle(const char* name) { return {name, kMaxLogAngle_rad, "rad"}; }
+// Quaternion components: any finite value (the norm check below judges them).
+constexpr Column Component(const char* name) {
+  return {name, std::numeric_limits<double>::max(), ""};
+}
+
+// Reads every data line of a whitespace-separated numeric table with `columns.size()` columns.
 template <typename OnRow>
-void ReadTable(const std::filesystem::path& path, const std::vector<const char*>& names,
+void ReadTable(const std::filesystem::path& path, const std::vector<Column>& columns,
                OnRow on_row) {
   detail::LineSource lines(path);
   std::vector<std::string_view> tokens;
-  std::vector<double> values(names.size());
+  std::vector<double> values(columns.size());
   std::string_view line;
   while (lines.Next(line)) {
     detail::Tokenize(line, tokens);
     if (tokens.empty() || tokens[0].front() == '#') continue;
-    if (tokens.size() != names.size()) {
-      const std::string field = tokens.size() < names.size() ? names[tokens.size()] : "";
-      throw InputError(lines.file(), lines.line_number(), field,
-                       "expected " + std::to_string(names.size()) + " fields, found " +
-                           std::to_string(tokens.size()));
+    auto fail = [&](const std::string& field, const std::string& message) {
+      throw InputError(lines.file(), lines.line_number(), field, message);
+    };
+    if (tokens.size() != columns.size()) {
+      fail(tokens.size() < columns.size() ? columns[tokens.size()].name : "",
+           "expected " + std::to_string(columns.size()) + " fields, found " +
+               std::to_string(tokens.size()));
     }
-    for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const Column& c = columns[i];
       if (!detail::ParseDouble(tokens[i], values[i])) {
-        throw InputError(lines.file(), lines.line_number(), names[i],
-                         detail::Quote(tokens[i]) + " is not a number");
+        fail(c.name, detail::Quote(tokens[i]) + " is not a number");
       }
       if (!std::isfinite(values[i])) {
-        throw InputError(lines.file(), lines.line_number(), names[i],
-                         detail::Quote(tokens[i]) + " is not a finite number");
+        fail(c.name, detail::Quote(tokens[i]) + " is not a finite number");
+      }
+      const double lo = c.time ? 0.0 : -c.limit;
+      if (values[i] < lo || values[i] > c.limit) {
+        fail(c.name, detail::Quote(tokens[i]) + " is outside the allowed range [" +
+                         detail::FormatDouble(lo) + ", " + detail::FormatDouble(c.limit) + "]" +
+                         (*c.unit != '\0' ? std::string(" ") + c.unit : std::string()));
       }
     }
     on_row(values, lines);
@@ -58,7 +82,9 @@ void ReadTable(const std::filesystem::path& path, const std::vector<const char*>
 Trajectory ReadTum(const std::filesystem::path& path) {
   Trajectory trajectory;
   ReadTable(
-      path, {"t", "x", "y", "z", "qx", "qy", "qz", "qw"},
+      path,
+      {Time("t"), Length("x"), Length("y"), Length("z"), Component("qx"), Component("qy"),
+       Component("qz"), Component("qw")},
       [&](const std::vector<double>& v, const detail::LineSource& lines) {
         auto fail = [&](const char* field, const std::string& message) {
           throw InputError(lines.file(), lines.line_number(), field, message);
@@ -105,7 +131,9 @@ void WriteTum(std::ostream& out, const Trajectory& trajectory) {
 
 std::vector<Relation> ReadRelations(const std::filesystem::path& path) {
   std::vector<Relation> relations;
-  ReadTable(path, {"t1", "t2", "x", "y", "z", "roll", "pitch", "yaw"},
+  ReadTable(path,
+            {Time("t1"), Time("t2"), Length("x"), Length("y"), Length("z"), Angle("roll"),
+             Angle("pitch"), Angle("yaw")},
             [&](const std::vector<double>& v, const detail::LineSource& lines) {
               auto fail = [&](const char* field, const std::string& message) {
                 throw InputError(lines.file(), lines.line_number(), field, message);

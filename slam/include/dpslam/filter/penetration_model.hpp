@@ -60,7 +60,7 @@ std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& o
 // The laser mounting (robot_T_laser, metres and radians) the filter uses for `scan`: the log's
 // own when it states one and options.mounting_from_log is set, else laser_x_m/_y_m/_yaw_rad.
 inline Pose2 LaserMounting(const LaserScan& scan, const LaserModelOptions& options) {
-  if (options.mounting_from_log && scan.has_mounting) return scan.robot_T_laser;
+  if (options.mounting_from_log && scan.StatesMounting()) return scan.robot_T_laser;
   return Pose2{options.laser_x_m, options.laser_y_m, options.laser_yaw_rad};
 }
 

@@ -34,7 +34,7 @@ struct LaserModelOptions {
   std::size_t max_beams = 180;        // beams used per scan (the first max_beams after striding)
   std::size_t beam_stride = 1;        // use every beam_stride-th beam
   // Laser mounting (robot_T_laser). With mounting_from_log, a scan whose log states its
-  // mounting (LaserScan::has_mounting; CARMEN `PARAM robot_frontlaser_offset`) uses the log's
+  // mounting (LaserScan::StatesMounting: a CARMEN log always does, log_io.hpp) uses the log's
   // robot_T_laser, and laser_x_m/_y_m/_yaw_rad are only the fallback for logs that state
   // nothing (e.g. the Duke loop5 log); set it false to force the three fields below.
   bool mounting_from_log = true;

@@ -20,15 +20,26 @@
 //   value of the last `PARAM robot_front_laser_max` before the scan, else kDefaultFlaserMaxRange_m
 //   (81.91 m, the SICK's "no return" value). The first pose triple goes to
 //   LaserScan::logged_laser_pose, the odometry triple to odom_T_robot (has_odometry = true).
-//   robot_T_laser = (robot_frontlaser_offset, 0, 0) from the last `PARAM robot_frontlaser_offset`
-//   (metres ahead of the robot's pivot along x; default 0); ROBOTLASER1 scans take the same offset.
+//   Laser mounting (LaserScan::robot_T_laser and ::mounting, in this order): the last
+//   `PARAM robot_frontlaser_offset` before the scan (metres ahead of the pivot along x;
+//   MountingSource::kParam); else, when the laser pose of the laser lines differs from their
+//   robot pose meaningfully (by more than kMountingMinOffset_m or kMountingMinYaw_rad) and
+//   consistently (the first kMountingProbeScans laser lines all agree with the first within
+//   kMountingTolerance_m / _rad), that difference in the robot frame, inv(robot) * laser
+//   (kLaserPose); else the laser at the pivot (kDefaultPivot). Corrected logs, whose laser
+//   pose is a SLAM result and the robot pose raw odometry, disagree from line to line and so
+//   get the pivot. ROBOTLASER1 scans follow the same rule.
 // - ROBOTLASER1: every field of the line is kept in LaserScan (laser triple -> logged_laser_pose,
 //   robot triple -> odom_T_robot), so that CarmenWriter reproduces it exactly.
 // - Timestamps are kept as read (epoch or relative). Within one stream (laser: FLASER and
 //   ROBOTLASER1; ODOM; TRUEPOS) an ipc timestamp earlier than the previous one by more than
-//   kLogTimeTolerance_s (1 s) is an error (field ipc_timestamp); smaller jitter is accepted.
-//   An ipc timestamp of exactly 0 means "not stamped" and is exempt from that check (the aces
-//   log follows every FLASER with an ODOM stamped 0).
+//   kLogTimeTolerance_s (1 s) is an error (field ipc_timestamp) that names the way out,
+//   LogReadOptions::ignore_timestamps; smaller jitter is accepted. An ipc timestamp of exactly
+//   0 means "not stamped" and is exempt from that check (the aces log follows every FLASER
+//   with an ODOM stamped 0). With ignore_timestamps, records are taken in file order and
+//   restamped as native ones are (both timestamps = the index of the scan the record is or
+//   precedes; scans have has_timestamp = false); the zero and backward stamps are counted in
+//   LogReadStats instead.
 // - DP-SLAM native: `Odometry x y theta` sets the odometry of the `Laser n r1..rn` lines that
 //   follow (a Laser before any Odometry has has_odometry = false); beams as FLASER (181 beams:
 //   -90..+90 deg, increment pi/180); max_range_m = kNativeMaxRange_m (8.18 m), so that the
@@ -37,7 +48,18 @@
 //   index (0, 1, ...); an Odometry record carries the index of the scan that follows it.
 //   Any other keyword is an error.
 // - No-return readings (NaN, inf, <= 0, >= max range; LaserScan::IsNoReturn) are kept as read
-//   and counted, never dropped and never an error. The beam count may change within a log.
+//   and counted, never dropped and never an error. The beam count may change within a log;
+//   0 beams is a valid (empty) scan.
+// - Limits (a value outside is an error naming file, line, field and the allowed range):
+//   pose coordinates |x|, |y| <= kMaxLogCoordinate_m (1e7 m), headings |theta| <=
+//   kMaxLogAngle_rad (1e6 rad, unwrapped odometry allowed); ipc and logger timestamps in
+//   [0, kMaxLogTimestamp_s] (1e10 s, the year 2286 as epoch seconds); at most kMaxLogBeams
+//   (100000) readings per scan and lines of at most 4 MiB; max ranges (PARAM
+//   robot_front_laser_max, ROBOTLASER1 max_range) in (0, kMaxLogRange_m] (1000 m); the laser
+//   offset |robot_frontlaser_offset| <= kMaxLaserOffset_m (10 m); a stated FLASER resolution
+//   in (0, 45] deg and ROBOTLASER1 angles within [-2 pi, 2 pi], the beams spanning at most a
+//   full turn. Fields that nothing computes with (velocities, accelerations, accuracy,
+//   safety distances, turn axis) must be finite.
 
 #include <cstddef>
 #include <filesystem>
@@ -57,6 +79,20 @@ inline constexpr double kDefaultFlaserMaxRange_m = 81.91;
 inline constexpr double kNativeMaxRange_m = 8.18;
 // How far an ipc timestamp may go back within one message stream before it is an error, seconds.
 inline constexpr double kLogTimeTolerance_s = 1.0;
+// Limits of the readers (see the list above).
+inline constexpr double kMaxLogCoordinate_m = 1e7;
+inline constexpr double kMaxLogAngle_rad = 1e6;
+inline constexpr double kMaxLogTimestamp_s = 1e10;
+inline constexpr std::size_t kMaxLogBeams = 100000;
+inline constexpr double kMaxLogRange_m = 1000.0;
+inline constexpr double kMaxLaserOffset_m = 10.0;
+inline constexpr double kMaxLaserResolution_deg = 45.0;
+// The laser-pose mounting rule (see above).
+inline constexpr double kMountingMinOffset_m = 0.005;
+inline constexpr double kMountingMinYaw_rad = 0.005;
+inline constexpr double kMountingTolerance_m = 0.01;
+inline constexpr double kMountingTolerance_rad = 0.01;
+inline constexpr std::size_t kMountingProbeScans = 100;
 // PARAM names the CARMEN reader interprets (the simulator writes the first two).
 inline constexpr const char* kParamFrontLaserMaxRange = "robot_front_laser_max";  // metres
 inline constexpr const char* kParamFrontLaserOffset = "robot_frontlaser_offset";  // metres, +x
@@ -78,6 +114,20 @@ struct LogReadStats {
   std::size_t readings = 0;            // beams over all scans
   std::size_t no_return_readings = 0;  // NaN, inf, <= 0 or >= max range (kept, not dropped)
   std::size_t lines = 0;               // lines read
+  // Time stamps (CARMEN): ipc stamps of exactly 0 ("not stamped"), and, read with
+  // LogReadOptions::ignore_timestamps, the stamps that went back by more than
+  // kLogTimeTolerance_s within their stream and the largest such step.
+  std::size_t zero_timestamps = 0;
+  std::size_t backward_timestamps = 0;
+  double max_backward_step_s = 0.0;
+};
+
+// How to read a log.
+struct LogReadOptions {
+  LogFormat format = LogFormat::kAuto;
+  // Take the records in file order and ignore their time stamps (published logs whose stamps
+  // are zero, garbage or go backwards; see the timestamp rule above).
+  bool ignore_timestamps = false;
 };
 
 class LogReader {
@@ -88,6 +138,8 @@ class LogReader {
   virtual const LogReadStats& stats() const = 0;
   virtual LogFormat format() const = 0;
   virtual const std::filesystem::path& path() const = 0;
+  // The 1-based line of the record Next() returned last (0 before the first).
+  virtual int line_number() const = 0;
 };
 
 // "auto", "carmen" or "dpslam-native".
@@ -100,6 +152,8 @@ LogFormat DetectLogFormat(const std::filesystem::path& path);
 // Opens a log for streaming. Throws InputError if the file is missing or not a log.
 std::unique_ptr<LogReader> OpenLog(const std::filesystem::path& path,
                                    LogFormat format = LogFormat::kAuto);
+std::unique_ptr<LogReader> OpenLog(const std::filesystem::path& path,
+                                   const LogReadOptions& options);
 
 // Reads records until the next laser scan; nullopt at the end of the log. Scans carry their
 // odometry (from the FLASER/ROBOTLASER1 line itself, or the preceding `Odometry` line).

@@ -24,10 +24,15 @@ struct LogSummary {
   double min_max_range_m = 0.0;  // the scans' max_range_m, smallest and largest
   double max_max_range_m = 0.0;
   std::size_t scans_with_odometry = 0;
+  // Where the scans' laser mounting comes from (log_io.hpp): scans per source, and the
+  // mounting of the first scan of each source.
+  std::map<MountingSource, std::size_t> scans_by_mounting;
+  std::map<MountingSource, Pose2> first_mounting;
   std::size_t true_poses = 0;  // TRUEPOS records
 
   // Earliest and latest ipc timestamps of ODOM, TRUEPOS and laser records (PARAM and stamps of
-  // exactly 0, "not stamped", left out). has_timestamps is false for native logs.
+  // exactly 0, "not stamped", left out). has_timestamps is false for native logs and logs read
+  // with ignore_timestamps (the stamps' problems are then in stats).
   bool has_timestamps = false;
   double first_timestamp_s = 0.0;
   double last_timestamp_s = 0.0;
@@ -56,7 +61,7 @@ const char* OdometrySourceName(LogSummary::OdometrySource source);
 // Reads the whole log at `path` once (streaming) and summarises it. `on_progress`, if set, is
 // called every few hundred records with the number of scans read so far. Throws InputError as
 // the readers do.
-LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format = LogFormat::kAuto,
+LogSummary SummarizeLog(const std::filesystem::path& path, const LogReadOptions& options = {},
                         const std::function<void(std::size_t scans)>& on_progress = {});
 
 }  // namespace dpslam

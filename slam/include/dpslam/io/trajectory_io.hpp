@@ -25,7 +25,8 @@ struct Relation {
 // TUM: `t x y z qx qy qz qw` per line, z = 0 and the yaw as a quaternion about z. `#` comments
 // and blank lines are skipped. The reader rejects (InputError with file:line:field) a wrong
 // number of fields, a non-number, a non-unit or non-planar quaternion, and timestamps that go
-// backwards.
+// backwards. Limits as for logs (log_io.hpp): t in [0, 1e10] s, |x|, |y|, |z| <= 1e7 m; for
+// relations also t1, t2 in [0, 1e10] s and |roll|, |pitch|, |yaw| <= 1e6 rad.
 Trajectory ReadTum(const std::filesystem::path& path);
 void WriteTum(std::ostream& out, const Trajectory& trajectory);
 

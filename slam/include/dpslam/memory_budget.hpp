@@ -1,0 +1,22 @@
+#pragma once
+// The memory budget: how many bytes a grid, an image or a world may take before the program
+// refuses it with a clear error instead of exhausting the machine (bad_alloc, the OOM killer).
+// Sizes are estimated from extents before anything is allocated.
+
+#include <cstdint>
+#include <string>
+
+namespace dpslam {
+
+// The default budget of the library's option structs: 4 GiB.
+inline constexpr std::uint64_t kDefaultMaxMemoryBytes = std::uint64_t{4} << 30;
+
+// The default budget of the tools: kDefaultMaxMemoryBytes, or three quarters of the process's
+// address-space limit (RLIMIT_AS, `ulimit -v`) when that is lower, so that a refusal comes
+// before the limit does.
+std::uint64_t DefaultMemoryBudget();
+
+// "1.5 GiB", "320 MiB", "12 KiB", "512 B".
+std::string FormatBytes(double bytes);
+
+}  // namespace dpslam
