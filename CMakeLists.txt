@@ -6,6 +6,7 @@ project(dpslam VERSION 0.1.0 LANGUAGES CXX)
 option(DPSLAM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DPSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DPSLAM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(DPSLAM_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; preset fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,6 +31,10 @@ add_subdirectory(slam)
 add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(tools)
+
+if(DPSLAM_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(DPSLAM_BUILD_TESTS)
   find_package(GTest REQUIRED)

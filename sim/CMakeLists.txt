@@ -7,6 +7,7 @@ add_library(dpslam_sim
   src/simulator.cpp
   src/version.cpp
   src/world.cpp
+  src/yaml_file.cpp
   src/yaml_reader.cpp
 )
 add_library(dpslam::sim ALIAS dpslam_sim)
@@ -15,7 +16,8 @@ target_include_directories(dpslam_sim
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dpslam_sim
   PUBLIC dpslam::slam
-  PRIVATE box2d::box2d yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
+  PUBLIC yaml-cpp
+  PRIVATE box2d::box2d opencv_core opencv_imgproc opencv_imgcodecs)
 # Bit-exact results across builds of the same compiler (STYLE.md, Box2D habits).
 target_compile_options(dpslam_sim PRIVATE -ffp-contract=off)
 dpslam_set_warnings(dpslam_sim)

@@ -13,8 +13,8 @@ dpslam_set_warnings(dpslam_report)
 # YAML -> SlamOptions (a library so that the tests can check it).
 add_library(dpslam_slam_config STATIC cli/slam_config.cpp)
 target_include_directories(dpslam_slam_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dpslam_slam_config PUBLIC dpslam::slam nlohmann_json::nlohmann_json
-                                         PRIVATE yaml-cpp)
+target_link_libraries(dpslam_slam_config PUBLIC dpslam::slam dpslam::sim
+                                                nlohmann_json::nlohmann_json)
 dpslam_set_warnings(dpslam_slam_config)
 
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -39,33 +38,23 @@ struct Raster {
 }  // namespace
 
 dpslam::OccupancyImage RasteriseWorld(const World& world, double resolution_m, Point2 start) {
-  const Bounds bounds = WorldBounds(world);
-  constexpr double kMarginM = 1.0;
+  const RasterGrid grid = WorldRasterGrid(world, resolution_m);
   Raster raster;
   raster.resolution_m = resolution_m;
-  raster.origin_x_m = std::floor((bounds.min_x - kMarginM) / resolution_m) * resolution_m;
-  raster.origin_y_m = std::floor((bounds.min_y - kMarginM) / resolution_m) * resolution_m;
-  const int cols = static_cast<int>(std::ceil((bounds.max_x + kMarginM - raster.origin_x_m) / resolution_m));
-  const int rows = static_cast<int>(std::ceil((bounds.max_y + kMarginM - raster.origin_y_m) / resolution_m));
+  raster.origin_x_m = grid.origin_x_m;
+  raster.origin_y_m = grid.origin_y_m;
+  const int cols = static_cast<int>(grid.cols);
+  const int rows = static_cast<int>(grid.rows);
   raster.image = cv::Mat(rows, cols, CV_8U, cv::Scalar(dpslam::OccupancyImage::kUnknown));
   const cv::Scalar occupied(dpslam::OccupancyImage::kOccupied);
 
   // Occupied pixels of an image layer, sampled at each raster cell's centre.
   if (world.image) {
-    const ImageLayer& layer = *world.image;
-    const cv::Mat grey = cv::imread(layer.file.string(), cv::IMREAD_GRAYSCALE);
-    if (!grey.empty()) {
-      for (int row = 0; row < rows; ++row) {
-        for (int col = 0; col < cols; ++col) {
-          const double x = raster.origin_x_m + (col + 0.5) * resolution_m;
-          const double y = raster.origin_y_m + (rows - row - 0.5) * resolution_m;
-          const int icol = static_cast<int>(std::floor((x - layer.origin.x) / layer.resolution_m));
-          const int irow = grey.rows - 1 - static_cast<int>(std::floor((y - layer.origin.y) / layer.resolution_m));
-          if (icol < 0 || irow < 0 || icol >= grey.cols || irow >= grey.rows) continue;
-          const double value = grey.at<std::uint8_t>(irow, icol);
-          const double occupancy = layer.negate ? value / 255.0 : (255.0 - value) / 255.0;
-          if (occupancy > layer.occupied_thresh) raster.image.at<std::uint8_t>(row, col) = 0;
-        }
+    for (int row = 0; row < rows; ++row) {
+      for (int col = 0; col < cols; ++col) {
+        const Point2 centre{raster.origin_x_m + (col + 0.5) * resolution_m,
+                            raster.origin_y_m + (rows - row - 0.5) * resolution_m};
+        if (world.image->Occupied(centre)) raster.image.at<std::uint8_t>(row, col) = 0;
       }
     }
   }

@@ -225,13 +225,7 @@ struct Simulator::Impl {
         if (route.closed) targets.push_back(first);
       }
     }
-    double command_end = 0.0;
-    for (const Command& c : scenario.commands) command_end += c.duration_s;
-    end_time_s = scenario.duration_s > 0.0 ? scenario.duration_s : command_end;
-    if (scenario.route && scenario.duration_s <= 0.0) {
-      // A robot that cannot reach a waypoint must not run forever.
-      end_time_s = 3.0 * ExpectedDuration(scenario) + 60.0;
-    }
+    end_time_s = TimeLimit(scenario);
   }
 
   Pose2 TruePose() const {

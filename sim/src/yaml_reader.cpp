@@ -2,32 +2,28 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <utility>
 
 #include "dpslam/error.hpp"
+#include "dpsim/world.hpp"
+#include "dpsim/yaml_file.hpp"
+#include "format.hpp"
 
 namespace dpsim::internal {
 namespace {
 
-int NodeLine(const YAML::Node& node) {
-  const YAML::Mark mark = node.Mark();
-  return mark.line >= 0 ? mark.line + 1 : 0;
+int NodeLine(const YAML::Node& node) { return YamlLine(node); }
+
+std::string CoordinateMessage() {
+  return "coordinates must lie within the allowed range [-" + FormatNumber(kMaxWorldCoordinate_m) +
+         ", " + FormatNumber(kMaxWorldCoordinate_m) +
+         "] m (the simulator works in single precision)";
 }
 
 }  // namespace
-
-YAML::Node LoadYamlFile(const std::string& file) {
-  if (!std::filesystem::is_regular_file(file)) {
-    throw dpslam::InputError(file, 0, "", "cannot open file");
-  }
-  try {
-    return YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw dpslam::InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                             "YAML syntax error: " + e.msg);
-  }
-}
 
 MapReader::MapReader(std::string file, YAML::Node node, std::string prefix)
     : file_(std::move(file)), node_(std::move(node)), prefix_(std::move(prefix)) {
@@ -52,10 +48,45 @@ void MapReader::AllowOnly(std::initializer_list<std::string_view> allowed) const
 bool MapReader::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
 std::string MapReader::Field(const std::string& key) const {
+  if (key.empty()) return prefix_;
   return prefix_.empty() ? key : prefix_ + "." + key;
 }
 
 int MapReader::line() const { return NodeLine(node_); }
+
+int MapReader::FieldLine(const std::string& dotted) const {
+  YAML::Node node = node_;
+  int line = this->line();
+  std::size_t begin = 0;
+  while (begin < dotted.size()) {
+    const std::size_t end = std::min(dotted.find('.', begin), dotted.size());
+    const std::string part = dotted.substr(begin, end - begin);
+    const std::string key = part.substr(0, part.find('['));
+    bool found = false;
+    if (node.IsMap()) {
+      for (const auto& entry : node) {
+        if (entry.first.IsScalar() && entry.first.Scalar() == key) {
+          line = NodeLine(entry.first);
+          node.reset(entry.second);
+          found = true;
+          break;
+        }
+      }
+    }
+    if (!found) break;
+    // "[i]": into item i of a list.
+    for (std::size_t open = part.find('['); open != std::string::npos;
+         open = part.find('[', open + 1)) {
+      const std::size_t index = std::strtoul(part.c_str() + open + 1, nullptr, 10);
+      if (!node.IsSequence() || index >= node.size()) return line;
+      const YAML::Node item = static_cast<const YAML::Node&>(node)[index];
+      node.reset(item);
+      if (NodeLine(node) > 0) line = NodeLine(node);
+    }
+    begin = end + 1;
+  }
+  return line;
+}
 
 int MapReader::Line(const std::string& key) const {
   for (const auto& entry : node_) {
@@ -65,10 +96,36 @@ int MapReader::Line(const std::string& key) const {
 }
 
 void MapReader::Fail(const std::string& key, const std::string& message) const {
-  throw dpslam::InputError(file_, Line(key), Field(key), message);
+  throw dpslam::InputError(file_, FieldLine(key), Field(key), message);
+}
+
+bool Range::Contains(double value) const {
+  const bool above = lo_open ? value > lo : value >= lo;
+  const bool below = hi_open ? value < hi : value <= hi;
+  return above && below;
+}
+
+std::string Range::Text() const {
+  std::string text = (lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) +
+                     (hi_open ? ")" : "]");
+  if (*unit != '\0') text += std::string(" ") + unit;
+  return text;
+}
+
+Range Range::Finite() {
+  return {-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
 }
 
 double MapReader::Double(const std::string& key, double fallback) const {
+  return Number(key, fallback, Range::Finite());
+}
+
+int MapReader::Int(const std::string& key, int fallback) const {
+  return static_cast<int>(Integer(key, fallback, std::numeric_limits<int>::min(),
+                                  std::numeric_limits<int>::max()));
+}
+
+double MapReader::Number(const std::string& key, double fallback, const Range& range) const {
   const YAML::Node value = node_[key];
   if (!value) return fallback;
   if (!value.IsScalar()) Fail(key, "must be a number");
@@ -78,37 +135,32 @@ double MapReader::Double(const std::string& key, double fallback) const {
   } catch (const YAML::Exception&) {
     Fail(key, "must be a number, not '" + value.Scalar() + "'");
   }
-  if (!std::isfinite(result)) Fail(key, "must be a finite number");
+  if (!std::isfinite(result)) Fail(key, "must be a finite number, not '" + value.Scalar() + "'");
+  if (!range.Contains(result)) {
+    Fail(key, value.Scalar() + " is outside the allowed range " + range.Text());
+  }
   return result;
 }
 
-double MapReader::PositiveDouble(const std::string& key, double fallback) const {
-  const double value = Double(key, fallback);
-  if (!(value > 0.0)) Fail(key, "must be greater than 0");
-  return value;
-}
-
-double MapReader::NonNegativeDouble(const std::string& key, double fallback) const {
-  const double value = Double(key, fallback);
-  if (value < 0.0) Fail(key, "must not be negative");
-  return value;
-}
-
-double MapReader::Probability(const std::string& key, double fallback) const {
-  const double value = Double(key, fallback);
-  if (value < 0.0 || value > 1.0) Fail(key, "must be between 0 and 1");
-  return value;
-}
-
-int MapReader::Int(const std::string& key, int fallback) const {
+long long MapReader::Integer(const std::string& key, long long fallback, long long lo,
+                             long long hi) const {
   const YAML::Node value = node_[key];
   if (!value) return fallback;
-  if (!value.IsScalar()) Fail(key, "must be an integer");
+  if (!value.IsScalar()) Fail(key, "must be a whole number");
+  double number = 0.0;
   try {
-    return value.as<int>();
+    number = value.as<double>();
   } catch (const YAML::Exception&) {
-    Fail(key, "must be an integer, not '" + value.Scalar() + "'");
+    Fail(key, "must be a whole number, not '" + value.Scalar() + "'");
   }
+  if (!std::isfinite(number) || number != std::floor(number)) {
+    Fail(key, "must be a whole number, not '" + value.Scalar() + "'");
+  }
+  if (number < static_cast<double>(lo) || number > static_cast<double>(hi)) {
+    Fail(key, value.Scalar() + " is outside the allowed range [" + std::to_string(lo) + ", " +
+                  std::to_string(hi) + "]");
+  }
+  return static_cast<long long>(number);
 }
 
 bool MapReader::Bool(const std::string& key, bool fallback) const {
@@ -148,6 +200,9 @@ std::vector<double> MapReader::Doubles(const std::string& key) const {
 dpslam::Point2 MapReader::Point(const std::string& key) const {
   const std::vector<double> xy = Doubles(key);
   if (xy.size() != 2) Fail(key, "must be a point [x, y]");
+  if (std::abs(xy[0]) > kMaxWorldCoordinate_m || std::abs(xy[1]) > kMaxWorldCoordinate_m) {
+    Fail(key, CoordinateMessage());
+  }
   return {xy[0], xy[1]};
 }
 
@@ -169,6 +224,10 @@ std::vector<dpslam::Point2> MapReader::Points(const std::string& key,
     }
     if (!std::isfinite(result.back().x) || !std::isfinite(result.back().y)) {
       throw dpslam::InputError(file_, item_line, Field(key), "points must be finite");
+    }
+    if (std::abs(result.back().x) > kMaxWorldCoordinate_m ||
+        std::abs(result.back().y) > kMaxWorldCoordinate_m) {
+      throw dpslam::InputError(file_, item_line, Field(key), CoordinateMessage());
     }
   }
   if (result.size() < min_count) {

@@ -33,4 +33,10 @@ std::string FormatBytes(double bytes) {
   return text;
 }
 
+MemoryBudgetError::MemoryBudgetError(const std::string& what, double need_bytes,
+                                     std::uint64_t budget_bytes)
+    : std::length_error(what + " would need " + FormatBytes(need_bytes) +
+                        ", above the memory budget of " +
+                        FormatBytes(static_cast<double>(budget_bytes)) + " (--max-memory)") {}
+
 }  // namespace dpslam

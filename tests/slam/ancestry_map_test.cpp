@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <string>
 #include <utility>
 
 namespace dpslam {
@@ -152,6 +153,27 @@ TEST(AncestryMapTest, RandomLineagesMatchMapCopiesAndLeaveNoLeaks) {
     EXPECT_EQ(map.NodeCount(), 0u);
     EXPECT_EQ(map.EntryCount(), 0u);
   }
+}
+
+TEST(AncestryMapTest, GrowthPastTheMemoryBudgetIsRefusedNotAttempted) {
+  // 64 MiB: a few hundred tiles near the origin fit; a cell 10^6 cells away would stretch the
+  // grid's extent to 10^12 cells (8 bytes each for the map images) and is refused before any
+  // allocation, leaving the map as it was.
+  AncestryMap map(1, 4.0, std::uint64_t{64} << 20);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 5, 5, 1.0, true);
+  map.Observe(0, 300, -200, 1.0, false);
+  EXPECT_THROW(map.Observe(0, 1000000, 1000000, 1.0, true), MemoryBudgetError);
+  try {
+    map.Observe(0, -1000000, 0, 1.0, true);
+  } catch (const MemoryBudgetError& e) {
+    EXPECT_NE(std::string(e.what()).find("above the memory budget of 64 MiB"), std::string::npos)
+        << e.what();
+  }
+  ASSERT_NE(map.View(0, 5, 5), nullptr);
+  EXPECT_EQ(*map.View(0, 5, 5), (CellStats{5.0, 1.0}));
+  EXPECT_EQ(map.CheckInvariants({root}), "");
 }
 
 }  // namespace

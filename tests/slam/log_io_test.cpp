@@ -647,6 +647,76 @@ TEST_F(LogIo, StreamsHaveTheirOwnClocks) {
   }
 }
 
+TEST_F(LogIo, IgnoredTimestampsGiveFileOrderAndTheirProblemsAreCounted) {
+  const fs::path path = Write("stamps.clf",
+                              "FLASER 1 1.0 0 0 0 0 0 0 100.0 h 100.0\n"
+                              "ODOM 0 0 0 0 0 0 0 h 0\n"
+                              "FLASER 1 1.0 0 0 0 0 0 0 50.0 h 50.0\n"
+                              "ODOM 0 0 0 0 0 0 3e-86 h 3e-86\n"
+                              "FLASER 1 1.0 0 0 0 0 0 0 20.0 h 20.0\n");
+  try {
+    ReadAll(path);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("--ignore-timestamps"), std::string::npos) << e.what();
+  }
+  LogReadOptions options;
+  options.ignore_timestamps = true;
+  auto reader = OpenLog(path, options);
+  std::vector<LogRecord> records;
+  while (auto record = reader->Next()) records.push_back(std::move(*record));
+  ASSERT_EQ(records.size(), 5u);
+  // Scans stamped by their index, other records by the index of the scan that follows.
+  const double expected[] = {0, 1, 1, 2, 2};
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const MessageStamp& stamp = std::visit([](const auto& r) { return r.stamp; }, records[i]);
+    EXPECT_EQ(stamp.ipc_timestamp_s, expected[i]) << i;
+    EXPECT_EQ(stamp.logger_timestamp_s, expected[i]) << i;
+    EXPECT_EQ(stamp.hostname, "h");
+  }
+  EXPECT_FALSE(std::get<LaserScan>(records[0]).has_timestamp);
+  EXPECT_EQ(reader->stats().zero_timestamps, 1u);
+  EXPECT_EQ(reader->stats().backward_timestamps, 2u);
+  EXPECT_EQ(reader->stats().max_backward_step_s, 50.0);
+}
+
+TEST_F(LogIo, NumbersOutsideTheLimitsAreLocatedErrorsWithTheRange) {
+  struct Case {
+    const char* text;
+    const char* field;
+    const char* range;
+  };
+  for (const Case c : {
+           Case{"ODOM 1e15 0 0 0 0 0 1 h 1\n", "x", "[-1e+07, 1e+07] m"},
+           Case{"ODOM 0 0 1e308 0 0 0 1 h 1\n", "theta", "[-1e+06, 1e+06] rad"},
+           Case{"ODOM 0 0 0 0 0 0 -1e308 h 1\n", "ipc_timestamp", "[0, 1e+10] s"},
+           Case{"TRUEPOS 0 0 0 0 0 0 1 h 2e10\n", "logger_timestamp", "[0, 1e+10] s"},
+           Case{"PARAM robot_frontlaser_offset 1e308 h 0\n", "robot_frontlaser_offset",
+                "[-10, 10] m"},
+           Case{"PARAM robot_front_laser_max 1e4 h 0\n", "robot_front_laser_max", "[0, 1000] m"},
+           Case{"PARAM laser_front_laser_resolution 90 h 0\n", "laser_front_laser_resolution",
+                "[0, 45] deg"},
+           Case{"FLASER 100001 0 0 0 0 0 0 1 h 1\n", "num_readings", "[0, 100000]"},
+           Case{"ROBOTLASER1 0 -1.5 3.1 0.7 1e9 0.01 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1 h 1\n",
+                "max_range", "[0, 1000] m"},
+           Case{"ROBOTLASER1 0 -1.5 3.1 1 80 0.01 0 9 1 1 1 1 1 1 1 1 1 0 0 0 0 0 0 0 0 0 0 0 0 0 "
+                "1 h 1\n",
+                "angular_res", "span more than a full turn"},
+       }) {
+    try {
+      auto reader = OpenLog(Write("limits.clf", c.text), LogFormat::kCarmen);
+      while (reader->Next()) {
+      }
+      ADD_FAILURE() << "no InputError for " << c.text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << c.text;
+      EXPECT_EQ(e.line(), 1) << c.text;
+      EXPECT_NE(std::string(e.what()).find(c.range), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(LogIo, LinesLongerThanTheBufferAreRead) {
   std::string line = "FLASER 100000";
   for (int i = 0; i < 100000; ++i) line += " 12.345";

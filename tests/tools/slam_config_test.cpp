@@ -54,5 +54,29 @@ TEST(SlamConfigTest, RejectsUnknownKeysBadTypesAndBadValues) {
   }
 }
 
+TEST(SlamConfigTest, LimitsAreCheckedWithTheLineOfTheKeyAndTheAllowedRange) {
+  ExpectError("laser:\n  sigma_m: 0.1\n  max_range_m: 1e308\n", 3, "laser.max_range_m");
+  ExpectError("filter:\n  seed: 3\n  particles: 1e12\n", 3, "filter.particles");
+  ExpectError("laser:\n\n  cells_per_m: 1e6\n", 3, "laser.cells_per_m");
+  ExpectError("filter:\n  particles: 2.5\n", 2, "filter.particles");
+  ExpectError("motion:\n  mean_d_d: .nan\n", 2, "motion.mean_d_d");
+  try {
+    ParseSlamConfigYaml("filter:\n  particles: 1e12\n", "bad.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is outside the allowed range [1, 100000]"),
+              std::string::npos)
+        << e.what();
+  }
+  // Counts may be written in exponent notation.
+  EXPECT_EQ(ParseSlamConfigYaml("filter:\n  particles: 1e3\n", "ok.yaml").filter.particles,
+            1000u);
+}
+
+TEST(SlamConfigTest, AKeyGivenTwiceIsAnError) {
+  ExpectError("filter:\n  particles: 5\n  particles: 6\n", 3, "filter.particles");
+  ExpectError("laser: {sigma_m: 1}\nlaser: {sigma_m: 2}\n", 2, "laser");
+}
+
 }  // namespace
 }  // namespace dpslam::cli

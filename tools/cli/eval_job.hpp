@@ -3,6 +3,7 @@
 // reads the inputs, computes every metric that applies and returns them as structs and as an
 // ordered list of (key, value) for metrics.json and the printed table.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -10,6 +11,8 @@
 
 #include "dpeval/map_metrics.hpp"
 #include "dpeval/trajectory_metrics.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/memory_budget.hpp"
 #include "dpslam/occupancy_image.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/html_report.hpp"
@@ -28,6 +31,11 @@ struct EvalJobOptions {
                                          // map; with truth, the walls seen (map recall)
   dpeval::LoopClosureOptions loop_closure;
   dpeval::MapMetricsOptions map_metrics;
+  // Score what can be scored instead of refusing an estimate or truth of fewer than two poses,
+  // no time overlap, no relation or scan within the estimate's time (warnings instead).
+  bool partial = false;
+  LogReadOptions log_read;  // how to read log_path (ignore_timestamps)
+  std::uint64_t max_memory_bytes = DefaultMemoryBudget();  // for the maps
 };
 
 struct EvalResult {
@@ -58,7 +66,12 @@ struct EvalResult {
   std::optional<double> Get(const std::string& key) const;
 };
 
-// Reads the inputs and computes the metrics. Keys present: the truth group (ate_*,
+// Every metric key RunEval can produce, in the order of metrics.json (the one list: a scenario's
+// `expect:` names are checked against it).
+const std::vector<std::string>& MetricNames();
+
+// Reads the inputs and computes the metrics. Inputs that cannot be scored (see
+// EvalJobOptions::partial) are an InputError naming the file. Keys present: the truth group (ate_*,
 // odometry_ate_*, loop_closure_*, drift_*, alignment_*, map_*) with a truth trajectory; the
 // relations_* keys with relations; map_* also with a truth map alone (identity alignment);
 // crispness_* with a log. Within a group a metric that cannot be computed is null. Throws

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 #include "dpslam/io/log_io.hpp"
 #include "dpslam/io/occupancy_image_io.hpp"
 #include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 
@@ -35,32 +37,80 @@ long PeakMemoryKb() {
   return usage.ru_maxrss;  // kilobytes on Linux
 }
 
-}  // namespace
-
-MapJobResult RunMapJob(const MapJobOptions& options) {
-  try {
-    options.slam.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError("options", 0, "", e.what());
+// The mounting the filter used, where it came from, and how many scans had each source.
+nlohmann::json MountingJson(const std::vector<LaserScan>& scans, const LaserModelOptions& laser) {
+  std::map<std::string, std::size_t> by_source;
+  for (const LaserScan& scan : scans) {
+    ++by_source[laser.mounting_from_log && scan.StatesMounting() ? MountingSourceName(scan.mounting)
+                                                                 : "config"];
   }
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double cpu_start = CpuSeconds();
+  const LaserScan& first = scans.front();
+  const Pose2 mounting = LaserMounting(first, laser);
+  return {{"source", laser.mounting_from_log && first.StatesMounting()
+                         ? MountingSourceName(first.mounting)
+                         : "config"},
+          {"x_m", mounting.x},
+          {"y_m", mounting.y},
+          {"yaw_rad", mounting.theta},
+          {"scans_by_source", by_source}};
+}
 
-  auto reader = OpenLog(options.log_path);
-  DpSlam filter(options.slam);
+// A map for a log whose scans observed no cell: one unknown pixel at the origin.
+OccupancyImage UnknownMap(const LaserModelOptions& laser) {
+  OccupancyImage map;
+  map.width = map.height = 1;
+  map.pixels = {OccupancyImage::kUnknown};
+  map.resolution_m = 1.0 / laser.cells_per_m;
+  return map;
+}
+
+// Feeds the log's scans to the filter and keeps them for the outputs, within the budget.
+std::vector<LaserScan> FeedScans(const MapJobOptions& options, DpSlam& filter,
+                                 MapJobResult& result) {
+  auto reader = OpenLog(options.log_path, options.log_read);
   std::vector<LaserScan> scans;
-  MapJobResult result;
+  double kept_bytes = 0.0;
   ProgressLine progress("map", options.max_scans, options.quiet);
   while (options.max_scans == 0 || scans.size() < options.max_scans) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;
-    result.no_return_readings += scan->CountNoReturn();
-    filter.ProcessScan(*scan);
+    kept_bytes += static_cast<double>(sizeof(LaserScan) +
+                                      8 * (scan->ranges_m.size() + scan->remissions.size()));
+    try {
+      if (kept_bytes > static_cast<double>(options.max_memory_bytes)) {
+        throw MemoryBudgetError("the scans kept for the outputs", kept_bytes,
+                                options.max_memory_bytes);
+      }
+      result.no_return_readings += scan->CountNoReturn();
+      filter.ProcessScan(*scan);
+    } catch (const MemoryBudgetError& e) {
+      throw InputError(options.log_path.string(), reader->line_number(), "",
+                       "scan " + std::to_string(scans.size()) + ": " + e.what());
+    }
     scans.push_back(std::move(*scan));
     progress.Update(scans.size());
   }
   progress.Finish();
   if (scans.empty()) throw InputError(options.log_path.string(), 0, "", "the log has no scans");
+  return scans;
+}
+
+}  // namespace
+
+MapJobResult RunMapJob(const MapJobOptions& options) {
+  SlamOptions slam = options.slam;
+  slam.filter.max_memory_bytes = options.max_memory_bytes;
+  try {
+    slam.Validate();
+  } catch (const OptionError& e) {
+    throw InputError("options", 0, e.field(), e.message());
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = CpuSeconds();
+
+  DpSlam filter(slam);
+  MapJobResult result;
+  const std::vector<LaserScan> scans = FeedScans(options, filter, result);
   result.scans = scans.size();
   result.iterations = filter.Statistics().size();
 
@@ -100,7 +150,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   }
 
   // Map.
-  const OccupancyImage map = filter.BestMap();
+  OccupancyImage map = filter.BestMap();
+  if (map.pixels.empty()) map = UnknownMap(slam.laser);
   result.map_yaml = options.output_dir / "map.yaml";
   WriteOccupancyImage(map, options.output_dir / "map.pgm", result.map_yaml);
   report::WriteMapPng(map, {report::MapOverlay{poses, {220, 30, 30}, 1}},
@@ -126,8 +177,11 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["version"] = DPSLAM_VERSION;
   json["log"] = options.log_path.string();
   json["mode"] = "flat";
-  json["config"] = SlamOptionsToJson(options.slam);
-  json["config"]["filter"]["samples_resolved"] = options.slam.filter.Samples();
+  json["config"] = SlamOptionsToJson(slam);
+  json["config"]["filter"]["samples_resolved"] = slam.filter.Samples();
+  json["max_memory_bytes"] = options.max_memory_bytes;
+  json["ignore_timestamps"] = options.log_read.ignore_timestamps;
+  json["laser_mounting"] = MountingJson(scans, slam.laser);
   json["max_scans"] = options.max_scans;
   json["wall_s"] = result.wall_s;
   json["cpu_s"] = result.cpu_s;

@@ -5,17 +5,24 @@
 // trajectory.clf (FLASER lines with both pose triples set to the estimate) and run.json.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "dpslam/filter/slam_options.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/memory_budget.hpp"
 
 namespace dpslam::cli {
 
 struct MapJobOptions {
   std::filesystem::path log_path;
   std::filesystem::path output_dir;
+  LogReadOptions log_read;  // ignore_timestamps
+  // The memory budget (--max-memory): the filter's grid and cache (SlamOptions'
+  // filter.max_memory_bytes is set from it) and the scans kept for the outputs.
+  std::uint64_t max_memory_bytes = DefaultMemoryBudget();
   SlamOptions slam;
   std::size_t max_scans = 0;  // 0 = all scans
   bool quiet = false;         // no progress line
@@ -34,7 +41,9 @@ struct MapJobResult {
   std::filesystem::path run_json;
 };
 
-// Runs the job. Throws dpslam::InputError for an unreadable log or bad options.
+// Runs the job. Throws dpslam::InputError for an unreadable log, bad options, or a map that
+// would outgrow the memory budget (naming the log line of the scan). A log whose scans observe
+// nothing (0 beams) gives a 1 x 1 map of unknown.
 MapJobResult RunMapJob(const MapJobOptions& options);
 
 }  // namespace dpslam::cli

@@ -2,13 +2,23 @@
 
 #include <cmath>
 
+#include "cli/eval_job.hpp"
 #include "cli/progress.hpp"
 
 namespace dpslam::cli {
 
-SimulateResult RunSimulateJob(const SimulateJob& job) {
+dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
+                                     std::uint64_t max_memory_bytes) {
+  dpsim::ScenarioLoadOptions options;
+  options.known_metrics = MetricNames();
+  options.max_memory_bytes = max_memory_bytes;
+  return dpsim::LoadScenario(path, options);
+}
+
+SimulateResult RunSimulateJob(const SimulateJob& job, const dpsim::Scenario* loaded) {
   SimulateResult result;
-  result.scenario = dpsim::LoadScenario(job.scenario_path);
+  result.scenario =
+      loaded != nullptr ? *loaded : LoadScenarioForTools(job.scenario_path, job.max_memory_bytes);
   result.seed = job.seed.value_or(result.scenario.seed);
   const double expected_s = dpsim::ExpectedDuration(result.scenario);
   ProgressLine progress("simulate (s)", static_cast<std::size_t>(std::ceil(expected_s)), job.quiet);

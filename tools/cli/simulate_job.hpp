@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "dpsim/simulation_output.hpp"
+#include "dpslam/memory_budget.hpp"
 
 namespace dpslam::cli {
 
@@ -15,7 +16,13 @@ struct SimulateJob {
   std::filesystem::path out_dir;
   std::optional<std::uint64_t> seed;  // overrides the scenario's seed
   bool quiet = false;                 // no progress line
+  std::uint64_t max_memory_bytes = dpslam::DefaultMemoryBudget();  // --max-memory
 };
+
+// Loads a scenario for the tools: its world within `max_memory_bytes`, and `expect:` names
+// checked against the metrics that eval produces.
+dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
+                                     std::uint64_t max_memory_bytes);
 
 struct SimulateResult {
   dpsim::Scenario scenario;
@@ -24,7 +31,8 @@ struct SimulateResult {
 };
 
 // Runs the job, showing a progress line (simulated seconds) on a terminal unless quiet. Throws
-// dpslam::InputError for a bad scenario or world.
-SimulateResult RunSimulateJob(const SimulateJob& job);
+// dpslam::InputError for a bad scenario or world. `loaded`, when given, is the scenario at
+// job.scenario_path already loaded (by LoadScenarioForTools).
+SimulateResult RunSimulateJob(const SimulateJob& job, const dpsim::Scenario* loaded = nullptr);
 
 }  // namespace dpslam::cli

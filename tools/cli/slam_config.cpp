@@ -2,13 +2,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
+#include <map>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "dpsim/yaml_file.hpp"
 #include "dpslam/error.hpp"
 
 namespace dpslam::cli {
@@ -22,6 +25,28 @@ struct Field {
   std::function<nlohmann::json(const SlamOptions&)> to_json;
 };
 
+// A count written as 12, 1e3 or 2.0; a fraction, a negative or a non-number is refused (the
+// range is Validate's).
+std::uint64_t ParseCount(const YAML::Node& node) {
+  try {
+    const auto value = node.as<long long>();
+    if (value < 0) throw std::invalid_argument("must not be negative");
+    return static_cast<std::uint64_t>(value);
+  } catch (const YAML::Exception&) {
+  }
+  double value = 0.0;
+  try {
+    value = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument("must be a whole number, not '" + node.Scalar() + "'");
+  }
+  if (!(value >= 0.0) || value != std::floor(value)) {
+    throw std::invalid_argument("must be a whole number, not '" + node.Scalar() + "'");
+  }
+  if (value > 1e18) throw std::invalid_argument(node.Scalar() + " is far outside the allowed range");
+  return static_cast<std::uint64_t>(value);
+}
+
 template <class Section, class T>
 Field MakeField(const char* section_name, const char* key, Section SlamOptions::*section,
                 T Section::*member) {
@@ -29,12 +54,21 @@ Field MakeField(const char* section_name, const char* key, Section SlamOptions::
   field.section = section_name;
   field.key = key;
   field.parse = [section, member](SlamOptions& options, const YAML::Node& node) {
+    if (!node.IsScalar()) throw std::invalid_argument("must be a single value, not a list or map");
     if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
-      const auto value = node.as<long long>();
-      if (value < 0) throw std::invalid_argument("must not be negative");
-      (options.*section).*member = static_cast<T>(value);
+      (options.*section).*member = static_cast<T>(ParseCount(node));
+    } else if constexpr (std::is_same_v<T, bool>) {
+      try {
+        (options.*section).*member = node.as<bool>();
+      } catch (const YAML::Exception&) {
+        throw std::invalid_argument("must be true or false, not '" + node.Scalar() + "'");
+      }
     } else {
-      (options.*section).*member = node.as<T>();
+      try {
+        (options.*section).*member = node.as<T>();
+      } catch (const YAML::Exception&) {
+        throw std::invalid_argument("must be a number, not '" + node.Scalar() + "'");
+      }
     }
   };
   field.to_json = [section, member](const SlamOptions& options) {
@@ -105,30 +139,26 @@ const std::vector<Field>& Fields() {
   return kFields;
 }
 
-int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
-
 }  // namespace
 
-SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
+SlamOptions ParseSlamConfigNode(const YAML::Node& root, const std::string& source_name,
                                 SlamOptions base) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", e.msg);
+  if (!root || root.IsNull()) return base;
+  if (!root.IsMap()) {
+    throw InputError(source_name, dpsim::YamlLine(root), "", "expected a map of sections");
   }
-  if (root.IsNull()) return base;
-  if (!root.IsMap()) throw InputError(source_name, LineOf(root), "", "expected a mapping");
+  std::map<std::string, int> key_lines;  // "laser.sigma_m" -> its line
   for (const auto& section : root) {
     const auto section_name = section.first.as<std::string>();
     bool known_section = false;
     for (const Field& f : Fields()) known_section = known_section || f.section == section_name;
     if (!known_section) {
-      throw InputError(source_name, LineOf(section.first), section_name,
+      throw InputError(source_name, dpsim::YamlLine(section.first), section_name,
                        "unknown section (expected laser, motion or filter)");
     }
     if (!section.second.IsMap()) {
-      throw InputError(source_name, LineOf(section.second), section_name, "expected a mapping");
+      throw InputError(source_name, dpsim::YamlLine(section.first), section_name,
+                       "expected a map of keys");
     }
     for (const auto& entry : section.second) {
       const auto key = entry.first.as<std::string>();
@@ -137,30 +167,44 @@ SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string&
         if (f.section == section_name && f.key == key) field = &f;
       }
       const std::string name = section_name + "." + key;
-      if (field == nullptr) throw InputError(source_name, LineOf(entry.first), name, "unknown key");
+      const int line = dpsim::YamlLine(entry.first);
+      if (field == nullptr) throw InputError(source_name, line, name, "unknown key");
+      key_lines[name] = line;
       try {
         field->parse(base, entry.second);
-      } catch (const YAML::Exception&) {
-        throw InputError(source_name, LineOf(entry.second), name, "value has the wrong type");
       } catch (const std::invalid_argument& e) {
-        throw InputError(source_name, LineOf(entry.second), name, e.what());
+        throw InputError(source_name, line, name, e.what());
       }
     }
   }
   try {
     base.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(source_name, 0, "", e.what());
+  } catch (const OptionError& e) {
+    const auto line = key_lines.find(e.field());
+    throw InputError(source_name, line == key_lines.end() ? 0 : line->second, e.field(),
+                     e.message());
   }
   return base;
 }
 
+SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
+                                SlamOptions base) {
+  return ParseSlamConfigNode(dpsim::ParseYaml(yaml_text, source_name), source_name,
+                             std::move(base));
+}
+
 SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), 0, "", "cannot open the config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseSlamConfigYaml(text.str(), path.string(), std::move(base));
+  return ParseSlamConfigNode(dpsim::LoadYamlFile(path), path.string(), std::move(base));
+}
+
+SlamOptions ScenarioSlamOptions(const dpsim::Scenario& scenario, SlamOptions base) {
+  if (scenario.source.empty()) {
+    return ParseSlamConfigYaml(scenario.slam_config_yaml, "the scenario's slam block",
+                               std::move(base));
+  }
+  // Read again from the file, so that errors name the scenario file's own lines.
+  return ParseSlamConfigNode(dpsim::LoadYamlFile(scenario.source)["slam"],
+                             scenario.source.string(), std::move(base));
 }
 
 nlohmann::json SlamOptionsToJson(const SlamOptions& options) {

@@ -6,24 +6,37 @@
 //   filter: {particles: 50, samples: 500, culling_passes: 9, cull_threshold: 13, seed: 1, ...}
 //
 // Every key of dpslam::SlamOptions is accepted under its section with the member's name;
-// unknown sections or keys, and values of the wrong type, throw dpslam::InputError naming the
-// file, line and key. Keys not given keep the value of `base`.
+// unknown sections or keys, keys given twice, values of the wrong type and values outside the
+// options' limits (slam_options.hpp) throw dpslam::InputError naming the file, the line of the
+// key and the key. Counts may be written as 12, 1e3 or 2.0. Keys not given keep the value of
+// `base`.
 
 #include <filesystem>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include <nlohmann/json.hpp>
 
+#include "dpsim/scenario.hpp"
 #include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam::cli {
+
+// Parses a node whose marks are lines of `source_name` over `base`, then validates the result.
+SlamOptions ParseSlamConfigNode(const YAML::Node& root, const std::string& source_name,
+                                SlamOptions base = {});
 
 // Parses `yaml_text` (named `source_name` in errors) over `base`, then validates the result.
 SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
                                 SlamOptions base = {});
 
-// Reads and parses a YAML file (see ParseSlamConfigYaml).
+// Reads and parses a YAML file (see ParseSlamConfigYaml; dpsim::LoadYamlFile's checks).
 SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base = {});
+
+// The options of a scenario's `slam:` block over `base`, with errors at the scenario file's
+// own lines.
+SlamOptions ScenarioSlamOptions(const dpsim::Scenario& scenario, SlamOptions base = {});
 
 // The options as JSON, with the same section and key names as the YAML.
 nlohmann::json SlamOptionsToJson(const SlamOptions& options);

@@ -50,6 +50,11 @@ VerbMain AddEvalVerb(CLI::App& app) {
   command->add_option("--events", *events_path,
                       "the simulator's events.csv, marked on the error plot of --report");
   command->add_flag("--quiet", *quiet, "print no table");
+  command->add_flag("--partial", options->partial,
+                    "score what can be scored instead of refusing inputs that cannot be scored "
+                    "(fewer than two poses, no time overlap): warnings instead of exit 1");
+  command->add_flag("--ignore-timestamps", options->log_read.ignore_timestamps,
+                    "read --log in file order regardless of its time stamps (as map did)");
   return [options, json_path, quiet, report_dir, events_path]() {
     if (!events_path->empty() && report_dir->empty()) {
       fmt::print(stderr, "dpslam eval: --events needs --report\n");

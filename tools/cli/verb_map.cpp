@@ -8,6 +8,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
+#include "cli/memory_option.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/error.hpp"
@@ -20,8 +21,10 @@ VerbMain AddMapVerb(CLI::App& app) {
     std::string output;
     std::string config;
     FilterOverrides overrides;
+    MemoryOption memory;
     bool flat = false;
     bool quiet = false;
+    bool ignore_timestamps = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = app.add_subcommand(
@@ -36,6 +39,10 @@ VerbMain AddMapVerb(CLI::App& app) {
   args->overrides.AddTo(*command, "--seed");
   command->add_flag("--flat", args->flat, "flat DP-SLAM (the only mode built so far)");
   command->add_flag("-q,--quiet", args->quiet, "no progress line");
+  args->memory.AddTo(*command);
+  command->add_flag("--ignore-timestamps", args->ignore_timestamps,
+                    "read the log in file order regardless of its time stamps (zero, garbage or "
+                    "going backwards); scans are then stamped with their index");
   return [args] {
     MapJobOptions job;
     job.log_path = args->log;
@@ -44,6 +51,8 @@ VerbMain AddMapVerb(CLI::App& app) {
     args->overrides.ApplyTo(job.slam.filter);
     if (args->overrides.max_scans) job.max_scans = *args->overrides.max_scans;
     job.quiet = args->quiet;
+    job.max_memory_bytes = args->memory.Bytes();
+    job.log_read.ignore_timestamps = args->ignore_timestamps;
     const MapJobResult result = RunMapJob(job);
     if (!args->quiet) {
       fmt::print("dpslam map: {} scans ({} processed), {:.1f} ms per processed scan (p95 {:.1f}), "

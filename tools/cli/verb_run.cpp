@@ -21,6 +21,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
+#include "cli/memory_option.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -64,6 +65,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     std::string output;
     std::optional<std::uint64_t> seed;
     FilterOverrides overrides;
+    MemoryOption memory;
     bool quiet = false;
   };
   auto args = std::make_shared<Args>();
@@ -76,8 +78,15 @@ VerbMain AddRunVerb(CLI::App& app) {
   command->add_option("--seed", args->seed, "simulation seed (overrides the scenario's)");
   args->overrides.AddTo(*command, "--slam-seed");
   command->add_flag("-q,--quiet", args->quiet, "no progress lines and no summary");
+  args->memory.AddTo(*command);
   return [args] {
     const std::filesystem::path dir = args->output;
+    // Every input is checked before anything runs: the scenario, its world, its expect: names
+    // and its slam: block.
+    const std::uint64_t budget = args->memory.Bytes();
+    const dpsim::Scenario loaded = LoadScenarioForTools(args->scenario, budget);
+    MapJobOptions map;
+    map.slam = ScenarioSlamOptions(loaded);
     std::filesystem::create_directories(dir);
 
     SimulateJob simulate;
@@ -85,15 +94,13 @@ VerbMain AddRunVerb(CLI::App& app) {
     simulate.out_dir = dir;
     simulate.seed = args->seed;
     simulate.quiet = args->quiet;
-    const SimulateResult simulated = RunSimulateJob(simulate);
+    simulate.max_memory_bytes = budget;
+    const SimulateResult simulated = RunSimulateJob(simulate, &loaded);
     const dpsim::Scenario& scenario = simulated.scenario;
 
-    MapJobOptions map;
     map.log_path = dir / "log.clf";
     map.output_dir = dir;
-    map.slam = ParseSlamConfigYaml(scenario.slam_config_yaml,
-                                   scenario.source.empty() ? args->scenario
-                                                           : scenario.source.string());
+    map.max_memory_bytes = budget;
     args->overrides.ApplyTo(map.slam.filter);
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
@@ -107,6 +114,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     eval.map_path = mapped.map_yaml;
     eval.truth_map_path = dir / "world.yaml";
     eval.log_path = dir / "log.clf";  // map recall counts the walls the laser truly saw
+    eval.max_memory_bytes = budget;
     const EvalResult result = RunEval(eval);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);

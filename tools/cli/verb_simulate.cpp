@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/exit_codes.hpp"
+#include "cli/memory_option.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/verbs.hpp"
 
@@ -22,8 +23,11 @@ VerbMain AddSimulateVerb(CLI::App& app) {
   CLI::Option* seed_option =
       command->add_option("--seed", *seed, "Random seed (default: the scenario's seed)");
   command->add_flag("-q,--quiet", job->quiet, "No progress line and no summary");
-  return [job, seed, seed_option] {
+  auto memory = std::make_shared<MemoryOption>();
+  memory->AddTo(*command);
+  return [job, seed, seed_option, memory] {
     if (seed_option->count() > 0) job->seed = *seed;
+    job->max_memory_bytes = memory->Bytes();
     const SimulateResult result = RunSimulateJob(*job);
     if (!result.summary.route_completed) {
       fmt::print(stderr, "warning: {}: the robot did not finish its route in {:.0f} s (stuck?)\n",

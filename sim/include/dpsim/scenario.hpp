@@ -24,6 +24,27 @@
 //             start_time_s: 0}]
 //   slam: {...}      # kept as YAML text for the tools (SlamOptions)
 //   expect: {...}    # metric name -> bound (see IsLowerBound)
+//
+// Limits (a value outside is an error naming the file, the line of the key, the key and the
+// allowed range; see also scenarios/README.md):
+//   physics_step_s [0.0001, 0.05] s; map_resolution_m [0.005, 1] m; duration_s [0, 1e5] s;
+//   start x, y within the world's bounds and not in an image world's wall, theta_deg
+//   [-3600, 3600]; robot: wheel_base_m (0, 10], wheel_radius_m (0, 5], radius_m (0, 10],
+//   max_speed_mps (0, 20], max_accel_mps2 (0, 1e6], max_turn_rate_radps (0, 100],
+//   max_turn_accel_radps2 (0, 1e6] (1e6: no limit), laser_offset_m [0, radius_m); odometry: rate_hz (0, 200],
+//   *_error (-0.5, 0.5), ticks_per_rev [1, 1e7], noise [0, 1]; laser: beams [2, 10000],
+//   fov_deg (0, 360], max_range_m (0, 1000], rate_hz (0, 100], range_sigma_m [0, 10],
+//   spurious_rate and dropout_rate [0, 1]; route: 2 to 10000 waypoints, laps [1, 10000],
+//   speed_mps (0, robot.max_speed_mps], tolerance_m (0, 100]; commands: at most 100000, v
+//   [-20, 20] m/s, w [-100, 100] rad/s, duration_s (0, 1e5]; events: at most 100000, time_s
+//   [0, 1e5], wheel_slip duration_s (0, 3600] and magnitude [0, 1], bump magnitude [0, 10] m,
+//   direction_deg and turn_deg [-3600, 3600], encoder_spike magnitude whole ticks within
+//   +-1e6, corrupted_scan magnitude [0, 1]; event_rates [0, 100] per metre; people: at most
+//   1000, speed_mps (0, 20], radius_m (0, 10], start_time_s [0, 1e5]; expect: finite bounds on
+//   metrics that eval produces. The run as a whole: its TimeLimit at most kMaxSimTime_s, at
+//   most kMaxPhysicsSteps physics steps, kMaxLoggedReadings laser readings and
+//   kMaxOdometryReadings odometry readings, and a ground-truth raster (world.pgm) within the
+//   memory budget (kRasterBytesPerPixel per pixel). Path coordinates as world coordinates.
 
 #include <cstdint>
 #include <filesystem>
@@ -35,6 +56,11 @@
 #include "dpsim/world.hpp"
 
 namespace dpsim {
+
+inline constexpr double kMaxSimTime_s = 1e5;
+inline constexpr double kMaxPhysicsSteps = 2e7;
+inline constexpr double kMaxLoggedReadings = 2e8;
+inline constexpr double kMaxOdometryReadings = 2e7;
 
 // The differential-drive robot. The controller and the odometry use these nominal values; the
 // true wheels differ by the odometry errors below.
@@ -159,12 +185,23 @@ struct Scenario {
 // True when `metric` in an `expect:` block is a lower bound (see Scenario::expect).
 bool IsLowerBound(const std::string& metric);
 
-// Loads and validates a scenario and its world. Throws dpslam::InputError naming the file, line
-// and key (for example "s.yaml:7: laser.beams: must be at least 2").
-Scenario LoadScenario(const std::filesystem::path& path);
+// How to load a scenario.
+struct ScenarioLoadOptions {
+  // The metric names an `expect:` bound may name (with or without a `_min` / `_max` suffix);
+  // empty: not checked.
+  std::vector<std::string> known_metrics;
+  // For the world's image and the ground-truth raster (see the limits above).
+  std::uint64_t max_memory_bytes = dpslam::kDefaultMaxMemoryBytes;
+};
 
-// Checks a scenario built in code; throws InputError naming the field.
-void ValidateScenario(const Scenario& scenario);
+// Loads and validates a scenario and its world. Throws dpslam::InputError naming the file, line
+// and key (for example "s.yaml:7: laser.beams: 1 is outside the allowed range [2, 10000]").
+Scenario LoadScenario(const std::filesystem::path& path, const ScenarioLoadOptions& options = {});
+
+// Checks a scenario against the limits above; throws InputError naming the field (dotted, with
+// list indexes: "events[2].magnitude").
+void ValidateScenario(const Scenario& scenario,
+                      std::uint64_t max_memory_bytes = dpslam::kDefaultMaxMemoryBytes);
 
 // The robot's start pose: `start`, else the first waypoint facing the second, else the origin.
 Pose2 StartPose(const Scenario& scenario);
@@ -176,6 +213,11 @@ std::string ScenarioToYaml(const Scenario& scenario, std::uint64_t seed);
 // The simulated time the scenario should take in seconds: duration_s if set, else the command
 // durations, else an estimate from the route length and speed (for progress displays).
 double ExpectedDuration(const Scenario& scenario);
+
+// When the simulator stops at the latest, seconds: duration_s if set, else the commands' total,
+// else, for a route, 3 x ExpectedDuration + 60 s (a robot that cannot reach a waypoint must not
+// run forever).
+double TimeLimit(const Scenario& scenario);
 
 const char* EventKindName(EventKind kind);
 

@@ -18,15 +18,35 @@
 //
 // Every wall is two-sided for the robot and visible to the laser from both sides (the Box2D
 // layer uses two-sided edge shapes, never one-sided chains). Boxes and circles are solid.
+//
+// Limits (a value outside is an error naming file, line, key and the allowed range; see also
+// worlds/README.md): coordinates within +-kMaxWorldCoordinate_m (2000 m: Box2D works in single
+// precision); wall segments, door lengths, box sides and circle radii at least
+// kMinWorldFeature_m (5 mm); box angles within +-3600 deg; image resolution in [0.001, 10] m
+// per pixel, the image a PGM or PNG whose pixels fit the memory budget (kImageBytesPerPixel
+// each); at most kMaxWorldSegments wall segments in all, image outlines included.
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "dpslam/memory_budget.hpp"
 #include "dpslam/pose.hpp"
 
 namespace dpsim {
+
+inline constexpr double kMaxWorldCoordinate_m = 2000.0;
+inline constexpr double kMinWorldFeature_m = 0.005;
+inline constexpr std::size_t kMaxWorldSegments = 1'000'000;
+// Memory estimates for the budget checks: bytes per pixel of an image layer while its outlines
+// are found, per pixel of the ground-truth raster (the raster, its copy, and the map metrics'
+// distance transforms over it), and per wall segment (Box2D's shape, fixture and proxy).
+inline constexpr double kImageBytesPerPixel = 8.0;
+inline constexpr double kRasterBytesPerPixel = 16.0;
+inline constexpr double kSegmentBytes = 512.0;
 
 using dpslam::Point2;
 using dpslam::Pose2;
@@ -68,6 +88,13 @@ struct ImageLayer {
   Point2 origin;
   double occupied_thresh = 0.65;  // occupancy = (255 - v) / 255 (negate 0) above this is a wall
   bool negate = false;
+  // The walls: width x height pixels, row-major with row 0 at the top, 1 where occupied.
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> occupied;
+
+  // True when world point `p` lies in an occupied pixel.
+  bool Occupied(Point2 p) const;
 };
 
 struct World {
@@ -93,14 +120,27 @@ struct Bounds {
 };
 
 // Loads a world file. Throws dpslam::InputError naming the file, line and key for a missing or
-// malformed file, an unknown key, a bad value, or an image that cannot be read.
-World LoadWorld(const std::filesystem::path& path);
+// malformed file, an unknown key, a value outside its limits, or an image that cannot be read
+// or whose pixels or outlines would take more than `max_memory_bytes`.
+World LoadWorld(const std::filesystem::path& path,
+                std::uint64_t max_memory_bytes = dpslam::kDefaultMaxMemoryBytes);
 
 // Every wall surface as segments: walls, closed doors and image outlines (not boxes or circles).
 std::vector<Segment> WallSegments(const World& world);
 
 // The bounds of everything in the world; all zero for an empty world.
 Bounds WorldBounds(const World& world);
+
+// The ground-truth raster of `world` at `resolution_m` (RasteriseWorld): the world's bounds plus
+// a 1 m margin, origin on the resolution grid. Sides are computed in doubles, so that a caller
+// can refuse a raster before anything is allocated.
+struct RasterGrid {
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
+  double cols = 0.0;
+  double rows = 0.0;
+};
+RasterGrid WorldRasterGrid(const World& world, double resolution_m);
 
 // The corners of a box, counter-clockwise.
 std::vector<Point2> BoxCorners(const BoxObstacle& box);

@@ -4,6 +4,7 @@
 // Sizes are estimated from extents before anything is allocated.
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace dpslam {
@@ -18,5 +19,11 @@ std::uint64_t DefaultMemoryBudget();
 
 // "1.5 GiB", "320 MiB", "12 KiB", "512 B".
 std::string FormatBytes(double bytes);
+
+// Thrown by a structure that would grow past its budget; what() says what, how much, the budget.
+class MemoryBudgetError : public std::length_error {
+ public:
+  MemoryBudgetError(const std::string& what, double need_bytes, std::uint64_t budget_bytes);
+};
 
 }  // namespace dpslam

@@ -19,15 +19,23 @@ struct AncestryMap::Scratch {
   tbb::enumerable_thread_specific<std::vector<std::int32_t>> per_thread;
 };
 
-AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells)
+AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells,
+                         std::uint64_t max_bytes)
     : row_width_(std::max<std::size_t>(1, max_particles)),
       prior_distance_cells_(prior_distance_cells),
+      max_bytes_(max_bytes),
       chunks_(new std::atomic<std::int32_t*>[kMaxChunks]),
       scratch_(std::make_unique<Scratch>()) {
   for (std::size_t i = 0; i < kMaxChunks; ++i) chunks_[i].store(nullptr);
 }
 
 AncestryMap::~AncestryMap() = default;
+
+void AncestryMap::Charge(double bytes, const char* what) const {
+  const double total = static_cast<double>(charged_bytes_.load(std::memory_order_relaxed)) + bytes;
+  if (total > static_cast<double>(max_bytes_)) throw MemoryBudgetError(what, total, max_bytes_);
+  charged_bytes_.fetch_add(static_cast<std::uint64_t>(bytes), std::memory_order_relaxed);
+}
 
 // --- Grid ----------------------------------------------------------------------------------
 
@@ -42,6 +50,10 @@ AncestryMap::Cell& AncestryMap::CellAt(int cx, int cy) {
     int y0 = tiles_h_ == 0 ? gy - kMargin : std::min(tile_y0_, gy - kMargin);
     int x1 = tiles_w_ == 0 ? gx + kMargin + 1 : std::max(tile_x0_ + tiles_w_, gx + kMargin + 1);
     int y1 = tiles_h_ == 0 ? gy + kMargin + 1 : std::max(tile_y0_ + tiles_h_, gy + kMargin + 1);
+    const double tile_cells = kTileSize * kTileSize;
+    Charge((static_cast<double>(x1 - x0) * (y1 - y0) - static_cast<double>(tiles_w_) * tiles_h_) *
+               tile_cells * kBytesPerExtentCell,
+           "the map's extent (with its images)");
     std::vector<std::unique_ptr<Tile>> grown(static_cast<std::size_t>(x1 - x0) * (y1 - y0));
     for (int ty = 0; ty < tiles_h_; ++ty) {
       for (int tx = 0; tx < tiles_w_; ++tx) {
@@ -56,7 +68,10 @@ AncestryMap::Cell& AncestryMap::CellAt(int cx, int cy) {
     tiles_h_ = y1 - y0;
   }
   auto& tile = tiles_[static_cast<std::size_t>(gy - tile_y0_) * tiles_w_ + (gx - tile_x0_)];
-  if (!tile) tile = std::make_unique<Tile>();
+  if (!tile) {
+    Charge(sizeof(Tile), "the map's grid");
+    tile = std::make_unique<Tile>();
+  }
   return tile->cells[(cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1))];
 }
 
@@ -255,6 +270,8 @@ std::int32_t* AncestryMap::RowPointer(std::uint32_t row) const {
     std::lock_guard<std::mutex> lock(chunk_mutex_);
     base = chunks_[chunk].load(std::memory_order_acquire);
     if (base == nullptr) {
+      Charge(static_cast<double>(kRowsPerChunk * row_width_ * sizeof(std::int32_t)),
+             "the observation cache");
       chunk_storage_.emplace_back(new std::int32_t[kRowsPerChunk * row_width_]);
       base = chunk_storage_.back().get();
       chunks_[chunk].store(base, std::memory_order_release);

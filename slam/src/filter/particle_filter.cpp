@@ -23,7 +23,8 @@ DpSlam::DpSlam(const SlamOptions& options)
     : options_((options.Validate(), options)),
       model_(options.laser),
       map_(std::make_unique<AncestryMap>(options.filter.particles,
-                                         options.laser.prior_distance_cells)),
+                                         options.laser.prior_distance_cells,
+                                         options.filter.max_memory_bytes)),
       parallel_(std::make_unique<Parallel>(options.filter.threads)),
       gate_(options.filter),
       collapse_(options.filter) {}

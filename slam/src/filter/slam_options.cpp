@@ -1,76 +1,92 @@
 #include "dpslam/filter/slam_options.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <stdexcept>
+#include <numbers>
 #include <string>
 
 namespace dpslam {
 namespace {
 
-void Require(bool ok, const char* field, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string(field) + ": " + what);
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// The shortest text that reads back as `value`.
+std::string Text(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
 }
-void RequirePositive(double value, const char* field) {
-  Require(std::isfinite(value) && value > 0.0, field, "must be a positive number");
+
+// `value` must be finite and in [lo, hi], or (lo, hi] when `open_lo`.
+void RequireIn(double value, const char* field, double lo, double hi, bool open_lo = false) {
+  const bool ok = std::isfinite(value) && (open_lo ? value > lo : value >= lo) && value <= hi;
+  if (!ok) {
+    throw OptionError(field, Text(value) + " is outside the allowed range " +
+                                 (open_lo ? "(" : "[") + Text(lo) + ", " + Text(hi) + "]");
+  }
 }
-void RequireNonNegative(double value, const char* field) {
-  Require(std::isfinite(value) && value >= 0.0, field, "must be a non-negative number");
-}
-void RequireFinite(double value, const char* field) {
-  Require(std::isfinite(value), field, "must be a finite number");
+
+void RequireCount(std::size_t value, const char* field, std::size_t lo, std::size_t hi) {
+  if (value < lo || value > hi) {
+    throw OptionError(field, std::to_string(value) + " is outside the allowed range [" +
+                                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
 }
 
 }  // namespace
 
 void LaserModelOptions::Validate() const {
-  RequirePositive(cells_per_m, "laser.cells_per_m");
-  RequirePositive(sigma_m, "laser.sigma_m");
-  RequirePositive(max_range_m, "laser.max_range_m");
-  RequirePositive(prior_stop_distance_m, "laser.prior_stop_distance_m");
-  RequirePositive(prior_distance_cells, "laser.prior_distance_cells");
-  RequireNonNegative(trace_past_cells, "laser.trace_past_cells");
-  RequirePositive(error_cutoff_cells, "laser.error_cutoff_cells");
-  RequirePositive(floor_exponent, "laser.floor_exponent");
-  RequireNonNegative(cheap_before_cells, "laser.cheap_before_cells");
-  RequireNonNegative(cheap_after_cells, "laser.cheap_after_cells");
-  Require(max_beams > 0, "laser.max_beams", "must be at least 1");
-  Require(beam_stride > 0, "laser.beam_stride", "must be at least 1");
-  RequireFinite(laser_x_m, "laser.laser_x_m");
-  RequireFinite(laser_y_m, "laser.laser_y_m");
-  RequireFinite(laser_yaw_rad, "laser.laser_yaw_rad");
+  RequireIn(cells_per_m, "laser.cells_per_m", 1.0, 1000.0);
+  RequireIn(sigma_m, "laser.sigma_m", 0.0, 10.0, true);
+  RequireIn(max_range_m, "laser.max_range_m", 0.0, 200.0, true);
+  RequireIn(prior_stop_distance_m, "laser.prior_stop_distance_m", 0.0, 1e4, true);
+  RequireIn(prior_distance_cells, "laser.prior_distance_cells", 0.0, 1e4, true);
+  RequireIn(trace_past_cells, "laser.trace_past_cells", 0.0, 1000.0);
+  RequireIn(error_cutoff_cells, "laser.error_cutoff_cells", 0.0, 1000.0, true);
+  RequireIn(floor_exponent, "laser.floor_exponent", 0.0, 1e4, true);
+  RequireIn(cheap_before_cells, "laser.cheap_before_cells", 0.0, 1000.0);
+  RequireIn(cheap_after_cells, "laser.cheap_after_cells", 0.0, 1000.0);
+  RequireCount(max_beams, "laser.max_beams", 1, 100000);
+  RequireCount(beam_stride, "laser.beam_stride", 1, 100000);
+  RequireIn(laser_x_m, "laser.laser_x_m", -10.0, 10.0);
+  RequireIn(laser_y_m, "laser.laser_y_m", -10.0, 10.0);
+  RequireIn(laser_yaw_rad, "laser.laser_yaw_rad", -kTwoPi, kTwoPi);
 }
 
 void MotionModelOptions::Validate() const {
   const double means[] = {mean_c_d, mean_c_t, mean_d_d, mean_d_t, mean_t_d, mean_t_t};
   const char* mean_names[] = {"motion.mean_c_d", "motion.mean_c_t", "motion.mean_d_d",
                               "motion.mean_d_t", "motion.mean_t_d", "motion.mean_t_t"};
-  for (int i = 0; i < 6; ++i) RequireFinite(means[i], mean_names[i]);
+  for (int i = 0; i < 6; ++i) RequireIn(means[i], mean_names[i], -1000.0, 1000.0);
   const double sigmas[] = {sigma_c_d, sigma_c_t, sigma_d_d, sigma_d_t, sigma_t_d, sigma_t_t};
   const char* sigma_names[] = {"motion.sigma_c_d", "motion.sigma_c_t", "motion.sigma_d_d",
                                "motion.sigma_d_t", "motion.sigma_t_d", "motion.sigma_t_t"};
-  for (int i = 0; i < 6; ++i) RequireNonNegative(sigmas[i], sigma_names[i]);
-  RequireNonNegative(min_sigma_c_cells, "motion.min_sigma_c_cells");
-  RequireNonNegative(min_sigma_d_cells, "motion.min_sigma_d_cells");
-  RequireNonNegative(min_sigma_t_rad, "motion.min_sigma_t_rad");
-  Require(std::isfinite(outlier_share) && outlier_share >= 0.0 && outlier_share <= 1.0,
-          "motion.outlier_share", "must be a number in [0, 1]");
-  RequireNonNegative(outlier_sigma_c_cells, "motion.outlier_sigma_c_cells");
-  RequireNonNegative(outlier_sigma_d_cells, "motion.outlier_sigma_d_cells");
-  RequireNonNegative(outlier_sigma_t_rad, "motion.outlier_sigma_t_rad");
+  for (int i = 0; i < 6; ++i) RequireIn(sigmas[i], sigma_names[i], 0.0, 1000.0);
+  RequireIn(min_sigma_c_cells, "motion.min_sigma_c_cells", 0.0, 1000.0);
+  RequireIn(min_sigma_d_cells, "motion.min_sigma_d_cells", 0.0, 1000.0);
+  RequireIn(min_sigma_t_rad, "motion.min_sigma_t_rad", 0.0, kTwoPi);
+  RequireIn(outlier_share, "motion.outlier_share", 0.0, 1.0);
+  RequireIn(outlier_sigma_c_cells, "motion.outlier_sigma_c_cells", 0.0, 1000.0);
+  RequireIn(outlier_sigma_d_cells, "motion.outlier_sigma_d_cells", 0.0, 1000.0);
+  RequireIn(outlier_sigma_t_rad, "motion.outlier_sigma_t_rad", 0.0, kTwoPi);
 }
 
 void FilterOptions::Validate() const {
-  Require(particles > 0, "filter.particles", "must be at least 1");
-  Require(particles <= 1000000, "filter.particles", "must be at most 1000000");
-  Require(samples == 0 || samples >= particles, "filter.samples",
-          "must be 0 (= 10 particles) or at least the number of particles");
-  Require(culling_passes > 0, "filter.culling_passes", "must be at least 1");
-  RequirePositive(cull_threshold, "filter.cull_threshold");
-  RequireNonNegative(gate_distance_m, "filter.gate_distance_m");
-  RequireNonNegative(gate_angle_rad, "filter.gate_angle_rad");
-  RequireNonNegative(recovery_drop, "filter.recovery_drop");
-  Require(recovery_window > 0, "filter.recovery_window", "must be at least 1");
-  Require(recovery_factor > 0, "filter.recovery_factor", "must be at least 1");
+  RequireCount(particles, "filter.particles", 1, 100000);
+  if (samples != 0) RequireCount(samples, "filter.samples", particles, 1000000);
+  RequireCount(culling_passes, "filter.culling_passes", 1, 1000);
+  RequireIn(cull_threshold, "filter.cull_threshold", 0.0, 1e6, true);
+  RequireCount(threads, "filter.threads", 0, 1024);
+  RequireIn(gate_distance_m, "filter.gate_distance_m", 0.0, 100.0);
+  RequireIn(gate_angle_rad, "filter.gate_angle_rad", 0.0, kTwoPi);
+  RequireIn(recovery_drop, "filter.recovery_drop", 0.0, 1e9);
+  RequireCount(recovery_window, "filter.recovery_window", 1, 1000000);
+  RequireCount(recovery_factor, "filter.recovery_factor", 1, 100);
+  if (max_memory_bytes < (std::uint64_t{1} << 20) || max_memory_bytes > (std::uint64_t{1} << 40)) {
+    throw OptionError("filter.max_memory_bytes",
+                      FormatBytes(static_cast<double>(max_memory_bytes)) +
+                          " is outside the allowed range [1 MiB, 1 TiB]");
+  }
 }
 
 void SlamOptions::Validate() const {

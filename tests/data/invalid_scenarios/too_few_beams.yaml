@@ -1,4 +1,4 @@
-# expect: laser.beams: must be at least 2
+# expect: laser.beams: 1 is outside the allowed range [2, 10000] beams
 # line: 4
 world: ../../../worlds/tiny_room.yaml
 laser: {beams: 1}

@@ -1,4 +1,4 @@
-# expect: circles[0].radius_m: must be greater than 0
+# expect: circles[0].radius_m: -0.5 is outside the allowed range [0.005, 2000] m
 # line: 5
 circles:
   - center: [1, 1]

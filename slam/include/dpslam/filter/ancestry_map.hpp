@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "dpslam/filter/penetration_model.hpp"
+#include "dpslam/memory_budget.hpp"
 #include "dpslam/pose.hpp"
 
 namespace dpslam {
@@ -37,7 +38,11 @@ class AncestryMap {
 
   // `max_particles` bounds the particles of any epoch (the width of a cache row);
   // `prior_distance_cells` is the distance a lineage's first entry for a cell starts with.
-  AncestryMap(std::size_t max_particles, double prior_distance_cells);
+  // Growing the grid's extent, its tiles or the cache rows past `max_bytes` throws
+  // MemoryBudgetError (the extent is charged kBytesPerExtentCell a cell for the map images).
+  AncestryMap(std::size_t max_particles, double prior_distance_cells,
+              std::uint64_t max_bytes = kDefaultMaxMemoryBytes);
+  static constexpr double kBytesPerExtentCell = 8.0;
   ~AncestryMap();
   AncestryMap(const AncestryMap&) = delete;
   AncestryMap& operator=(const AncestryMap&) = delete;
@@ -137,8 +142,12 @@ class AncestryMap {
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
 
+  void Charge(double bytes, const char* what) const;  // MemoryBudgetError past max_bytes_
+
   std::size_t row_width_;
   double prior_distance_cells_;
+  std::uint64_t max_bytes_;
+  mutable std::atomic<std::uint64_t> charged_bytes_{0};
 
   // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.
   std::vector<std::unique_ptr<Tile>> tiles_;

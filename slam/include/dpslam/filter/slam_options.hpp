@@ -9,8 +9,39 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "dpslam/memory_budget.hpp"
 
 namespace dpslam {
+
+// What Validate throws: the option's dotted name ("laser.cells_per_m") and what is wrong;
+// what() reads "laser.cells_per_m: ...".
+class OptionError : public std::invalid_argument {
+ public:
+  OptionError(std::string field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(std::move(field)), message_(message) {}
+  const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string field_;
+  std::string message_;
+};
+
+// Limits of the options (Validate; in the units of each name):
+//   laser: cells_per_m [1, 1000]; sigma_m (0, 10]; max_range_m (0, 200]; prior_stop_distance_m
+//   (0, 1e4]; prior_distance_cells (0, 1e4]; trace_past_cells [0, 1000]; error_cutoff_cells
+//   (0, 1000]; floor_exponent (0, 1e4]; cheap_before_cells and cheap_after_cells [0, 1000];
+//   max_beams and beam_stride [1, 100000]; laser_x_m, laser_y_m [-10, 10]; laser_yaw_rad
+//   [-2 pi, 2 pi].
+//   motion: means within +-1000; sigmas, min_sigma_*_cells and outlier_sigma_*_cells
+//   [0, 1000]; min_sigma_t_rad and outlier_sigma_t_rad [0, 2 pi]; outlier_share [0, 1].
+//   filter: particles [1, 100000]; samples 0 or [particles, 1000000]; culling_passes [1, 1000];
+//   cull_threshold (0, 1e6]; threads [0, 1024]; gate_distance_m [0, 100]; gate_angle_rad
+//   [0, 2 pi]; recovery_drop [0, 1e9]; recovery_window [1, 1e6]; recovery_factor [1, 100];
+//   max_memory_bytes [1 MiB, 1 TiB].
 
 // The laser penetration model and the grid (DESIGN.md section 5, "Map cells").
 struct LaserModelOptions {
@@ -42,7 +73,7 @@ struct LaserModelOptions {
   double laser_y_m = 0.0;             // laser position left of the pivot
   double laser_yaw_rad = 0.0;         // laser heading relative to the robot
 
-  // Throws std::invalid_argument naming the field when an option cannot be used.
+  // Throws OptionError naming the field when an option is outside its limits (above).
   void Validate() const;
 };
 
@@ -91,6 +122,8 @@ struct FilterOptions {
   double recovery_drop = 0.0;
   std::size_t recovery_window = 20;
   std::size_t recovery_factor = 4;
+  // The memory the filter's grid and cache may take (AncestryMap); past it, MemoryBudgetError.
+  std::uint64_t max_memory_bytes = kDefaultMaxMemoryBytes;
 
   std::size_t Samples() const { return samples == 0 ? 10 * particles : samples; }
   void Validate() const;

@@ -1,0 +1,28 @@
+#pragma once
+// Reading YAML input (worlds, scenarios, SLAM configs, map_server YAML) strictly: yaml-cpp
+// accepts a key given twice in one map and keeps the first; here that is an error, as are
+// syntax errors, files that are not regular, files over kMaxYamlBytes and node trees nested
+// deeper than kMaxYamlDepth or holding more than kMaxYamlNodes nodes (aliases included).
+// Errors are dpslam::InputError naming the file and the 1-based line.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+namespace dpsim {
+
+inline constexpr int kMaxYamlDepth = 64;
+inline constexpr std::size_t kMaxYamlNodes = 2'000'000;
+
+// Parses `text`, named `source` in errors.
+YAML::Node ParseYaml(const std::string& text, const std::string& source);
+
+// Reads and parses a YAML file (dpslam::ReadSmallFile with kMaxYamlBytes).
+YAML::Node LoadYamlFile(const std::filesystem::path& path);
+
+// The 1-based line of a node, 0 when unknown.
+int YamlLine(const YAML::Node& node);
+
+}  // namespace dpsim
