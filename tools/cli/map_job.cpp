@@ -16,7 +16,7 @@
 #include "dpslam/error.hpp"
 #include "dpslam/io/log_io.hpp"
 #include "dpslam/io/occupancy_image_io.hpp"
-#include "dpslam/filter/particle_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
@@ -65,7 +65,7 @@ OccupancyImage UnknownMap(const LaserModelOptions& laser) {
 }
 
 // Feeds the log's scans to the filter and keeps them for the outputs, within the budget.
-std::vector<LaserScan> FeedScans(const MapJobOptions& options, DpSlam& filter,
+std::vector<LaserScan> FeedScans(const MapJobOptions& options, FlatFilter& filter,
                                  MapJobResult& result) {
   auto reader = OpenLog(options.log_path, options.log_read);
   std::vector<LaserScan> scans;
@@ -108,7 +108,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = CpuSeconds();
 
-  DpSlam filter(slam);
+  FlatFilter filter(slam);
   MapJobResult result;
   const std::vector<LaserScan> scans = FeedScans(options, filter, result);
   result.scans = scans.size();

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "cli/command_line.hpp"
 #include "dpslam/memory_budget.hpp"
 
 namespace dpslam::cli {
@@ -55,8 +56,9 @@ struct MemoryOption {
   void AddTo(CLI::App& command) {
     command
         .add_option("--max-memory", text,
-                    "memory budget for grids, images and worlds, e.g. 2G or 512M (default: 4 GiB, "
-                    "or 3/4 of ulimit -v when lower)")
+                    WithDefault("memory budget for grids, images and worlds, e.g. 2G or 512M",
+                                "4G, or 3/4 of ulimit -v when lower"))
+        ->type_name("SIZE")
         ->check([](const std::string& value) {
           return ParseByteSize(value) ? std::string()
                                       : "expected a size in [1M, 1T] such as 2G or 512M";

@@ -1,6 +1,7 @@
 #include "cli/simulate_job.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "cli/eval_job.hpp"
 #include "cli/progress.hpp"
@@ -15,17 +16,19 @@ dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
   return dpsim::LoadScenario(path, options);
 }
 
-SimulateResult RunSimulateJob(const SimulateJob& job, const dpsim::Scenario* loaded) {
+SimulateResult RunSimulateJob(const SimulateJob& job) {
+  return RunSimulateJob(job, LoadScenarioForTools(job.scenario_path, job.max_memory_bytes));
+}
+
+SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario) {
   SimulateResult result;
-  result.scenario =
-      loaded != nullptr ? *loaded : LoadScenarioForTools(job.scenario_path, job.max_memory_bytes);
+  result.scenario = std::move(scenario);
   result.seed = job.seed.value_or(result.scenario.seed);
   const double expected_s = dpsim::ExpectedDuration(result.scenario);
   ProgressLine progress("simulate (s)", static_cast<std::size_t>(std::ceil(expected_s)), job.quiet);
   result.summary = dpsim::WriteSimulation(
-      result.scenario, result.seed, job.out_dir, [&](double done_s, double) {
-        progress.Update(static_cast<std::size_t>(done_s));
-      });
+      result.scenario, result.seed, job.out_dir,
+      [&](double done_s, double) { progress.Update(static_cast<std::size_t>(done_s)); });
   progress.Finish();
   return result;
 }

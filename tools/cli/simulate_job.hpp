@@ -31,8 +31,9 @@ struct SimulateResult {
 };
 
 // Runs the job, showing a progress line (simulated seconds) on a terminal unless quiet. Throws
-// dpslam::InputError for a bad scenario or world. `loaded`, when given, is the scenario at
-// job.scenario_path already loaded (by LoadScenarioForTools).
-SimulateResult RunSimulateJob(const SimulateJob& job, const dpsim::Scenario* loaded = nullptr);
+// dpslam::InputError for a bad scenario or world.
+SimulateResult RunSimulateJob(const SimulateJob& job);
+// The same with the scenario of job.scenario_path already loaded (by LoadScenarioForTools).
+SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario);
 
 }  // namespace dpslam::cli
