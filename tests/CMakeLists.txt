@@ -134,3 +134,13 @@ dpslam_add_test(cli_convention_test
   SOURCES tools/cli_convention_test.cpp)
 target_compile_definitions(cli_convention_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(cli_convention_test dpslam)
+
+# The hostile input suite (issue 13): tests/hostile/cases.tsv and tests/data/hostile, written by
+# tests/hostile/make_cases.py; each case runs the dpslam binary under a 1 GiB address-space limit
+# and a 60 s liveness limit.
+dpslam_add_test(hostile_test
+  SOURCES hostile/hostile_test.cpp
+  LABELS unit hostile)
+target_compile_definitions(hostile_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>"
+  DPSLAM_HOSTILE_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases.tsv")
+add_dependencies(hostile_test dpslam)

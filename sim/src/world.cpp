@@ -1,5 +1,8 @@
 #include "dpsim/world.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -25,6 +28,27 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr int kMaxImageSide = 1'000'000;
 
 std::string Bytes(double bytes) { return dpslam::FormatBytes(bytes); }
+
+// Sends stderr (file descriptor 2) to /dev/null while it lives.
+class QuietStderr {
+ public:
+  QuietStderr() : saved_(::dup(2)) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_;
+};
 
 // Refuses an image of `cols` x `rows` pixels that does not fit the budget.
 void CheckImageSize(double cols, double rows, std::uint64_t budget, const MapReader& reader) {
@@ -75,10 +99,14 @@ cv::Mat ReadGreyImage(const std::filesystem::path& file, std::uint64_t budget,
   CheckImageSize(big_endian(16), big_endian(20), budget, reader);
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   cv::Mat grey;
-  try {
-    grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-    grey = cv::Mat();
+  {
+    // libpng reports damaged data on stderr itself; the error below says it instead.
+    const QuietStderr quiet;
+    try {
+      grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+    } catch (const cv::Exception&) {
+      grey = cv::Mat();
+    }
   }
   if (grey.empty()) {
     reader.Fail("file", "cannot read image '" + file.string() + "': the PNG data is damaged");

@@ -40,8 +40,9 @@ class Checker {
           }
           Check(entry.second, depth + 1, path.empty() ? key : path + "." + key);
         } else {
-          Check(entry.first, depth + 1, path);
-          Check(entry.second, depth + 1, path);
+          // A list, a map or nothing as a key (`? [a]: 1`, `? : 1`): no reader can mean it.
+          throw dpslam::InputError(source_, YamlLine(entry.first), path,
+                                   "a key must be a plain name, not a list, a map or empty");
         }
       }
     }

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include "dpslam/error.hpp"
 
 namespace dpslam::cli {
@@ -76,6 +80,33 @@ TEST(SlamConfigTest, LimitsAreCheckedWithTheLineOfTheKeyAndTheAllowedRange) {
 TEST(SlamConfigTest, AKeyGivenTwiceIsAnError) {
   ExpectError("filter:\n  particles: 5\n  particles: 6\n", 3, "filter.particles");
   ExpectError("laser: {sigma_m: 1}\nlaser: {sigma_m: 2}\n", 2, "laser");
+}
+
+// tests/data/invalid_configs: one file per failure mode (fuzzer findings among them); the
+// first line reads `# expect: TEXT`, the second may read `# line: N`.
+TEST(SlamConfigTest, InvalidConfigFixturesGiveTheirMessages) {
+  const std::filesystem::path dir = std::filesystem::path(DPSLAM_TEST_DATA_DIR) / "invalid_configs";
+  std::size_t fixtures = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(entry.path());
+    std::string expect;
+    std::string line;
+    std::getline(in, expect);
+    std::getline(in, line);
+    ASSERT_EQ(expect.rfind("# expect: ", 0), 0u) << entry.path();
+    expect = expect.substr(10);
+    const int expected_line = line.rfind("# line: ", 0) == 0 ? std::stoi(line.substr(8)) : -1;
+    ++fixtures;
+    try {
+      LoadSlamConfig(entry.path());
+      ADD_FAILURE() << entry.path() << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+      EXPECT_EQ(e.file(), entry.path().string());
+      if (expected_line >= 0) EXPECT_EQ(e.line(), expected_line) << e.what();
+    }
+  }
+  EXPECT_GE(fixtures, 1u);
 }
 
 }  // namespace

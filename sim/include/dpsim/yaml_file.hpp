@@ -1,6 +1,7 @@
 #pragma once
 // Reading YAML input (worlds, scenarios, SLAM configs, map_server YAML) strictly: yaml-cpp
-// accepts a key given twice in one map and keeps the first; here that is an error, as are
+// accepts a key given twice in one map and keeps the first; here that is an error, as are keys
+// that are not plain scalars (a list, a map, nothing),
 // syntax errors, files that are not regular, files over kMaxYamlBytes and node trees nested
 // deeper than kMaxYamlDepth or holding more than kMaxYamlNodes nodes (aliases included).
 // Errors are dpslam::InputError naming the file and the 1-based line.

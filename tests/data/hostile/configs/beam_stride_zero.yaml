@@ -1,0 +1,1 @@
+laser: {beam_stride: 0}

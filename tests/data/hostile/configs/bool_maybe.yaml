@@ -1,0 +1,1 @@
+laser: {mounting_from_log: maybe}

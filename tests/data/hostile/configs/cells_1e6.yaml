@@ -1,0 +1,2 @@
+laser:
+  cells_per_m: 1e6

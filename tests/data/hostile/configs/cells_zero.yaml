@@ -1,0 +1,1 @@
+laser: {cells_per_m: 0}

@@ -1,0 +1,3 @@
+filter:
+  particles: 5
+  particles: 6

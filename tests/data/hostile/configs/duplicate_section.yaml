@@ -1,0 +1,2 @@
+laser: {sigma_m: 1}
+laser: {sigma_m: 2}

@@ -1,0 +1,1 @@
+filter: {gate_angle_rad: -1}

@@ -1,0 +1,1 @@
+laser: {laser_x_m: 1e308}

@@ -1,0 +1,2 @@
+laser:
+  max_range_m: 1e308

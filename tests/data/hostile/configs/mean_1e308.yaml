@@ -1,0 +1,1 @@
+motion: {mean_d_d: 1e308}

@@ -1,0 +1,1 @@
+motion: {outlier_share: 2}

@@ -1,0 +1,2 @@
+filter:
+  particles: 1e12

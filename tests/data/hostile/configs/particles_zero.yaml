@@ -1,0 +1,1 @@
+filter: {particles: 0}

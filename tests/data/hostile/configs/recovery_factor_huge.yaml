@@ -1,0 +1,1 @@
+filter: {recovery_factor: 1e9}

@@ -1,0 +1,1 @@
+filter: {particles: 10, samples: 5}

@@ -1,0 +1,1 @@
+laser: {sigma_m: .inf}

@@ -1,0 +1,1 @@
+motion: {sigma_c_d: -1}

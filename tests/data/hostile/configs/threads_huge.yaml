@@ -1,0 +1,1 @@
+filter: {threads: 1e9}

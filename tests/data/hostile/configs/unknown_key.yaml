@@ -1,0 +1,2 @@
+laser:
+  sigma: 1

@@ -1,0 +1,1 @@
+lasers: {sigma_m: 1}

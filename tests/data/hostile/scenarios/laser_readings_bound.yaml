@@ -1,0 +1,5 @@
+world: ../../../../worlds/tiny_room.yaml
+start: [1.0, 1.0, 0]
+commands: [{v: 0.3, w: 0.0, duration_s: 1}]
+duration_s: 90000
+laser: {rate_hz: 100, beams: 10000}

@@ -1,0 +1,5 @@
+world: ../../../../worlds/tiny_room.yaml
+start: [1.0, 1.0, 0]
+commands: [{v: 0.3, w: 0.0, duration_s: 1}]
+physics_step_s: 0.0001
+duration_s: 5000

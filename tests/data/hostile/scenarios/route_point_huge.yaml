@@ -1,0 +1,2 @@
+world: ../../../../worlds/tiny_room.yaml
+route: {waypoints: [[1, 1], [1e308, 1]]}

@@ -1,0 +1,2 @@
+world: ../../../../worlds/tiny_room.yaml
+route: {waypoints: [[1, 1], [3, 1]], speed_mps: 0}

@@ -1,0 +1,7 @@
+world: ../../../../worlds/tiny_room.yaml
+start: [1.0, 1.0, 0]
+commands: [{v: 0.3, w: 0.0, duration_s: 1}]
+slam:
+  filter:
+    particles: 5
+    particles: 6

@@ -1,0 +1,3 @@
+world: ../../../../worlds/tiny_room.yaml
+robot:
+	radius_m: 0.3

@@ -1,0 +1,3 @@
+world: ../worlds/box_size_three.yaml
+start: [1.0, 1.0, 0]
+commands: [{v: 0.3, w: 0.0, duration_s: 1}]

@@ -1,0 +1,3 @@
+walls:
+  - polygon: [[0, 0], [5, 0], [5, 4], [0, 4]]
+boxes: [{center: [2, 2], size: [1e308, 1]}]

@@ -1,0 +1,3 @@
+walls:
+  - polygon: [[0, 0], [5, 0], [5, 4], [0, 4]]
+doors: [{from: [2, 2], to: [2, 3], open: ajar}]

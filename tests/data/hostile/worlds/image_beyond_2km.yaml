@@ -1,0 +1,1 @@
+image: {file: room.pgm, resolution_m: 10, origin: [1500, 0]}

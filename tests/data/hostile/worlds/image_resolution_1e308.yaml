@@ -1,0 +1,1 @@
+image: {file: room.pgm, resolution_m: 1e308, origin: [0, 0]}

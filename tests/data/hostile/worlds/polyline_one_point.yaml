@@ -1,0 +1,2 @@
+walls:
+  - polyline: [[0, 0]]
