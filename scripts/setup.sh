@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for dpslam and builds it:
-#   scripts/setup.sh [PRESET]     PRESET is release (default), debug or asan
+#   scripts/setup.sh [PRESET]     PRESET is release (default), debug, asan or fuzz (clang; builds
+#                                 only the libFuzzer harnesses, tests/fuzz)
 # Installs the Debian packages that are missing (with apt-get as root, or through sudo),
 # configures the CMake preset if needed and builds it. Safe to run again: it only does what is
 # missing. Nothing is downloaded but Debian packages.
@@ -15,6 +16,10 @@ packages=(
   libgtest-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev libtbb-dev nlohmann-json3-dev
   libfmt-dev zlib1g-dev
 )
+
+if [ "$preset" = fuzz ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for package in "${packages[@]}"; do
@@ -41,4 +46,8 @@ fi
 if [ ! -f "build/${preset}/build.ninja" ]; then
   cmake --preset "$preset" >/dev/null
 fi
-cmake --build --preset "$preset"
+if [ "$preset" = fuzz ]; then
+  cmake --build --preset fuzz --target all_fuzzers
+else
+  cmake --build --preset "$preset"
+fi

@@ -36,7 +36,95 @@ struct PaddedGrid {
     if (c < 0 || r < 0 || c >= width || r >= height) return -1;
     return static_cast<std::ptrdiff_t>(r) * width + c;
   }
+  std::size_t Cells() const { return static_cast<std::size_t>(width) * height; }
 };
+
+// Squared radii in truth cells, with a little slack for rounding.
+struct Radii {
+  explicit Radii(const MapMetricsOptions& options)
+      : match_d2(options.match_radius_cells * options.match_radius_cells + 1e-9),
+        ghost_d2(options.ghost_radius_cells * options.ghost_radius_cells + 1e-9) {}
+  double match_d2;
+  double ghost_d2;
+};
+
+// The true occupied cells on the padded grid; counts them in `metrics`.
+std::vector<std::uint8_t> TruthMask(const OccupancyImage& truth, const PaddedGrid& grid,
+                                    MapMetrics& metrics) {
+  std::vector<std::uint8_t> mask(grid.Cells(), 0);
+  for (int row = 0; row < truth.height; ++row) {
+    for (int col = 0; col < truth.width; ++col) {
+      if (IsOccupied(truth, col, row)) {
+        mask[grid.Index({col, row})] = 1;
+        ++metrics.truth_occupied_cells;
+      }
+    }
+  }
+  return mask;
+}
+
+// The estimate's known and occupied cells sampled onto the padded truth grid.
+struct EstimateMasks {
+  std::vector<std::uint8_t> occupied;
+  std::vector<std::uint8_t> known;
+};
+
+// Counts the estimate's occupied cells, precise (near a true wall) and ghost (far from every
+// one) in `metrics`, and samples its cells onto the truth grid, several samples per cell and
+// axis when the estimate is coarser, so that it covers every truth cell.
+EstimateMasks ScoreEstimateCells(const OccupancyImage& estimate, const OccupancyImage& truth,
+                                 const Pose2& truth_T_estimate, const PaddedGrid& grid,
+                                 const std::vector<double>& truth_d2, const Radii& radii,
+                                 MapMetrics& metrics) {
+  const int samples =
+      std::max(1, static_cast<int>(std::ceil(estimate.resolution_m / truth.resolution_m - 1e-9)));
+  EstimateMasks masks{std::vector<std::uint8_t>(grid.Cells(), 0),
+                      std::vector<std::uint8_t>(grid.Cells(), 0)};
+  const Pose2 truth_T_est_image = truth_T_estimate * MapTImage(estimate);
+  for (int row = 0; row < estimate.height; ++row) {
+    for (int col = 0; col < estimate.width; ++col) {
+      if (!IsKnown(estimate, col, row)) continue;
+      const bool occupied = IsOccupied(estimate, col, row);
+      if (occupied) {
+        ++metrics.estimate_occupied_cells;
+        const std::ptrdiff_t index =
+            grid.Index(CellAt(truth, truth_T_estimate * CellCenter(estimate, col, row)));
+        const double d2 = index < 0 ? radii.ghost_d2 + 1.0 : truth_d2[index];
+        if (d2 <= radii.match_d2) ++metrics.precise_cells;
+        if (d2 > radii.ghost_d2) ++metrics.ghost_cells;
+      }
+      const double row_from_bottom = estimate.height - 1 - row;
+      for (int sy = 0; sy < samples; ++sy) {
+        for (int sx = 0; sx < samples; ++sx) {
+          const Point2 local{(col + (sx + 0.5) / samples) * estimate.resolution_m,
+                             (row_from_bottom + (sy + 0.5) / samples) * estimate.resolution_m};
+          const std::ptrdiff_t index = grid.Index(CellAt(truth, truth_T_est_image * local));
+          if (index < 0) continue;
+          masks.known[index] = 1;
+          if (occupied) masks.occupied[index] = 1;
+        }
+      }
+    }
+  }
+  return masks;
+}
+
+// Precision, ghost share, recall and F1 from the counts.
+void SetRates(MapMetrics& metrics) {
+  if (metrics.estimate_occupied_cells > 0) {
+    const double n = static_cast<double>(metrics.estimate_occupied_cells);
+    metrics.precision = static_cast<double>(metrics.precise_cells) / n;
+    metrics.ghost_share = static_cast<double>(metrics.ghost_cells) / n;
+  }
+  if (metrics.seen_truth_cells > 0) {
+    metrics.recall =
+        static_cast<double>(metrics.recalled_cells) / static_cast<double>(metrics.seen_truth_cells);
+  }
+  if (metrics.precision && metrics.recall) {
+    const double sum = *metrics.precision + *metrics.recall;
+    metrics.f1 = sum > 0.0 ? 2.0 * *metrics.precision * *metrics.recall / sum : 0.0;
+  }
+}
 
 }  // namespace
 
@@ -103,57 +191,17 @@ MapMetrics ComputeMapMetrics(const OccupancyImage& estimate, const OccupancyImag
   grid.pad = static_cast<int>(std::ceil(options.ghost_radius_cells)) + 2;
   grid.width = truth.width + 2 * grid.pad;
   grid.height = truth.height + 2 * grid.pad;
-  const std::size_t cells = static_cast<std::size_t>(grid.width) * grid.height;
-
-  std::vector<std::uint8_t> truth_mask(cells, 0);
-  for (int row = 0; row < truth.height; ++row) {
-    for (int col = 0; col < truth.width; ++col) {
-      if (IsOccupied(truth, col, row)) {
-        truth_mask[grid.Index({col, row})] = 1;
-        ++metrics.truth_occupied_cells;
-      }
-    }
-  }
-  const std::vector<double> truth_d2 = SquaredDistanceTransform(truth_mask, grid.width, grid.height);
-
-  const double match_d2 = options.match_radius_cells * options.match_radius_cells + 1e-9;
-  const double ghost_d2 = options.ghost_radius_cells * options.ghost_radius_cells + 1e-9;
-  // Samples per estimate cell and axis so that a coarser estimate covers every truth cell.
-  const int samples = std::max(
-      1, static_cast<int>(std::ceil(estimate.resolution_m / truth.resolution_m - 1e-9)));
-  std::vector<std::uint8_t> est_occupied_mask(cells, 0);
-  std::vector<std::uint8_t> est_known_mask(cells, 0);
-  const Pose2 truth_T_est_image = truth_T_estimate * MapTImage(estimate);
-  for (int row = 0; row < estimate.height; ++row) {
-    for (int col = 0; col < estimate.width; ++col) {
-      if (!IsKnown(estimate, col, row)) continue;
-      const bool occupied = IsOccupied(estimate, col, row);
-      if (occupied) {
-        ++metrics.estimate_occupied_cells;
-        const std::ptrdiff_t index =
-            grid.Index(CellAt(truth, truth_T_estimate * CellCenter(estimate, col, row)));
-        const double d2 = index < 0 ? ghost_d2 + 1.0 : truth_d2[index];
-        if (d2 <= match_d2) ++metrics.precise_cells;
-        if (d2 > ghost_d2) ++metrics.ghost_cells;
-      }
-      const double row_from_bottom = estimate.height - 1 - row;
-      for (int sy = 0; sy < samples; ++sy) {
-        for (int sx = 0; sx < samples; ++sx) {
-          const Point2 local{(col + (sx + 0.5) / samples) * estimate.resolution_m,
-                             (row_from_bottom + (sy + 0.5) / samples) * estimate.resolution_m};
-          const std::ptrdiff_t index = grid.Index(CellAt(truth, truth_T_est_image * local));
-          if (index < 0) continue;
-          est_known_mask[index] = 1;
-          if (occupied) est_occupied_mask[index] = 1;
-        }
-      }
-    }
-  }
+  const Radii radii(options);
+  const std::vector<std::uint8_t> truth_mask = TruthMask(truth, grid, metrics);
+  const std::vector<double> truth_d2 =
+      SquaredDistanceTransform(truth_mask, grid.width, grid.height);
+  const EstimateMasks est =
+      ScoreEstimateCells(estimate, truth, truth_T_estimate, grid, truth_d2, radii, metrics);
   // What the laser saw: around the true endpoints, or else near the estimate's known cells.
   std::vector<double> seen_d2;
-  double seen_limit_d2 = match_d2;
+  double seen_limit_d2 = radii.match_d2;
   if (!seen_endpoints.empty()) {
-    std::vector<std::uint8_t> endpoint_mask(cells, 0);
+    std::vector<std::uint8_t> endpoint_mask(grid.Cells(), 0);
     for (const Point2& p : seen_endpoints) {
       const std::ptrdiff_t index = grid.Index(CellAt(truth, p));
       if (index >= 0) endpoint_mask[index] = 1;
@@ -162,29 +210,16 @@ MapMetrics ComputeMapMetrics(const OccupancyImage& estimate, const OccupancyImag
     seen_limit_d2 = options.seen_radius_cells * options.seen_radius_cells + 1e-9;
     metrics.seen_from_endpoints = true;
   } else {
-    seen_d2 = SquaredDistanceTransform(est_known_mask, grid.width, grid.height);
+    seen_d2 = SquaredDistanceTransform(est.known, grid.width, grid.height);
   }
   const std::vector<double> occupied_d2 =
-      SquaredDistanceTransform(est_occupied_mask, grid.width, grid.height);
-  for (std::size_t i = 0; i < cells; ++i) {
+      SquaredDistanceTransform(est.occupied, grid.width, grid.height);
+  for (std::size_t i = 0; i < grid.Cells(); ++i) {
     if (truth_mask[i] == 0 || !(seen_d2[i] <= seen_limit_d2)) continue;
     ++metrics.seen_truth_cells;
-    if (occupied_d2[i] <= match_d2) ++metrics.recalled_cells;
+    if (occupied_d2[i] <= radii.match_d2) ++metrics.recalled_cells;
   }
-
-  if (metrics.estimate_occupied_cells > 0) {
-    const double n = static_cast<double>(metrics.estimate_occupied_cells);
-    metrics.precision = static_cast<double>(metrics.precise_cells) / n;
-    metrics.ghost_share = static_cast<double>(metrics.ghost_cells) / n;
-  }
-  if (metrics.seen_truth_cells > 0) {
-    metrics.recall = static_cast<double>(metrics.recalled_cells) /
-                     static_cast<double>(metrics.seen_truth_cells);
-  }
-  if (metrics.precision && metrics.recall) {
-    const double sum = *metrics.precision + *metrics.recall;
-    metrics.f1 = sum > 0.0 ? 2.0 * *metrics.precision * *metrics.recall / sum : 0.0;
-  }
+  SetRates(metrics);
   return metrics;
 }
 

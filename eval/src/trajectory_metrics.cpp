@@ -65,13 +65,12 @@ std::optional<Pose2> PoseAt(const Trajectory& trajectory, double timestamp_s, do
   const StampedPose& b = *after;
   const double span_s = b.timestamp_s - a.timestamp_s;
   const double f = span_s > 0.0 ? (timestamp_s - a.timestamp_s) / span_s : 0.0;
-  return Pose2{a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
-               dpslam::WrapAngle(a.pose.theta +
-                                 f * dpslam::AngleDifference(b.pose.theta, a.pose.theta))};
+  return Pose2{
+      a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
+      dpslam::WrapAngle(a.pose.theta + f * dpslam::AngleDifference(b.pose.theta, a.pose.theta))};
 }
 
-Matching MatchByTimestamp(const Trajectory& estimate, const Trajectory& truth,
-                          double tolerance_s) {
+Matching MatchByTimestamp(const Trajectory& estimate, const Trajectory& truth, double tolerance_s) {
   Matching matching;
   matching.pairs.reserve(truth.size());
   for (const StampedPose& t : truth) {
@@ -156,8 +155,7 @@ std::vector<PoseErrorSample> ErrorsOverTime(const Matching& matching) {
 }
 
 RelationsResult ComputeRelationsError(const Trajectory& estimate,
-                                      const std::vector<Relation>& relations,
-                                      double tolerance_s) {
+                                      const std::vector<Relation>& relations, double tolerance_s) {
   RelationsResult result;
   std::vector<double> trans, rot;
   for (const Relation& relation : relations) {
@@ -184,18 +182,28 @@ RelationsResult ComputeRelationsError(const Trajectory& estimate,
   return result;
 }
 
-LoopClosureResult ComputeLoopClosureError(const Matching& matching,
-                                          const LoopClosureOptions& options) {
-  LoopClosureResult result;
-  const std::vector<MatchedPose>& pairs = matching.pairs;
-  const std::size_t n = pairs.size();
-  if (n < 2 || options.revisit_radius_m <= 0.0) return result;
+namespace {
 
-  std::vector<double> travelled_m(n, 0.0);
-  for (std::size_t i = 1; i < n; ++i) {
+// Distance travelled along the true path up to each matched pose.
+std::vector<double> TravelledAlongTruth(const std::vector<MatchedPose>& pairs) {
+  std::vector<double> travelled_m(pairs.size(), 0.0);
+  for (std::size_t i = 1; i < pairs.size(); ++i) {
     travelled_m[i] = travelled_m[i - 1] + Distance(pairs[i].truth, pairs[i - 1].truth);
   }
+  return travelled_m;
+}
 
+// For each pose, the nearest earlier pose within revisit_radius_m (true positions) that lies
+// at least min_travel_m of travel behind it: its index (or pairs.size() when none) and distance.
+struct RevisitPartners {
+  std::vector<std::size_t> partner;
+  std::vector<double> distance;
+};
+
+RevisitPartners FindRevisitPartners(const std::vector<MatchedPose>& pairs,
+                                    const std::vector<double>& travelled_m,
+                                    const LoopClosureOptions& options) {
+  const std::size_t n = pairs.size();
   // A hash grid of cell size revisit_radius_m over the true positions of the poses that are at
   // least min_travel_m behind the current one; the 3x3 neighbourhood holds every candidate.
   const double cell_m = options.revisit_radius_m;
@@ -205,10 +213,8 @@ LoopClosureResult ComputeLoopClosureError(const Matching& matching,
   auto cell_of = [cell_m](double v) { return static_cast<std::int64_t>(std::floor(v / cell_m)); };
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
   std::size_t inserted = 0;
-
-  // For each pose, the nearest eligible earlier pose (or n when none).
-  std::vector<std::size_t> partner(n, n);
-  std::vector<double> partner_distance(n, std::numeric_limits<double>::infinity());
+  RevisitPartners found{std::vector<std::size_t>(n, n),
+                        std::vector<double>(n, std::numeric_limits<double>::infinity())};
   for (std::size_t i = 0; i < n; ++i) {
     while (inserted < i && travelled_m[i] - travelled_m[inserted] >= options.min_travel_m) {
       grid[key(cell_of(pairs[inserted].truth.x), cell_of(pairs[inserted].truth.y))].push_back(
@@ -223,17 +229,27 @@ LoopClosureResult ComputeLoopClosureError(const Matching& matching,
         if (it == grid.end()) continue;
         for (std::size_t j : it->second) {
           const double d = Distance(pairs[i].truth, pairs[j].truth);
-          if (d <= options.revisit_radius_m && d < partner_distance[i]) {
-            partner_distance[i] = d;
-            partner[i] = j;
+          if (d <= options.revisit_radius_m && d < found.distance[i]) {
+            found.distance[i] = d;
+            found.partner[i] = j;
           }
         }
       }
     }
   }
+  return found;
+}
 
-  // One event per pass piece (a run of consecutive candidates, at most event_spacing_m long):
-  // the candidate closest to its partner.
+// One event per pass piece (a run of consecutive poses with a partner, at most
+// event_spacing_m long): the pose closest to its partner.
+std::vector<LoopClosureEvent> LoopClosureEvents(const std::vector<MatchedPose>& pairs,
+                                                const std::vector<double>& travelled_m,
+                                                const RevisitPartners& partners,
+                                                const LoopClosureOptions& options) {
+  const std::size_t n = pairs.size();
+  const std::vector<std::size_t>& partner = partners.partner;
+  const std::vector<double>& partner_distance = partners.distance;
+  std::vector<LoopClosureEvent> events;
   auto add_event = [&](std::size_t best) {
     const MatchedPose& earlier = pairs[partner[best]];
     const MatchedPose& later = pairs[best];
@@ -244,7 +260,7 @@ LoopClosureResult ComputeLoopClosureError(const Matching& matching,
     RelativeError(dpslam::Between(earlier.estimate, later.estimate),
                   dpslam::Between(earlier.truth, later.truth), event.trans_error_m,
                   event.rot_error_deg);
-    result.events.push_back(event);
+    events.push_back(event);
   };
   std::size_t i = 0;
   while (i < n) {
@@ -265,6 +281,19 @@ LoopClosureResult ComputeLoopClosureError(const Matching& matching,
     }
     add_event(best);
   }
+  return events;
+}
+
+}  // namespace
+
+LoopClosureResult ComputeLoopClosureError(const Matching& matching,
+                                          const LoopClosureOptions& options) {
+  LoopClosureResult result;
+  const std::vector<MatchedPose>& pairs = matching.pairs;
+  if (pairs.size() < 2 || options.revisit_radius_m <= 0.0) return result;
+  const std::vector<double> travelled_m = TravelledAlongTruth(pairs);
+  const RevisitPartners partners = FindRevisitPartners(pairs, travelled_m, options);
+  result.events = LoopClosureEvents(pairs, travelled_m, partners, options);
   if (result.events.empty()) return result;
   double trans_sum = 0.0, rot_sum = 0.0, trans_max = 0.0, rot_max = 0.0;
   for (const LoopClosureEvent& e : result.events) {

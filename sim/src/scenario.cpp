@@ -215,7 +215,8 @@ void ReadSlamAndExpect(const MapReader& top, const ScenarioLoadOptions& options,
     const std::string key = entry.first.as<std::string>();
     if (!options.known_metrics.empty() && !IsKnownMetric(key, options.known_metrics)) {
       std::string list;
-      for (const std::string& name : options.known_metrics) list += (list.empty() ? "" : ", ") + name;
+      for (const std::string& name : options.known_metrics)
+        list += (list.empty() ? "" : ", ") + name;
       e.Fail(key, "unknown metric (eval produces: " + list + "; a _min or _max suffix is allowed)");
     }
     s.expect[key] = e.Double(key, 0.0);
@@ -275,9 +276,9 @@ void EmitRouteAndCommands(YAML::Emitter& out, const Scenario& s) {
   if (s.commands.empty()) return;
   out << YAML::Key << "commands" << YAML::Value << YAML::BeginSeq;
   for (const Command& c : s.commands) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "v" << YAML::Value << c.v_mps
-        << YAML::Key << "w" << YAML::Value << c.w_radps << YAML::Key << "duration_s"
-        << YAML::Value << c.duration_s << YAML::EndMap;
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "v" << YAML::Value << c.v_mps << YAML::Key
+        << "w" << YAML::Value << c.w_radps << YAML::Key << "duration_s" << YAML::Value
+        << c.duration_s << YAML::EndMap;
   }
   out << YAML::EndSeq;
 }
@@ -318,8 +319,8 @@ void EmitPeople(YAML::Emitter& out, const Scenario& s) {
     out << YAML::BeginMap << YAML::Key << "path" << YAML::Value;
     EmitPoints(out, p.path);
     out << YAML::Key << "speed_mps" << YAML::Value << p.speed_mps << YAML::Key << "radius_m"
-        << YAML::Value << p.radius_m << YAML::Key << "loop" << YAML::Value << p.loop
-        << YAML::Key << "start_time_s" << YAML::Value << p.start_time_s << YAML::EndMap;
+        << YAML::Value << p.radius_m << YAML::Key << "loop" << YAML::Value << p.loop << YAML::Key
+        << "start_time_s" << YAML::Value << p.start_time_s << YAML::EndMap;
   }
   out << YAML::EndSeq;
 }
@@ -329,9 +330,9 @@ void EmitPeople(YAML::Emitter& out, const Scenario& s) {
 double SegmentDistance(Point2 p, Point2 a, Point2 b) {
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double length_sq = dx * dx + dy * dy;
-  const double t =
-      length_sq > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / length_sq, 0.0, 1.0)
-                      : 0.0;
+  const double t = length_sq > 0.0
+                       ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / length_sq, 0.0, 1.0)
+                       : 0.0;
   return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
 }
 
@@ -360,7 +361,8 @@ std::string StartObstruction(const Scenario& s) {
 double RouteLength(const Route& route) {
   double lap = 0.0;
   const auto& w = route.waypoints;
-  for (std::size_t i = 0; i + 1 < w.size(); ++i) lap += std::hypot(w[i + 1].x - w[i].x, w[i + 1].y - w[i].y);
+  for (std::size_t i = 0; i + 1 < w.size(); ++i)
+    lap += std::hypot(w[i + 1].x - w[i].x, w[i + 1].y - w[i].y);
   if (!route.closed) return lap;
   if (w.size() >= 2) lap += std::hypot(w.front().x - w.back().x, w.front().y - w.back().y);
   return lap * route.laps;
@@ -381,8 +383,8 @@ class Limits {
   }
   void Count(const std::string& field, std::size_t count, std::size_t max) const {
     if (count > max) {
-      Fail(field, std::to_string(count) + " entries, more than the " + std::to_string(max) +
-                      " allowed");
+      Fail(field,
+           std::to_string(count) + " entries, more than the " + std::to_string(max) + " allowed");
     }
   }
 
@@ -402,8 +404,7 @@ void CheckRobotAndSensors(const Scenario& s, const Limits& l) {
   if (r.laser_offset_m >= r.radius_m) {
     // A laser outside the body could poke into a wall, and a ray that starts inside a Box2D
     // shape does not see that shape.
-    l.Fail("robot.laser_offset_m",
-           "must be less than robot.radius_m (the laser sits on the body)");
+    l.Fail("robot.laser_offset_m", "must be less than robot.radius_m (the laser sits on the body)");
   }
   l.In("robot.laser_offset_m", r.laser_offset_m, Range::Closed(0, r.radius_m, "m"));
   const OdometryOptions& o = s.odometry;
@@ -434,7 +435,8 @@ void CheckPath(const std::string& field, const std::vector<Point2>& points, cons
 
 void CheckMotion(const Scenario& s, const Limits& l) {
   const bool has_route = s.route.has_value();
-  if (has_route && !s.commands.empty()) l.Fail("commands", "give either route or commands, not both");
+  if (has_route && !s.commands.empty())
+    l.Fail("commands", "give either route or commands, not both");
   if (!has_route && s.commands.empty() && s.duration_s <= 0.0) {
     l.Fail("route", "needs a route, commands, or a duration_s to stand still");
   }
@@ -444,7 +446,8 @@ void CheckMotion(const Scenario& s, const Limits& l) {
     l.Count("route.waypoints", r.waypoints.size(), kMaxWaypoints);
     CheckPath("route.waypoints", r.waypoints, l);
     l.In("route.laps", r.laps, Range::Closed(1, 10000, "laps"));
-    l.In("route.speed_mps", r.speed_mps, Range::AboveZero(s.robot.max_speed_mps, "m/s (robot.max_speed_mps)"));
+    l.In("route.speed_mps", r.speed_mps,
+         Range::AboveZero(s.robot.max_speed_mps, "m/s (robot.max_speed_mps)"));
     l.In("route.tolerance_m", r.tolerance_m, Range::AboveZero(100, "m"));
   }
   l.Count("commands", s.commands.size(), kMaxListItems);
@@ -509,14 +512,15 @@ void CheckRunSize(const Scenario& s, std::uint64_t max_memory_bytes, const Limit
   if (!(limit_s <= kMaxSimTime_s)) {
     l.Fail(field, "the run may take " + FormatNumber(limit_s) +
                       " s of simulated time (for a route: 3 x its expected duration + 60 s), "
-                      "more than the " + FormatNumber(kMaxSimTime_s) + " s allowed");
+                      "more than the " +
+                      FormatNumber(kMaxSimTime_s) + " s allowed");
   }
   const double steps = limit_s / s.physics_step_s;
   if (steps > kMaxPhysicsSteps) {
     l.Fail("physics_step_s", FormatNumber(limit_s) + " s at " + FormatNumber(s.physics_step_s) +
                                  " s per step is " + FormatNumber(std::ceil(steps)) +
-                                 " physics steps, more than the " +
-                                 FormatNumber(kMaxPhysicsSteps) + " allowed");
+                                 " physics steps, more than the " + FormatNumber(kMaxPhysicsSteps) +
+                                 " allowed");
   }
   const double readings = limit_s * s.laser.rate_hz * s.laser.beams;
   if (readings > kMaxLoggedReadings) {
@@ -533,12 +537,12 @@ void CheckRunSize(const Scenario& s, std::uint64_t max_memory_bytes, const Limit
   const RasterGrid grid = WorldRasterGrid(s.world, s.map_resolution_m);
   const double need = grid.cols * grid.rows * kRasterBytesPerPixel;
   if (!(need <= static_cast<double>(max_memory_bytes))) {
-    l.Fail("map_resolution_m",
-           "the ground-truth raster (world.pgm) would be " + FormatNumber(grid.cols) + " x " +
-               FormatNumber(grid.rows) + " pixels, about " + dpslam::FormatBytes(need) +
-               " with the map metrics over it, above the memory budget of " +
-               dpslam::FormatBytes(static_cast<double>(max_memory_bytes)) +
-               " (--max-memory); raise map_resolution_m or the budget");
+    l.Fail("map_resolution_m", "the ground-truth raster (world.pgm) would be " +
+                                   FormatNumber(grid.cols) + " x " + FormatNumber(grid.rows) +
+                                   " pixels, about " + dpslam::FormatBytes(need) +
+                                   " with the map metrics over it, above the memory budget of " +
+                                   dpslam::FormatBytes(static_cast<double>(max_memory_bytes)) +
+                                   " (--max-memory); raise map_resolution_m or the budget");
   }
 }
 
@@ -555,10 +559,14 @@ bool IsLowerBound(const std::string& metric) {
 
 const char* EventKindName(EventKind kind) {
   switch (kind) {
-    case EventKind::kWheelSlip: return "wheel_slip";
-    case EventKind::kBump: return "bump";
-    case EventKind::kEncoderSpike: return "encoder_spike";
-    case EventKind::kCorruptedScan: return "corrupted_scan";
+    case EventKind::kWheelSlip:
+      return "wheel_slip";
+    case EventKind::kBump:
+      return "bump";
+    case EventKind::kEncoderSpike:
+      return "encoder_spike";
+    case EventKind::kCorruptedScan:
+      return "corrupted_scan";
   }
   return "unknown";
 }

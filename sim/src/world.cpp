@@ -61,8 +61,8 @@ void CheckImageSize(double cols, double rows, std::uint64_t budget, const MapRea
   if (need > static_cast<double>(budget)) {
     reader.Fail("file", "the image's " + internal::FormatNumber(cols) + " x " +
                             internal::FormatNumber(rows) + " pixels need about " + Bytes(need) +
-                            ", above the memory budget of " +
-                            Bytes(static_cast<double>(budget)) + " (--max-memory)");
+                            ", above the memory budget of " + Bytes(static_cast<double>(budget)) +
+                            " (--max-memory)");
   }
 }
 
@@ -93,7 +93,8 @@ cv::Mat ReadGreyImage(const std::filesystem::path& file, std::uint64_t budget,
     reader.Fail("file", "cannot read image '" + file.string() + "': not a PGM (P5, P2) or PNG");
   }
   auto big_endian = [&](int at) {
-    return static_cast<double>((std::uint32_t{head[at]} << 24) | (std::uint32_t{head[at + 1]} << 16) |
+    return static_cast<double>((std::uint32_t{head[at]} << 24) |
+                               (std::uint32_t{head[at + 1]} << 16) |
                                (std::uint32_t{head[at + 2]} << 8) | head[at + 3]);
   };
   CheckImageSize(big_endian(16), big_endian(20), budget, reader);
@@ -134,7 +135,8 @@ void ReadOccupancy(ImageLayer& layer, std::uint64_t budget, const MapReader& rea
 // Outlines of the occupied pixels of an image layer as closed chains in world metres.
 std::vector<WallChain> ImageOutlines(const ImageLayer& layer) {
   cv::Mat occupied(layer.height, layer.width, CV_8U);
-  for (std::size_t i = 0; i < layer.occupied.size(); ++i) occupied.data[i] = layer.occupied[i] * 255;
+  for (std::size_t i = 0; i < layer.occupied.size(); ++i)
+    occupied.data[i] = layer.occupied[i] * 255;
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(occupied, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
   std::vector<WallChain> outlines;
@@ -147,8 +149,8 @@ std::vector<WallChain> ImageOutlines(const ImageLayer& layer) {
     chain.closed = simplified.size() >= 3;
     for (const cv::Point& p : simplified) {
       // Pixel centre; row 0 is the top of the image.
-      chain.points.push_back({layer.origin.x + (p.x + 0.5) * res,
-                              layer.origin.y + (layer.height - p.y - 0.5) * res});
+      chain.points.push_back(
+          {layer.origin.x + (p.x + 0.5) * res, layer.origin.y + (layer.height - p.y - 0.5) * res});
     }
     if (chain.points.size() == 1) {
       // A single occupied pixel: a short segment so that the laser still sees it.
@@ -245,7 +247,7 @@ ImageLayer ReadImageLayer(const MapReader& image, const std::filesystem::path& w
   const std::string name = image.String("file", "");
   if (name.empty()) image.Fail("file", "is required");
   layer.file = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name)
-                                                          : world_path.parent_path() / name;
+                                                         : world_path.parent_path() / name;
   if (!image.Has("resolution_m")) image.Fail("resolution_m", "is required");
   layer.resolution_m = image.Number("resolution_m", 0.05, Range::Closed(0.001, 10.0, "m"));
   layer.origin = image.Has("origin") ? image.Point("origin") : Point2{};
@@ -286,8 +288,8 @@ World LoadWorld(const std::filesystem::path& path, std::uint64_t max_memory_byte
     world.image = ReadImageLayer(image, path, max_memory_bytes);
     world.image_outlines = ImageOutlines(*world.image);
   }
-  if (world.walls.empty() && world.boxes.empty() && world.circles.empty() &&
-      world.doors.empty() && !world.image) {
+  if (world.walls.empty() && world.boxes.empty() && world.circles.empty() && world.doors.empty() &&
+      !world.image) {
     throw dpslam::InputError(file, 0, "",
                              "the world is empty (no walls, boxes, circles, doors or image)");
   }
@@ -297,9 +299,9 @@ World LoadWorld(const std::filesystem::path& path, std::uint64_t max_memory_byte
     throw dpslam::InputError(
         file, 0, world.image ? "image" : "walls",
         "the world has " + std::to_string(segments) + " wall segments (image outlines included; " +
-            Bytes(need) + " in the simulator), more than the " +
-            std::to_string(kMaxWorldSegments) + " allowed or the memory budget of " +
-            Bytes(static_cast<double>(max_memory_bytes)) + " (--max-memory)");
+            Bytes(need) + " in the simulator), more than the " + std::to_string(kMaxWorldSegments) +
+            " allowed or the memory budget of " + Bytes(static_cast<double>(max_memory_bytes)) +
+            " (--max-memory)");
   }
   return world;
 }
@@ -308,7 +310,8 @@ std::vector<Segment> WallSegments(const World& world) {
   std::vector<Segment> segments;
   auto add_chain = [&](const WallChain& chain) {
     const std::size_t n = chain.points.size();
-    for (std::size_t i = 0; i + 1 < n; ++i) segments.push_back({chain.points[i], chain.points[i + 1]});
+    for (std::size_t i = 0; i + 1 < n; ++i)
+      segments.push_back({chain.points[i], chain.points[i + 1]});
     if (chain.closed && n >= 3) segments.push_back({chain.points[n - 1], chain.points[0]});
   };
   for (const WallChain& chain : world.walls) add_chain(chain);
@@ -341,10 +344,16 @@ Bounds WorldBounds(const World& world) {
     b.max_x = std::max(b.max_x, p.x + pad);
     b.max_y = std::max(b.max_y, p.y + pad);
   };
-  for (const WallChain& chain : world.walls) for (Point2 p : chain.points) add(p, 0.0);
-  for (const WallChain& chain : world.image_outlines) for (Point2 p : chain.points) add(p, 0.0);
-  for (const Door& door : world.doors) { add(door.from, 0.0); add(door.to, 0.0); }
-  for (const BoxObstacle& box : world.boxes) for (Point2 p : BoxCorners(box)) add(p, 0.0);
+  for (const WallChain& chain : world.walls)
+    for (Point2 p : chain.points) add(p, 0.0);
+  for (const WallChain& chain : world.image_outlines)
+    for (Point2 p : chain.points) add(p, 0.0);
+  for (const Door& door : world.doors) {
+    add(door.from, 0.0);
+    add(door.to, 0.0);
+  }
+  for (const BoxObstacle& box : world.boxes)
+    for (Point2 p : BoxCorners(box)) add(p, 0.0);
   for (const CircleObstacle& c : world.circles) add(c.center, c.radius_m);
   return b;
 }

@@ -26,7 +26,8 @@ class Checker {
     }
     if (node.IsSequence()) {
       std::size_t index = 0;
-      for (const YAML::Node& item : node) Check(item, depth + 1, path + "[" + std::to_string(index++) + "]");
+      for (const YAML::Node& item : node)
+        Check(item, depth + 1, path + "[" + std::to_string(index++) + "]");
     } else if (node.IsMap()) {
       std::map<std::string, int> lines;
       for (const auto& entry : node) {
@@ -34,9 +35,9 @@ class Checker {
           const std::string& key = entry.first.Scalar();
           const auto [at, fresh] = lines.emplace(key, YamlLine(entry.first));
           if (!fresh) {
-            throw dpslam::InputError(source_, YamlLine(entry.first), path.empty() ? key : path + "." + key,
-                                     "key given twice in one map (first on line " +
-                                         std::to_string(at->second) + ")");
+            throw dpslam::InputError(
+                source_, YamlLine(entry.first), path.empty() ? key : path + "." + key,
+                "key given twice in one map (first on line " + std::to_string(at->second) + ")");
           }
           Check(entry.second, depth + 1, path.empty() ? key : path + "." + key);
         } else {

@@ -7,9 +7,9 @@
 #include <limits>
 #include <utility>
 
-#include "dpslam/error.hpp"
 #include "dpsim/world.hpp"
 #include "dpsim/yaml_file.hpp"
+#include "dpslam/error.hpp"
 #include "format.hpp"
 
 namespace dpsim::internal {
@@ -106,8 +106,8 @@ bool Range::Contains(double value) const {
 }
 
 std::string Range::Text() const {
-  std::string text = (lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) +
-                     (hi_open ? ")" : "]");
+  std::string text =
+      (lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) + (hi_open ? ")" : "]");
   if (*unit != '\0') text += std::string(" ") + unit;
   return text;
 }
@@ -121,8 +121,8 @@ double MapReader::Double(const std::string& key, double fallback) const {
 }
 
 int MapReader::Int(const std::string& key, int fallback) const {
-  return static_cast<int>(Integer(key, fallback, std::numeric_limits<int>::min(),
-                                  std::numeric_limits<int>::max()));
+  return static_cast<int>(
+      Integer(key, fallback, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
 }
 
 double MapReader::Number(const std::string& key, double fallback, const Range& range) const {
@@ -206,8 +206,7 @@ dpslam::Point2 MapReader::Point(const std::string& key) const {
   return {xy[0], xy[1]};
 }
 
-std::vector<dpslam::Point2> MapReader::Points(const std::string& key,
-                                              std::size_t min_count) const {
+std::vector<dpslam::Point2> MapReader::Points(const std::string& key, std::size_t min_count) const {
   const YAML::Node value = node_[key];
   if (!value) Fail(key, "is required");
   if (!value.IsSequence()) Fail(key, "must be a list of points [[x, y], ...]");

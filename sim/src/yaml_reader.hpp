@@ -40,7 +40,7 @@ class MapReader {
   // A finite number within `range` ("V is outside the allowed range R" otherwise).
   double Number(const std::string& key, double fallback, const Range& range) const;
   double Double(const std::string& key, double fallback) const;  // any finite number
-  int Int(const std::string& key, int fallback) const;            // any int
+  int Int(const std::string& key, int fallback) const;           // any int
   // A whole number within [lo, hi] (also written as 1e3 or 2.0).
   long long Integer(const std::string& key, long long fallback, long long lo, long long hi) const;
   bool Bool(const std::string& key, bool fallback) const;

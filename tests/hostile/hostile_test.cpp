@@ -97,7 +97,7 @@ std::string ReadFile(const fs::path& path) {
 
 struct Outcome {
   bool hang = false;
-  int signal = 0;     // when killed by a signal
+  int signal = 0;  // when killed by a signal
   int exit_code = -1;
   long peak_kb = 0;
   std::string out;
@@ -148,8 +148,8 @@ Outcome RunLimited(const std::vector<std::string>& arguments, const fs::path& sc
 }
 
 // Messages that only a library, never dpslam itself, prints.
-const char* const kRawMessages[] = {"terminate called", "std::bad_alloc", "Assertion",
-                                    "yaml-cpp:", "OpenCV", "cv::", "libpng", "what():"};
+const char* const kRawMessages[] = {"terminate called", "std::bad_alloc", "Assertion", "yaml-cpp:",
+                                    "OpenCV",           "cv::",           "libpng",    "what():"};
 
 class Hostile : public ::testing::TestWithParam<HostileCase> {};
 
@@ -182,9 +182,7 @@ TEST_P(Hostile, RefusedCleanlyOrDoneRight) {
   fs::remove_all(scratch);
 }
 
-std::string CaseName(const ::testing::TestParamInfo<HostileCase>& info) {
-  return info.param.name;
-}
+std::string CaseName(const ::testing::TestParamInfo<HostileCase>& info) { return info.param.name; }
 
 INSTANTIATE_TEST_SUITE_P(Cases, Hostile, ::testing::ValuesIn(ReadCases()), CaseName);
 

@@ -46,6 +46,14 @@ def case(name, kind, code, fragment, command):
     rows.append((name, kind, str(code), fragment, command))
 
 
+def alias_bomb():
+    """YAML whose aliases would expand to 10^9 nodes ("billion laughs")."""
+    bomb = "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"
+    for k in range(1, 9):
+        bomb += "%s: &%s [%s]\n" % (chr(97 + k), chr(97 + k), ", ".join(["*" + chr(96 + k)] * 10))
+    return bomb
+
+
 # --- Logs ------------------------------------------------------------------------------------
 
 GOOD_SCAN = "FLASER 3 1.0 2.0 3.0 0 0 0 0 0 0 1.0 h 1.0\n"
@@ -198,16 +206,16 @@ def carmen_logs():
         "laser mounting:  default_pivot (4 scans)")
     # Gzip.
     big_line = "FLASER 100000 " + "1 " * 2_500_000 + "\n"
-    write("logs/long_line.clf.gz", gzip.compress(big_line.encode(), 9), "wb")
+    write("logs/long_line.clf.gz", gzip.compress(big_line.encode(), 9, mtime=0), "wb")
     case("log_long_line_gz", "carmen", 1, "line longer than 4 MiB",
          "info {d}/logs/long_line.clf.gz -q")
-    write("logs/zeros_bomb.clf.gz", gzip.compress(b"\0" * 50_000_000, 9), "wb")
+    write("logs/zeros_bomb.clf.gz", gzip.compress(b"\0" * 50_000_000, 9, mtime=0), "wb")
     case("log_gzip_zeros_bomb", "carmen", 1, "zeros_bomb.clf.gz:1: line longer than 4 MiB",
          "info {d}/logs/zeros_bomb.clf.gz -q")
-    write("logs/newline_bomb.clf.gz", gzip.compress(b"\n" * 100_000_000, 9), "wb")
+    write("logs/newline_bomb.clf.gz", gzip.compress(b"\n" * 100_000_000, 9, mtime=0), "wb")
     case("log_gzip_newline_bomb", "carmen", 1, "empty file",
          "info {d}/logs/newline_bomb.clf.gz -q")
-    good = gzip.compress(("".join(flaser([1, 2], t=i + 1) for i in range(50))).encode())
+    good = gzip.compress(("".join(flaser([1, 2], t=i + 1) for i in range(50))).encode(), 9, mtime=0)
     write("logs/truncated.clf.gz", good[: len(good) // 2], "wb")
     case("log_gzip_truncated", "carmen", 1, "truncated", "info {d}/logs/truncated.clf.gz -q")
     write("logs/gzip_header_only.clf.gz", good[:10], "wb")
@@ -534,9 +542,7 @@ def worlds():
                "must be a map of keys", mode="wb")
     world_case("deep_nesting", "walls: " + "[" * 200 + "]" * 200 + "\n", 1,
                "deep_nesting.yaml")
-    bomb = "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"
-    for k in range(1, 9):
-        bomb += "%s: &%s [%s]\n" % (chr(97 + k), chr(97 + k), ", ".join(["*" + chr(96 + k)] * 10))
+    bomb = alias_bomb()
     world_case("alias_bomb", bomb, 1, "YAML nodes (aliases count each time they are used)")
     world_case("complex_key", "? [walls]\n: 1\n", 1, "a key must be a plain name")
     km = "walls:\n  - polygon: [[0, 0], [1000, 0], [1000, 1000], [0, 1000]]\n"
@@ -796,9 +802,7 @@ def configs():
     config("complex_key", "? [laser]\n: {}\n", 1, "a key must be a plain name")
     config("empty_complex_key", "?\n:\n", 1, "a key must be a plain name")
     config("deep_nesting", "laser: " + "[" * 100 + "]" * 100 + "\n", 1, "nested deeper than 64")
-    bomb = "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"
-    for k in range(1, 9):
-        bomb += "%s: &%s [%s]\n" % (chr(97 + k), chr(97 + k), ", ".join(["*" + chr(96 + k)] * 10))
+    bomb = alias_bomb()
     config("alias_bomb", bomb, 1, "aliases count each time they are used")
     config("binary", b"\x00\x01\x02", 1, "binary.yaml", mode="wb")
     case("config_dev_zero", "config", 1, "/dev/zero: is not a regular file (a character device)",

@@ -31,8 +31,8 @@ bool IsCountKey(const std::string& key) {
   return false;
 }
 
-std::vector<LaserScan> ReadScans(const std::filesystem::path& log_path,
-                                 const LogReadOptions& read, std::uint64_t max_bytes) {
+std::vector<LaserScan> ReadScans(const std::filesystem::path& log_path, const LogReadOptions& read,
+                                 std::uint64_t max_bytes) {
   std::unique_ptr<LogReader> reader = OpenLog(log_path, read);
   std::vector<LaserScan> scans;
   double bytes = 0.0;
@@ -97,7 +97,8 @@ class Refusals {
   Refusals(bool partial, EvalResult& result) : partial_(partial), result_(result) {}
   void Check(bool ok, const std::filesystem::path& file, const std::string& message) {
     if (ok) return;
-    if (!partial_) throw InputError(file.string(), 0, "", message + " (--partial scores what can be)");
+    if (!partial_)
+      throw InputError(file.string(), 0, "", message + " (--partial scores what can be)");
     result_.warnings.push_back(file.string() + ": " + message);
   }
 
@@ -113,14 +114,14 @@ std::string TimeSpan(const Trajectory& t) {
 
 void ReadInputs(const EvalJobOptions& options, EvalResult& result, Refusals& refuse) {
   result.estimate = ReadTum(options.estimate_path);
-  refuse.Check(result.estimate.size() >= 2, options.estimate_path,
-               fmt::format("the estimate has {} poses; scoring needs at least 2",
-                           result.estimate.size()));
+  refuse.Check(
+      result.estimate.size() >= 2, options.estimate_path,
+      fmt::format("the estimate has {} poses; scoring needs at least 2", result.estimate.size()));
   if (!options.truth_path.empty()) {
     result.truth = ReadTum(options.truth_path);
-    refuse.Check(result.truth.size() >= 2, options.truth_path,
-                 fmt::format("the truth has {} poses; scoring needs at least 2",
-                             result.truth.size()));
+    refuse.Check(
+        result.truth.size() >= 2, options.truth_path,
+        fmt::format("the truth has {} poses; scoring needs at least 2", result.truth.size()));
   }
   if (!options.odometry_path.empty()) result.odometry = ReadTum(options.odometry_path);
   if (!options.map_path.empty()) {
@@ -230,9 +231,9 @@ void MapMetrics(const EvalJobOptions& options, const std::vector<LaserScan>& sca
           "map recall: without --log and --truth the walls the laser saw are taken to be "
           "those near the estimate's known cells");
     }
-    result.map = dpeval::ComputeMapMetrics(*result.estimate_map, *result.truth_map,
-                                           result.map_alignment, options.map_metrics,
-                                           seen_endpoints);
+    result.map =
+        dpeval::ComputeMapMetrics(*result.estimate_map, *result.truth_map, result.map_alignment,
+                                  options.map_metrics, seen_endpoints);
   }
   const bool map = result.map.has_value();
   m.Set("map_precision", map ? result.map->precision : std::nullopt);
@@ -262,17 +263,43 @@ void CrispnessMetrics(const EvalJobOptions& options, const std::vector<LaserScan
 }  // namespace
 
 const std::vector<std::string>& MetricNames() {
-  static const std::vector<std::string> kNames = {
-      "ate_rmse_m", "ate_max_m", "ate_mean_m", "ate_aligned_rmse_m", "ate_aligned_max_m",
-      "ate_heading_rmse_deg", "ate_count", "ate_unmatched", "odometry_ate_rmse_m",
-      "odometry_ate_max_m", "odometry_ate_aligned_rmse_m", "ate_ratio_to_odometry",
-      "relations_trans_mean_m", "relations_trans_std_m", "relations_rot_mean_deg",
-      "relations_rot_std_deg", "relations_count", "relations_skipped",
-      "loop_closure_error_mean_m", "loop_closure_error_max_m", "loop_closure_rot_error_mean_deg",
-      "loop_closure_rot_error_max_deg", "loop_closure_count", "drift_per_100m_odometry",
-      "drift_per_100m_slam", "final_error_m", "distance_travelled_m", "alignment_x_m",
-      "alignment_y_m", "alignment_yaw_deg", "map_precision", "map_recall", "map_f1",
-      "map_ghost_share", "crispness_m", "crispness_median_m", "crispness_endpoints"};
+  static const std::vector<std::string> kNames = {"ate_rmse_m",
+                                                  "ate_max_m",
+                                                  "ate_mean_m",
+                                                  "ate_aligned_rmse_m",
+                                                  "ate_aligned_max_m",
+                                                  "ate_heading_rmse_deg",
+                                                  "ate_count",
+                                                  "ate_unmatched",
+                                                  "odometry_ate_rmse_m",
+                                                  "odometry_ate_max_m",
+                                                  "odometry_ate_aligned_rmse_m",
+                                                  "ate_ratio_to_odometry",
+                                                  "relations_trans_mean_m",
+                                                  "relations_trans_std_m",
+                                                  "relations_rot_mean_deg",
+                                                  "relations_rot_std_deg",
+                                                  "relations_count",
+                                                  "relations_skipped",
+                                                  "loop_closure_error_mean_m",
+                                                  "loop_closure_error_max_m",
+                                                  "loop_closure_rot_error_mean_deg",
+                                                  "loop_closure_rot_error_max_deg",
+                                                  "loop_closure_count",
+                                                  "drift_per_100m_odometry",
+                                                  "drift_per_100m_slam",
+                                                  "final_error_m",
+                                                  "distance_travelled_m",
+                                                  "alignment_x_m",
+                                                  "alignment_y_m",
+                                                  "alignment_yaw_deg",
+                                                  "map_precision",
+                                                  "map_recall",
+                                                  "map_f1",
+                                                  "map_ghost_share",
+                                                  "crispness_m",
+                                                  "crispness_median_m",
+                                                  "crispness_endpoints"};
   return kNames;
 }
 
@@ -310,7 +337,8 @@ EvalResult RunEval(const EvalJobOptions& options) {
   if (!options.relations_path.empty()) RelationsMetrics(options, result, refuse, m);
   if (have_truth) LoopDriftAndAlignment(result, m);
   std::vector<LaserScan> scans;
-  if (!options.log_path.empty()) scans = ReadScans(options.log_path, options.log_read, options.max_memory_bytes);
+  if (!options.log_path.empty())
+    scans = ReadScans(options.log_path, options.log_read, options.max_memory_bytes);
   if (have_truth || result.truth_map) MapMetrics(options, scans, result, m);
   if (!options.log_path.empty()) CrispnessMetrics(options, scans, result, refuse, m);
   result.metrics = m.InOrder();
@@ -320,9 +348,10 @@ EvalResult RunEval(const EvalJobOptions& options) {
 std::string FormatMetricsTable(const EvalResult& result) {
   std::string out;
   if (result.matching) {
-    out += fmt::format("matched {} truth poses ({} exact, {} interpolated), {} outside the estimate\n",
-                       result.matching->pairs.size(), result.matching->exact,
-                       result.matching->interpolated, result.matching->unmatched);
+    out +=
+        fmt::format("matched {} truth poses ({} exact, {} interpolated), {} outside the estimate\n",
+                    result.matching->pairs.size(), result.matching->exact,
+                    result.matching->interpolated, result.matching->unmatched);
   }
   if (result.relations) {
     out += fmt::format("scored {} relations, {} outside the estimate\n", result.relations->count,

@@ -12,9 +12,9 @@
 #include "dpeval/map_metrics.hpp"
 #include "dpeval/trajectory_metrics.hpp"
 #include "dpslam/io/log_io.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 #include "dpslam/memory_budget.hpp"
 #include "dpslam/occupancy_image.hpp"
-#include "dpslam/io/trajectory_io.hpp"
 #include "report/html_report.hpp"
 
 namespace dpslam::cli {
@@ -43,8 +43,8 @@ struct EvalResult {
   std::vector<report::MetricEntry> metrics;
 
   Trajectory estimate;
-  Trajectory truth;     // empty without truth
-  Trajectory odometry;  // empty without odometry
+  Trajectory truth;                                   // empty without truth
+  Trajectory odometry;                                // empty without odometry
   std::optional<dpeval::Matching> matching;           // estimate vs truth
   std::optional<dpeval::Matching> odometry_matching;  // odometry vs truth
   std::optional<dpeval::AteResult> ate;

@@ -12,12 +12,12 @@
 
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
-#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/error.hpp"
-#include "dpslam/io/log_io.hpp"
-#include "dpslam/io/occupancy_image_io.hpp"
 #include "dpslam/filter/flat_filter.hpp"
 #include "dpslam/filter/penetration_model.hpp"
+#include "dpslam/io/atomic_file.hpp"
+#include "dpslam/io/log_io.hpp"
+#include "dpslam/io/occupancy_image_io.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/map_image.hpp"
 
@@ -120,8 +120,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   // Trajectory: one pose per scan, stamped with its timestamp (or index).
   Trajectory trajectory;
   for (std::size_t i = 0; i < scans.size(); ++i) {
-    const double t = scans[i].has_timestamp ? scans[i].stamp.ipc_timestamp_s
-                                            : static_cast<double>(i);
+    const double t =
+        scans[i].has_timestamp ? scans[i].stamp.ipc_timestamp_s : static_cast<double>(i);
     trajectory.push_back({t, poses[i]});
   }
   result.trajectory_tum = options.output_dir / "trajectory.tum";
@@ -166,7 +166,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     result.ms_per_scan_mean = sum / static_cast<double>(ms.size());
     std::vector<double> sorted = ms;
     std::sort(sorted.begin(), sorted.end());
-    const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(sorted.size())));
+    const auto rank =
+        static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(sorted.size())));
     result.ms_per_scan_p95 = sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
   }
   result.wall_s =
@@ -191,7 +192,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["scans_used"] = result.scans;
   json["scans_processed"] = result.iterations;
   json["no_return_readings"] = result.no_return_readings;
-  json["map"] = {{"width", map.width}, {"height", map.height},
+  json["map"] = {{"width", map.width},
+                 {"height", map.height},
                  {"resolution_m", map.resolution_m},
                  {"origin_m", {map.origin_x_m, map.origin_y_m}}};
   nlohmann::json iterations = nlohmann::json::array();

@@ -57,19 +57,23 @@ double Number(const YAML::Node& node, const std::string& file, const char* key, 
 OccupancyImage LoadMapYaml(const std::filesystem::path& yaml_path, std::uint64_t max_memory_bytes) {
   const std::string file = yaml_path.string();
   const YAML::Node root = dpsim::LoadYamlFile(yaml_path);
-  if (!root.IsMap()) throw InputError(file, YamlLine(root), "", "expected a map_server YAML mapping");
+  if (!root.IsMap())
+    throw InputError(file, YamlLine(root), "", "expected a map_server YAML mapping");
 
   const YAML::Node image_node = Required(root, file, "image");
   const std::string image_name = As<std::string>(image_node, file, "image", "a file name");
-  const double resolution_m = Number(Required(root, file, "resolution"), file, "resolution", 0.0,
-                                     100.0, /*open_lo=*/true);
+  const double resolution_m =
+      Number(Required(root, file, "resolution"), file, "resolution", 0.0, 100.0, /*open_lo=*/true);
   const YAML::Node origin_node = Required(root, file, "origin");
   if (!origin_node.IsSequence() || origin_node.size() != 3) {
     throw InputError(file, YamlLine(origin_node), "origin", "expected three numbers [x, y, yaw]");
   }
-  const double origin_x = Number(origin_node[0], file, "origin", -kMaxLogCoordinate_m, kMaxLogCoordinate_m);
-  const double origin_y = Number(origin_node[1], file, "origin", -kMaxLogCoordinate_m, kMaxLogCoordinate_m);
-  const double origin_yaw = Number(origin_node[2], file, "origin", -2 * std::numbers::pi, 2 * std::numbers::pi);
+  const double origin_x =
+      Number(origin_node[0], file, "origin", -kMaxLogCoordinate_m, kMaxLogCoordinate_m);
+  const double origin_y =
+      Number(origin_node[1], file, "origin", -kMaxLogCoordinate_m, kMaxLogCoordinate_m);
+  const double origin_yaw =
+      Number(origin_node[2], file, "origin", -2 * std::numbers::pi, 2 * std::numbers::pi);
   const YAML::Node occupied_node = Required(root, file, "occupied_thresh");
   const double occupied_thresh = Number(occupied_node, file, "occupied_thresh", 0.0, 1.0, true);
   const YAML::Node free_node = Required(root, file, "free_thresh");
@@ -90,7 +94,8 @@ OccupancyImage LoadMapYaml(const std::filesystem::path& yaml_path, std::uint64_t
   try {
     CheckInputFile(image_path);
   } catch (const InputError& e) {
-    throw InputError(file, YamlLine(image_node), "image", "image file " + e.file() + ": " + e.message());
+    throw InputError(file, YamlLine(image_node), "image",
+                     "image file " + e.file() + ": " + e.message());
   }
   OccupancyImage map = ReadPgm(image_path, max_memory_bytes);
   const double need = static_cast<double>(map.pixels.size()) * kEvalBytesPerPixel;

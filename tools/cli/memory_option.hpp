@@ -44,7 +44,8 @@ inline std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
     return std::nullopt;
   }
   const double bytes = value * scale;
-  if (!std::isfinite(bytes) || bytes < 1024.0 * 1024.0 || bytes > 1024.0 * 1024.0 * 1024.0 * 1024.0) {
+  if (!std::isfinite(bytes) || bytes < 1024.0 * 1024.0 ||
+      bytes > 1024.0 * 1024.0 * 1024.0 * 1024.0) {
     return std::nullopt;
   }
   return static_cast<std::uint64_t>(bytes);
@@ -64,7 +65,9 @@ struct MemoryOption {
                                       : "expected a size in [1M, 1T] such as 2G or 512M";
         });
   }
-  std::uint64_t Bytes() const { return text.empty() ? DefaultMemoryBudget() : *ParseByteSize(text); }
+  std::uint64_t Bytes() const {
+    return text.empty() ? DefaultMemoryBudget() : *ParseByteSize(text);
+  }
 };
 
 }  // namespace dpslam::cli

@@ -4,9 +4,9 @@
 
 #include <cmath>
 #include <cstdint>
-#include <map>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -43,7 +43,8 @@ std::uint64_t ParseCount(const YAML::Node& node) {
   if (!(value >= 0.0) || value != std::floor(value)) {
     throw std::invalid_argument("must be a whole number, not '" + node.Scalar() + "'");
   }
-  if (value > 1e18) throw std::invalid_argument(node.Scalar() + " is far outside the allowed range");
+  if (value > 1e18)
+    throw std::invalid_argument(node.Scalar() + " is far outside the allowed range");
   return static_cast<std::uint64_t>(value);
 }
 
@@ -203,8 +204,8 @@ SlamOptions ScenarioSlamOptions(const dpsim::Scenario& scenario, SlamOptions bas
                                std::move(base));
   }
   // Read again from the file, so that errors name the scenario file's own lines.
-  return ParseSlamConfigNode(dpsim::LoadYamlFile(scenario.source)["slam"],
-                             scenario.source.string(), std::move(base));
+  return ParseSlamConfigNode(dpsim::LoadYamlFile(scenario.source)["slam"], scenario.source.string(),
+                             std::move(base));
 }
 
 nlohmann::json SlamOptionsToJson(const SlamOptions& options) {

@@ -11,12 +11,11 @@
 // key and the key. Counts may be written as 12, 1e3 or 2.0. Keys not given keep the value of
 // `base`.
 
-#include <filesystem>
-#include <string>
-
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "dpsim/scenario.hpp"
 #include "dpslam/filter/slam_options.hpp"

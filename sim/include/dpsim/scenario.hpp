@@ -30,9 +30,9 @@
 //   physics_step_s [0.0001, 0.05] s; map_resolution_m [0.005, 1] m; duration_s [0, 1e5] s;
 //   start x, y within the world's bounds and not in an image world's wall, theta_deg
 //   [-3600, 3600]; robot: wheel_base_m (0, 10], wheel_radius_m (0, 5], radius_m (0, 10],
-//   max_speed_mps (0, 20], max_accel_mps2 (0, 1e6], max_turn_rate_radps (0, 100],
-//   max_turn_accel_radps2 (0, 1e6] (1e6: no limit), laser_offset_m [0, radius_m); odometry: rate_hz (0, 200],
-//   *_error (-0.5, 0.5), ticks_per_rev [1, 1e7], noise [0, 1]; laser: beams [2, 10000],
+//   max_speed_mps (0, 20], max_accel_mps2 (0, 1e6] (1e6: no limit), max_turn_rate_radps
+//   (0, 100], max_turn_accel_radps2 (0, 1e6], laser_offset_m [0, radius_m); odometry: rate_hz
+//   (0, 200], *_error (-0.5, 0.5), ticks_per_rev [1, 1e7], noise [0, 1]; laser: beams [2, 10000],
 //   fov_deg (0, 360], max_range_m (0, 1000], rate_hz (0, 100], range_sigma_m [0, 10],
 //   spurious_rate and dropout_rate [0, 1]; route: 2 to 10000 waypoints, laps [1, 10000],
 //   speed_mps (0, robot.max_speed_mps], tolerance_m (0, 100]; commands: at most 100000, v

@@ -66,8 +66,7 @@ std::optional<Pose2> ProbeLaserPoseMounting(const std::filesystem::path& path) {
         first = mounting;
       } else if (std::abs(mounting.x - first->x) > kMountingTolerance_m ||
                  std::abs(mounting.y - first->y) > kMountingTolerance_m ||
-                 std::abs(AngleDifference(mounting.theta, first->theta)) >
-                     kMountingTolerance_rad) {
+                 std::abs(AngleDifference(mounting.theta, first->theta)) > kMountingTolerance_rad) {
         return std::nullopt;
       }
     }
@@ -123,9 +122,9 @@ class CarmenReader final : public LogReader {
     const std::size_t expected = fields.size() + 1;
     const std::string keyword(line_[0]);
     if (line_.size() < expected) {
-      line_.Fail(fields[line_.size() - 1],
-                 "line ends early: " + keyword + " needs " + std::to_string(expected) +
-                     " fields, found " + std::to_string(line_.size()) + " (truncated line?)");
+      line_.Fail(fields[line_.size() - 1], "line ends early: " + keyword + " needs " +
+                                               std::to_string(expected) + " fields, found " +
+                                               std::to_string(line_.size()) + " (truncated line?)");
     }
     if (line_.size() > expected) {
       line_.Fail(keyword, "too many fields: " + keyword + " needs " + std::to_string(expected) +
@@ -231,8 +230,8 @@ class CarmenReader final : public LogReader {
       line_.Fail(name, Quote(value) + " is not a number of " + unit);
     }
     if (number < lo || number > hi) {
-      line_.Fail(name, Quote(value) + " is outside the allowed range [" + FormatDouble(lo) +
-                           ", " + FormatDouble(hi) + "] " + unit);
+      line_.Fail(name, Quote(value) + " is outside the allowed range [" + FormatDouble(lo) + ", " +
+                           FormatDouble(hi) + "] " + unit);
     }
     return number;
   }

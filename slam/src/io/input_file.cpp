@@ -14,11 +14,16 @@ namespace {
 
 const char* KindName(std::filesystem::file_type type) {
   switch (type) {
-    case std::filesystem::file_type::character: return "a character device";
-    case std::filesystem::file_type::block: return "a block device";
-    case std::filesystem::file_type::fifo: return "a pipe (FIFO)";
-    case std::filesystem::file_type::socket: return "a socket";
-    default: return "not a plain file";
+    case std::filesystem::file_type::character:
+      return "a character device";
+    case std::filesystem::file_type::block:
+      return "a block device";
+    case std::filesystem::file_type::fifo:
+      return "a pipe (FIFO)";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    default:
+      return "not a plain file";
   }
 }
 
@@ -40,9 +45,12 @@ void CheckInputFile(const std::filesystem::path& path) {
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   if (error && error != std::errc::no_such_file_or_directory) Refuse(path, error.message());
   switch (status.type()) {
-    case std::filesystem::file_type::not_found: Refuse(path, "no such file");
-    case std::filesystem::file_type::directory: Refuse(path, "is a directory, not a file");
-    case std::filesystem::file_type::regular: break;
+    case std::filesystem::file_type::not_found:
+      Refuse(path, "no such file");
+    case std::filesystem::file_type::directory:
+      Refuse(path, "is a directory, not a file");
+    case std::filesystem::file_type::regular:
+      break;
     default:
       Refuse(path, std::string("is not a regular file (") + KindName(status.type()) + ")");
   }

@@ -32,8 +32,7 @@ class MessageLines {
   // Field `index` as a double; NaN and inf are numbers.
   double Number(std::size_t index, const char* field) const;
   // ... that must be finite and within [lo, hi] (`unit` names the unit in the message).
-  double Within(std::size_t index, const char* field, double lo, double hi,
-                const char* unit) const;
+  double Within(std::size_t index, const char* field, double lo, double hi, const char* unit) const;
   // ... that must be finite (fields kept as read that nothing computes with).
   double Finite(std::size_t index, const char* field) const;
   // A pose triple x y theta at `index`, within kMaxLogCoordinate_m and kMaxLogAngle_rad.

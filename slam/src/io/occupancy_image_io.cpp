@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/input_file.hpp"
 #include "dpslam/memory_budget.hpp"
 #include "number_parsing.hpp"
