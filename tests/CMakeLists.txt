@@ -43,7 +43,22 @@ add_dependencies(slam_log_info_cli_test dpslam)
 
 dpslam_add_test(eval_metrics_test
   SOURCES eval/trajectory_metrics_test.cpp eval/map_metrics_test.cpp
+          eval/metric_direction_test.cpp eval/statistics_test.cpp
   LIBS dpslam::eval)
+
+# The lost-track detector, also on the library filter over the synthetic log.
+dpslam_add_test(eval_track_health_test
+  SOURCES eval/track_health_test.cpp
+  LIBS dpslam::eval dpslam_reference_filter)
+
+# The detector end to end on a wedged robot (simulator and filter, about 200 scans).
+dpslam_add_test(eval_lost_track_scenario_test
+  SOURCES eval/lost_track_scenario_test.cpp
+  LIBS dpslam::slam nlohmann_json::nlohmann_json
+  LABELS scenario)
+target_compile_definitions(eval_lost_track_scenario_test PRIVATE
+  DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(eval_lost_track_scenario_test dpslam)
 
 dpslam_add_test(eval_motion_fit_test
   SOURCES eval/motion_fit_test.cpp
@@ -85,7 +100,7 @@ dpslam_add_test(slam_ancestry_map_test
   LIBS dpslam::slam)
 dpslam_add_test(slam_filter_test
   SOURCES slam/filter_equivalence_test.cpp slam/filter_determinism_test.cpp
-          slam/filter_recovery_test.cpp
+          slam/filter_recovery_test.cpp slam/hierarchical_filter_test.cpp
   LIBS dpslam_reference_filter)
 dpslam_add_test(slam_filter_loop5_test
   SOURCES slam/filter_loop5_equivalence_test.cpp
@@ -103,7 +118,7 @@ dpslam_add_test(slam_config_test
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
     stress_encoder_spike stress_wheel_slip stress_bump)
 set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall warehouse
-    cluttered_lab image_rooms)
+    cluttered_lab image_rooms stress_wedged)
 foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   set(label scenario)
   if(scenario IN_LIST DPSLAM_SLOW_SCENARIOS)
@@ -139,8 +154,29 @@ add_dependencies(cli_convention_test dpslam)
 # tests/hostile/make_cases.py; each case runs the dpslam binary under a 1 GiB address-space limit
 # and a 60 s liveness limit.
 dpslam_add_test(hostile_test
-  SOURCES hostile/hostile_test.cpp
-  LABELS unit hostile)
+  SOURCES hostile/hostile_test.cpp)
 target_compile_definitions(hostile_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>"
   DPSLAM_HOSTILE_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases.tsv")
 add_dependencies(hostile_test dpslam)
+
+# `dpslam sweep` (issue 14): the plan and the aggregation as libraries, the command line
+# (including the Slurm --dry-run script) through the program, resuming after SIGINT, SIGKILL and
+# a crashed run, and the Slurm engine against real daemons (skipped, with the reason, where
+# they cannot start; .ci/run installs slurm-wlm and munge).
+dpslam_add_test(sweep_test
+  SOURCES tools/sweep_plan_test.cpp tools/sweep_results_test.cpp
+  LIBS dpslam_sweep yaml-cpp)
+dpslam_add_test(sweep_cli_test
+  SOURCES tools/sweep_cli_test.cpp)
+target_compile_definitions(sweep_cli_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(sweep_cli_test dpslam)
+add_test(NAME sweep.resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_resume_test.sh $<TARGET_FILE:dpslam>
+          tests/data/sweep/resume.yaml ${CMAKE_BINARY_DIR}/sweep_runs/resume
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.resume PROPERTIES LABELS scenario PROCESSORS 2)
+add_test(NAME sweep.slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/slurm_sweep_test.sh $<TARGET_FILE:dpslam>
+          tests/data/sweep/tiny.yaml ${CMAKE_BINARY_DIR}/sweep_runs/slurm
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.slurm PROPERTIES LABELS scenario PROCESSORS 2 SKIP_RETURN_CODE 77)

@@ -548,15 +548,6 @@ void CheckRunSize(const Scenario& s, std::uint64_t max_memory_bytes, const Limit
 
 }  // namespace
 
-bool IsLowerBound(const std::string& metric) {
-  const std::string suffix = "_min";
-  if (metric.size() >= suffix.size() &&
-      metric.compare(metric.size() - suffix.size(), suffix.size(), suffix) == 0) {
-    return true;
-  }
-  return metric == "map_f1" || metric == "map_precision" || metric == "map_recall";
-}
-
 const char* EventKindName(EventKind kind) {
   switch (kind) {
     case EventKind::kWheelSlip:
@@ -591,9 +582,12 @@ void ValidateScenario(const Scenario& s, std::uint64_t max_memory_bytes) {
   }
 }
 
-Scenario LoadScenario(const std::filesystem::path& path, const ScenarioLoadOptions& options) {
+namespace {
+
+Scenario ReadScenario(const YAML::Node& root, const std::filesystem::path& path,
+                      const ScenarioLoadOptions& options) {
   const std::string file = path.string();
-  const MapReader top(file, LoadYamlFile(path), "");
+  const MapReader top(file, root, "");
   top.AllowOnly({"name", "world", "seed", "duration_s", "physics_step_s", "map_resolution_m",
                  "start", "robot", "odometry", "laser", "route", "commands", "events",
                  "event_rates", "people", "slam", "expect"});
@@ -636,6 +630,17 @@ Scenario LoadScenario(const std::filesystem::path& path, const ScenarioLoadOptio
                       FormatNumber(b.max_y) + " m)");
   }
   return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::filesystem::path& path, const ScenarioLoadOptions& options) {
+  return ReadScenario(LoadYamlFile(path), path, options);
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::filesystem::path& path,
+                       const ScenarioLoadOptions& options) {
+  return ReadScenario(ParseYaml(yaml_text, path.string()), path, options);
 }
 
 Pose2 StartPose(const Scenario& s) {

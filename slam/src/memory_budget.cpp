@@ -39,4 +39,12 @@ MemoryBudgetError::MemoryBudgetError(const std::string& what, double need_bytes,
                         ", above the memory budget of " +
                         FormatBytes(static_cast<double>(budget_bytes)) + " (--max-memory)") {}
 
+void MemoryAccount::Charge(double bytes, const char* what) {
+  const double total = static_cast<double>(charged_bytes_.load(std::memory_order_relaxed)) + bytes;
+  if (bytes > 0.0 && total > static_cast<double>(max_bytes_)) {
+    throw MemoryBudgetError(what, total, max_bytes_);
+  }
+  charged_bytes_.fetch_add(static_cast<std::int64_t>(bytes), std::memory_order_relaxed);
+}
+
 }  // namespace dpslam

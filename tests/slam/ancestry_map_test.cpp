@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <string>
@@ -34,7 +35,7 @@ TEST(AncestryMapTest, CellSeenByEveryParticleAndCellSeenByNone) {
     const CellStats* seen = map.View(p, 10, -3);
     ASSERT_NE(seen, nullptr);
     EXPECT_EQ(*seen, (CellStats{5.0, 1.0}));
-    EXPECT_EQ(map.View(p, 11, -3), nullptr);           // inside an allocated tile
+    EXPECT_EQ(map.View(p, 11, -3), nullptr);          // inside an allocated tile
     EXPECT_EQ(map.View(p, 100000, 100000), nullptr);  // far outside: no allocation
   }
   EXPECT_EQ(map.CheckInvariants(leaves), "");
@@ -48,9 +49,9 @@ TEST(AncestryMapTest, ChildEntriesShadowTheParentsAndMergeReplacesThem) {
   map.Observe(0, 1, 0, 1.0, true);   // root: {5, 1}
   std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root)};
   map.BeginEpoch(leaves);
-  map.Observe(0, 0, 0, 2.0, true);  // child 0: {7, 1}, shadows the root's
-  map.Observe(0, 0, 0, 1.0, false); // in place: {8, 1}
-  map.Observe(1, 2, 0, 0.5, false); // child 1: new cell {4.5, 0}
+  map.Observe(0, 0, 0, 2.0, true);   // child 0: {7, 1}, shadows the root's
+  map.Observe(0, 0, 0, 1.0, false);  // in place: {8, 1}
+  map.Observe(1, 2, 0, 0.5, false);  // child 1: new cell {4.5, 0}
   EXPECT_EQ(*map.View(0, 0, 0), (CellStats{8.0, 1.0}));
   EXPECT_EQ(*map.View(1, 0, 0), (CellStats{5.0, 0.0}));
   EXPECT_EQ(map.View(0, 2, 0), nullptr);
@@ -174,6 +175,28 @@ TEST(AncestryMapTest, GrowthPastTheMemoryBudgetIsRefusedNotAttempted) {
   ASSERT_NE(map.View(0, 5, 5), nullptr);
   EXPECT_EQ(*map.View(0, 5, 5), (CellStats{5.0, 1.0}));
   EXPECT_EQ(map.CheckInvariants({root}), "");
+}
+
+TEST(AncestryMapTest, MapsSharingAnAccountShareItsBudget) {
+  // The hierarchical filter's levels: two maps on one 64 MiB account. Each can stretch its
+  // extent to about 43 MiB alone; together the second is refused until the first is destroyed,
+  // which credits back what it held.
+  auto account = std::make_shared<MemoryAccount>(std::uint64_t{64} << 20);
+  constexpr int kFar = 900;  // cells: with the margins (2 kFar + 576)^2 cells at 8 bytes
+  auto first = std::make_unique<AncestryMap>(1, 4.0, account);
+  const NodeId first_root = first->CreateRoot();
+  first->BeginEpoch({first_root});
+  first->Observe(0, -kFar, -kFar, 1.0, true);
+  first->Observe(0, kFar, kFar, 1.0, true);
+  AncestryMap second(1, 4.0, account);
+  const NodeId second_root = second.CreateRoot();
+  second.BeginEpoch({second_root});
+  second.Observe(0, -kFar, -kFar, 1.0, true);
+  EXPECT_THROW(second.Observe(0, kFar, kFar, 1.0, true), MemoryBudgetError);
+  first.reset();
+  second.Observe(0, kFar, kFar, 1.0, true);
+  EXPECT_NE(second.View(0, kFar, kFar), nullptr);
+  EXPECT_EQ(second.CheckInvariants({second_root}), "");
 }
 
 }  // namespace

@@ -34,8 +34,10 @@ class CopyMapBackend {
   using CellMap = std::unordered_map<std::uint64_t, CellStats>;
   static constexpr bool kConcurrentViews = false;  // View records the cells it reads
 
+  // The memory budget (bytes, or a MemoryAccount shared by several maps) is not charged.
+  template <class Budget = std::uint64_t>
   CopyMapBackend(std::size_t /*max_particles*/, double prior_distance_cells,
-                 std::uint64_t /*max_bytes*/ = 0)
+                 const Budget& /*budget*/ = Budget{})
       : prior_distance_cells_(prior_distance_cells) {}
 
   NodeId CreateRoot() { return Add(Lineage{}); }

@@ -23,12 +23,16 @@ struct FilterOverrides {
   std::optional<std::size_t> threads;
   std::optional<std::uint64_t> seed;  // the filter's seed (--filter-seed)
   std::optional<std::size_t> max_scans;
+  std::optional<std::size_t> high_particles;
+  std::optional<std::size_t> high_samples;
+  bool flat = false;
 
   // The most threads a command line may ask for.
   static constexpr std::uint64_t kMaxThreads = 1024;
 
-  // Registers --particles, --samples, --threads, --filter-seed and --max-scans; `source` names
-  // where the defaults come from ("the config", "the scenario's slam: block").
+  // Registers --particles, --samples, --threads, --filter-seed, --max-scans, --flat,
+  // --high-particles and --high-samples; `source` names where the defaults come from ("the
+  // config", "the scenario's slam: block").
   void AddTo(CLI::App& command, const std::string& source) {
     const FilterOptions defaults;
     const auto from = [&source](const char* key, const std::string& value) {
@@ -55,14 +59,33 @@ struct FilterOverrides {
     command.add_option("--max-scans", max_scans, WithDefault("map only the first K scans", "all"))
         ->type_name("K")
         ->check(CountIn(1, UINT64_MAX));
+    command.add_flag("--flat", flat,
+                     fmt::format("the flat filter alone (else {}'s filter.mode)", source));
+    const HierarchyOptions high;
+    command
+        .add_option("--high-particles", high_particles,
+                    WithDefault("kept particles of each level above the scan level",
+                                fmt::format("{}'s hierarchy.particles, else {}", source,
+                                            high.particles)))
+        ->type_name("P")
+        ->check(CountIn(1, UINT64_MAX));
+    command
+        .add_option("--high-samples", high_samples,
+                    WithDefault("proposals per step above the scan level, 0 = 10 x high P",
+                                fmt::format("{}'s hierarchy.samples, else 0", source)))
+        ->type_name("S")
+        ->check(CountIn(0, UINT64_MAX));
   }
 
-  // Writes the given overrides into `filter`.
-  void ApplyTo(FilterOptions& filter) const {
-    if (particles) filter.particles = *particles;
-    if (samples) filter.samples = *samples;
-    if (threads) filter.threads = *threads;
-    if (seed) filter.seed = *seed;
+  // Writes the given overrides into `slam`.
+  void ApplyTo(SlamOptions& slam) const {
+    if (particles) slam.filter.particles = *particles;
+    if (samples) slam.filter.samples = *samples;
+    if (threads) slam.filter.threads = *threads;
+    if (seed) slam.filter.seed = *seed;
+    if (flat) slam.filter.mode = FilterMode::kFlat;
+    if (high_particles) slam.hierarchy.particles = *high_particles;
+    if (high_samples) slam.hierarchy.samples = *high_samples;
   }
 
   // Empty when `resolved` (the options with the overrides applied) is valid or its fault is
@@ -74,10 +97,15 @@ struct FilterOverrides {
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
       const std::pair<const char*, std::optional<std::size_t>> given[] = {
-          {"particles", particles}, {"samples", samples}, {"threads", threads}};
-      for (const auto& [key, value] : given) {
-        if (value && what.rfind(std::string("filter.") + key + ":", 0) == 0) {
-          return fmt::format("--{} {}: {}", key, *value, what);
+          {"filter.particles", particles}, {"filter.samples", samples},
+          {"filter.threads", threads}, {"hierarchy.particles", high_particles},
+          {"hierarchy.samples", high_samples}};
+      const char* flags[] = {"--particles", "--samples", "--threads", "--high-particles",
+                             "--high-samples"};
+      for (std::size_t i = 0; i < std::size(given); ++i) {
+        const auto& [key, value] = given[i];
+        if (value && what.rfind(std::string(key) + ":", 0) == 0) {
+          return fmt::format("{} {}: {}", flags[i], *value, what);
         }
       }
     }

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "cli/eval_report.hpp"
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
@@ -14,6 +15,8 @@
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/io/trajectory_io.hpp"
+#include "report/verdict.hpp"
 
 namespace dpslam::cli {
 
@@ -24,16 +27,16 @@ VerbMain AddMapVerb(CLI::App& app) {
     std::string config;
     FilterOverrides overrides;
     MemoryOption memory;
-    bool flat = false;
     bool quiet = false;
     bool ignore_timestamps = false;
+    bool animate = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = AddVerb(
       app, "map",
       "Run DP-SLAM over a log (CARMEN .clf/.log, gzipped or not, or DP-SLAM native) and write "
-      "DIR/map.pgm, map.yaml, map.png, trajectory.tum, trajectory.clf and run.json. Only the "
-      "flat filter is built so far: --flat is accepted and is the only mode.",
+      "DIR/map.pgm, map.yaml, map.png, trajectory.tum, trajectory.clf and run.json. The filter is "
+      "the config's filter.mode (flat or hierarchical); --flat forces the flat filter.",
       "dpslam map ../shared/data/dpslam/loop5.log -o out/loop5 --particles 30");
   command->add_option("log", args->log, "input log")->required()->type_name("LOG");
   AddOutputFolder(*command, args->output, "output folder");
@@ -44,18 +47,20 @@ VerbMain AddMapVerb(CLI::App& app) {
                                "none: the defaults of slam_options.hpp"))
       ->type_name("SLAM.yaml");
   args->overrides.AddTo(*command, "the config");
-  command->add_flag("--flat", args->flat, "flat DP-SLAM (the only mode built so far)");
   AddQuiet(*command, args->quiet, "no progress line and no summary");
   args->memory.AddTo(*command);
   command->add_flag("--ignore-timestamps", args->ignore_timestamps,
                     "read the log in file order regardless of its time stamps (zero, garbage or "
                     "going backwards); scans are then stamped with their index");
+  command->add_flag("--animate", args->animate,
+                    "also write DIR/animation.png (animated PNG: the map growing, the particles, "
+                    "the estimate)");
   return [args] {
     MapJobOptions job;
     job.log_path = args->log;
     job.output_dir = args->output;
     if (!args->config.empty()) job.slam = LoadSlamConfig(args->config);
-    args->overrides.ApplyTo(job.slam.filter);
+    args->overrides.ApplyTo(job.slam);
     if (const std::string problem = args->overrides.UsageProblem(job.slam); !problem.empty()) {
       fmt::print(stderr, "dpslam map: {}\n", problem);
       return kExitBadUsage;
@@ -64,8 +69,16 @@ VerbMain AddMapVerb(CLI::App& app) {
     job.quiet = args->quiet;
     job.max_memory_bytes = args->memory.Bytes();
     job.log_read.ignore_timestamps = args->ignore_timestamps;
+    job.record_particles = args->animate;
     const MapJobResult result = RunMapJob(job);
+    if (args->animate) {
+      WriteRunAnimation(job.log_path, ReadTum(result.trajectory_tum), {}, result.particle_history,
+                        {}, result.health.lost_at_s, job.output_dir / "animation.png");
+    }
+    const std::string track = report::TrackHealthLine(result.health, result.levels);
+    if (result.health.lost) fmt::print(stderr, "dpslam map: {}\n", track);
     if (!args->quiet) {
+      if (!result.health.lost) fmt::print("dpslam map: {}\n", track);
       fmt::print(
           "dpslam map: {} scans ({} processed), {:.1f} ms per processed scan (p95 {:.1f}), "
           "{:.1f} s wall; wrote {}\n",

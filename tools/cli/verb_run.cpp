@@ -2,8 +2,9 @@
 //
 // Everything lands in DIR, side by side: the simulator's files (log.clf, truth.tum,
 // odometry.tum, events.csv, world.pgm/.yaml, truth.relations, scenario.yaml), the filter's
-// (map.pgm/.yaml/.png, trajectory.tum/.clf, run.json), metrics.json and report.html with its
-// pictures. The SLAM options are the scenario's `slam:` block (same sections and keys as
+// (map.pgm/.yaml/.png, trajectory.tum/.clf, run.json), metrics.json, track_health.json (the
+// lost-track detector with the truth), report.html with its pictures and, with --animate,
+// animation.png. The SLAM options are the scenario's `slam:` block (same sections and keys as
 // `dpslam map --config`), then the command-line overrides. Exit 3 when an `expect:` bound fails.
 
 #include <fmt/core.h>
@@ -27,6 +28,8 @@
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/io/atomic_file.hpp"
+#include "report/run_stats.hpp"
+#include "report/verdict.hpp"
 
 namespace dpslam::cli {
 namespace {
@@ -34,7 +37,14 @@ namespace {
 // One line on the filter for the report: size, and the rare-event options when they are on.
 std::string FilterSummary(const SlamOptions& slam) {
   std::string line =
-      fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles, slam.filter.Samples());
+      slam.filter.mode == FilterMode::kFlat
+          ? fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles,
+                        slam.filter.Samples())
+          : fmt::format("hierarchical DP-SLAM, {} levels: low P = {}, S = {}; high P = {}, "
+                        "S = {}; segments of {} scans",
+                        slam.hierarchy.levels, slam.filter.particles, slam.filter.Samples(),
+                        slam.hierarchy.particles, slam.hierarchy.Samples(),
+                        slam.hierarchy.segment_scans);
   if (slam.motion.outlier_share > 0.0) {
     line +=
         fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)", slam.motion.outlier_share,
@@ -68,6 +78,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     FilterOverrides overrides;
     MemoryOption memory;
     bool quiet = false;
+    bool animate = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* command = AddVerb(
@@ -83,6 +94,9 @@ VerbMain AddRunVerb(CLI::App& app) {
   args->overrides.AddTo(*command, "the scenario's slam: block");
   AddQuiet(*command, args->quiet, "no progress lines and no summary");
   args->memory.AddTo(*command);
+  command->add_flag("--animate", args->animate,
+                    "also write DIR/animation.png (animated PNG: the map growing, the particles, "
+                    "the estimate against the truth), shown in the report");
   return [args] {
     // The scenario (its world, expect: names and slam: block) and its filter options are
     // checked before anything is simulated.
@@ -94,7 +108,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     map.output_dir = dir;
     map.max_memory_bytes = budget;
     map.slam = ScenarioSlamOptions(scenario);
-    args->overrides.ApplyTo(map.slam.filter);
+    args->overrides.ApplyTo(map.slam);
     if (const std::string problem = args->overrides.UsageProblem(map.slam); !problem.empty()) {
       fmt::print(stderr, "dpslam run: {}\n", problem);
       return kExitBadUsage;
@@ -111,6 +125,7 @@ VerbMain AddRunVerb(CLI::App& app) {
 
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
+    map.record_particles = args->animate;
     const MapJobResult mapped = RunMapJob(map);
 
     EvalJobOptions eval;
@@ -125,17 +140,29 @@ VerbMain AddRunVerb(CLI::App& app) {
     // The run made its own inputs; with --max-scans they cover part of the truth: score what
     // can be scored (warnings), the expect: bounds judge (a missing metric fails its bound).
     eval.partial = true;
-    const EvalResult result = RunEval(eval);
+    EvalResult result = RunEval(eval);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);
     }
+    report::FilterRun filter_run = report::ReadRunJson(mapped.run_json);
+    report::StampIterations(filter_run, result.estimate);
+    const dpeval::TrackHealth health = AssessRun(result, filter_run);
+    AddTrackMetrics(result.metrics, health);
     WriteFileAtomically(dir / "metrics.json", MetricsToJson(result.metrics));
+    WriteFileAtomically(dir / "track_health.json", TrackHealthJson(health, filter_run.levels));
 
     RunReportOptions report;
     report.scenario_name = simulated.scenario.name;
     report.expect = simulated.scenario.expect;
     report.events = ReadEventsCsv(dir / "events.csv");
     report.map_png = ReadBytes(dir / "map.png");
+    report.filter_run = filter_run;
+    report.health = health;
+    if (args->animate) {
+      WriteRunAnimation(dir / "log.clf", result.estimate, result.truth, mapped.particle_history,
+                        report.events, health.lost_at_s, dir / "animation.png");
+      report.animation_file = "animation.png";
+    }
     report.facts = {
         {"scenario", args->scenario},
         {"sim seed", std::to_string(simulated.seed)},
@@ -155,9 +182,14 @@ VerbMain AddRunVerb(CLI::App& app) {
     const std::vector<report::BoundCheck> checks =
         report::CheckBounds(result.metrics, simulated.scenario.expect);
     const bool pass = report::AllPass(checks);
+    const report::Verdict verdict = report::MakeVerdict(checks, &health, filter_run.levels);
+    if (health.lost) {
+      fmt::print(stderr, "dpslam run {}: {}\n", simulated.scenario.name, report::VerdictLine(verdict));
+    }
     if (!args->quiet) {
-      fmt::print("dpslam run {}: {}\n", simulated.scenario.name,
-                 pass ? "all bounds met" : "BOUNDS FAILED");
+      if (!health.lost) {
+        fmt::print("dpslam run {}: {}\n", simulated.scenario.name, report::VerdictLine(verdict));
+      }
       fmt::print("  map:     {}\n", (dir / "map.png").string());
       fmt::print("  metrics: {}\n", (dir / "metrics.json").string());
       fmt::print("  report:  {}\n", (dir / "report.html").string());

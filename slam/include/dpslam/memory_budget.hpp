@@ -3,6 +3,7 @@
 // refuses it with a clear error instead of exhausting the machine (bad_alloc, the OOM killer).
 // Sizes are estimated from extents before anything is allocated.
 
+#include <atomic>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,21 @@ std::string FormatBytes(double bytes);
 class MemoryBudgetError : public std::length_error {
  public:
   MemoryBudgetError(const std::string& what, double need_bytes, std::uint64_t budget_bytes);
+};
+
+// One budget charged by several holders at once: the maps of a hierarchical filter's levels are
+// alive together and share the filter's max_memory_bytes. Thread-safe.
+class MemoryAccount {
+ public:
+  explicit MemoryAccount(std::uint64_t max_bytes) : max_bytes_(max_bytes) {}
+  // Adds `bytes` (negative: frees). A positive charge that would pass the budget throws
+  // MemoryBudgetError naming `what` and charges nothing.
+  void Charge(double bytes, const char* what);
+  std::uint64_t max_bytes() const { return max_bytes_; }
+
+ private:
+  std::uint64_t max_bytes_;
+  std::atomic<std::int64_t> charged_bytes_{0};
 };
 
 }  // namespace dpslam

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace dpslam {
 namespace {
@@ -21,22 +22,26 @@ struct AncestryMap::Scratch {
 
 AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells,
                          std::uint64_t max_bytes)
+    : AncestryMap(max_particles, prior_distance_cells, std::make_shared<MemoryAccount>(max_bytes)) {
+}
+
+AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells,
+                         std::shared_ptr<MemoryAccount> account)
     : max_particles_(std::max<std::size_t>(1, max_particles)),
       prior_distance_cells_(prior_distance_cells),
-      max_bytes_(max_bytes),
+      account_(std::move(account)),
       chunk_ints_(std::max(kChunkInts, max_particles_)),
       chunks_(new std::atomic<std::int32_t*>[kMaxChunks]),
       scratch_(std::make_unique<Scratch>()) {
   for (std::size_t i = 0; i < kMaxChunks; ++i) chunks_[i].store(nullptr);
 }
 
-AncestryMap::~AncestryMap() = default;
+AncestryMap::~AncestryMap() {
+  account_->Charge(-static_cast<double>(charged_bytes_.load(std::memory_order_relaxed)), "");
+}
 
 void AncestryMap::Charge(double bytes, const char* what) const {
-  const double total = static_cast<double>(charged_bytes_.load(std::memory_order_relaxed)) + bytes;
-  if (bytes > 0.0 && total > static_cast<double>(max_bytes_)) {
-    throw MemoryBudgetError(what, total, max_bytes_);
-  }
+  account_->Charge(bytes, what);
   charged_bytes_.fetch_add(static_cast<std::int64_t>(bytes), std::memory_order_relaxed);
 }
 

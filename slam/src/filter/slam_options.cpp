@@ -89,10 +89,23 @@ void FilterOptions::Validate() const {
   }
 }
 
+void HierarchyOptions::Validate() const {
+  RequireCount(levels, "hierarchy.levels", 2, 4);
+  RequireCount(segment_scans, "hierarchy.segment_scans", 2, 100000);
+  RequireCount(segments_per_step, "hierarchy.segments_per_step", 2, 100000);
+  RequireCount(particles, "hierarchy.particles", 1, 100000);
+  if (samples != 0) RequireCount(samples, "hierarchy.samples", particles, 1000000);
+  RequireIn(sigma_m, "hierarchy.sigma_m", 0.0, 10.0, true);
+  RequireIn(cull_threshold, "hierarchy.cull_threshold", 0.0, 1e6, true);
+  RequireIn(drift_sigma_xy_cells, "hierarchy.drift_sigma_xy_cells", 0.0, 1e4);
+  RequireIn(drift_sigma_theta_rad, "hierarchy.drift_sigma_theta_rad", 0.0, kTwoPi);
+}
+
 void SlamOptions::Validate() const {
   laser.Validate();
   motion.Validate();
   filter.Validate();
+  if (filter.mode == FilterMode::kHierarchical) hierarchy.Validate();
 }
 
 }  // namespace dpslam

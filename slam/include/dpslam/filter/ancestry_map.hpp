@@ -46,6 +46,10 @@ class AncestryMap {
   // MemoryBudgetError (the extent is charged kBytesPerExtentCell a cell for the map images).
   AncestryMap(std::size_t max_particles, double prior_distance_cells,
               std::uint64_t max_bytes = kDefaultMaxMemoryBytes);
+  // ... charging `account`, which other maps share (what this map holds is credited back when
+  // it is destroyed).
+  AncestryMap(std::size_t max_particles, double prior_distance_cells,
+              std::shared_ptr<MemoryAccount> account);
   static constexpr double kBytesPerExtentCell = 8.0;
   ~AncestryMap();
   AncestryMap(const AncestryMap&) = delete;
@@ -169,13 +173,14 @@ class AncestryMap {
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
 
-  // Adds `bytes` (negative: frees) to what the map holds; MemoryBudgetError past max_bytes_.
+  // Adds `bytes` (negative: frees) to what the map holds; MemoryBudgetError past the account's
+  // budget.
   void Charge(double bytes, const char* what) const;
 
   std::size_t max_particles_;
   double prior_distance_cells_;
-  std::uint64_t max_bytes_;
-  mutable std::atomic<std::int64_t> charged_bytes_{0};
+  std::shared_ptr<MemoryAccount> account_;
+  mutable std::atomic<std::int64_t> charged_bytes_{0};  // this map's share of account_
   BlockPool<Entry> entry_pool_;
 
   // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.
