@@ -59,7 +59,8 @@ TEST(SimulateCli, BadInputExitsOneBadUsageTwo) {
   const fs::path bad = fs::path(DPSLAM_TEST_DATA_DIR) / "invalid_scenarios/too_few_beams.yaml";
   const dpslam::testing::CommandResult r = RunSimulate("'" + bad.string() + "' -o " + TempDir("dpslam_never").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("too_few_beams.yaml:4: laser.beams: must be at least 2"), std::string::npos)
+  EXPECT_NE(r.err.find("too_few_beams.yaml:4: laser.beams: 1 is outside the allowed range [2, 10000]"),
+            std::string::npos)
       << r.err;
   EXPECT_EQ(RunSimulate("").exit_code, 2);
   EXPECT_EQ(RunSimulate("'" + (kScenarios / "tiny_room.yaml").string() + "'").exit_code, 2);  // no -o
