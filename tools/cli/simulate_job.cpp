@@ -3,12 +3,21 @@
 #include <cmath>
 #include <utility>
 
+#include "cli/eval_job.hpp"
 #include "cli/progress.hpp"
 
 namespace dpslam::cli {
 
+dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
+                                     std::uint64_t max_memory_bytes) {
+  dpsim::ScenarioLoadOptions options;
+  options.known_metrics = MetricNames();
+  options.max_memory_bytes = max_memory_bytes;
+  return dpsim::LoadScenario(path, options);
+}
+
 SimulateResult RunSimulateJob(const SimulateJob& job) {
-  return RunSimulateJob(job, dpsim::LoadScenario(job.scenario_path));
+  return RunSimulateJob(job, LoadScenarioForTools(job.scenario_path, job.max_memory_bytes));
 }
 
 SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario) {

@@ -11,6 +11,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
+#include "cli/memory_option.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/error.hpp"
@@ -25,7 +26,9 @@ VerbMain AddMapVerb(CLI::App& app) {
     std::filesystem::path output;
     std::string config;
     FilterOverrides overrides;
+    MemoryOption memory;
     bool quiet = false;
+    bool ignore_timestamps = false;
     bool animate = false;
   };
   auto args = std::make_shared<Args>();
@@ -45,6 +48,10 @@ VerbMain AddMapVerb(CLI::App& app) {
       ->type_name("SLAM.yaml");
   args->overrides.AddTo(*command, "the config");
   AddQuiet(*command, args->quiet, "no progress line and no summary");
+  args->memory.AddTo(*command);
+  command->add_flag("--ignore-timestamps", args->ignore_timestamps,
+                    "read the log in file order regardless of its time stamps (zero, garbage or "
+                    "going backwards); scans are then stamped with their index");
   command->add_flag("--animate", args->animate,
                     "also write DIR/animation.png (animated PNG: the map growing, the particles, "
                     "the estimate)");
@@ -60,6 +67,8 @@ VerbMain AddMapVerb(CLI::App& app) {
     }
     if (args->overrides.max_scans) job.max_scans = *args->overrides.max_scans;
     job.quiet = args->quiet;
+    job.max_memory_bytes = args->memory.Bytes();
+    job.log_read.ignore_timestamps = args->ignore_timestamps;
     job.record_particles = args->animate;
     const MapJobResult result = RunMapJob(job);
     if (args->animate) {

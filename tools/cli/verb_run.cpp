@@ -23,6 +23,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
+#include "cli/memory_option.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -75,6 +76,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     std::filesystem::path output;
     std::optional<std::uint64_t> sim_seed;
     FilterOverrides overrides;
+    MemoryOption memory;
     bool quiet = false;
     bool animate = false;
   };
@@ -91,19 +93,21 @@ VerbMain AddRunVerb(CLI::App& app) {
   AddSimSeed(*command, args->sim_seed);
   args->overrides.AddTo(*command, "the scenario's slam: block");
   AddQuiet(*command, args->quiet, "no progress lines and no summary");
+  args->memory.AddTo(*command);
   command->add_flag("--animate", args->animate,
                     "also write DIR/animation.png (animated PNG: the map growing, the particles, "
                     "the estimate against the truth), shown in the report");
   return [args] {
-    // The scenario and its filter options are checked before anything is simulated.
-    dpsim::Scenario scenario = dpsim::LoadScenario(args->scenario);
+    // The scenario (its world, expect: names and slam: block) and its filter options are
+    // checked before anything is simulated.
+    const std::uint64_t budget = args->memory.Bytes();
+    dpsim::Scenario scenario = LoadScenarioForTools(args->scenario, budget);
     const std::filesystem::path dir = args->output;
     MapJobOptions map;
     map.log_path = dir / "log.clf";
     map.output_dir = dir;
-    map.slam =
-        ParseSlamConfigYaml(scenario.slam_config_yaml,
-                            scenario.source.empty() ? args->scenario : scenario.source.string());
+    map.max_memory_bytes = budget;
+    map.slam = ScenarioSlamOptions(scenario);
     args->overrides.ApplyTo(map.slam);
     if (const std::string problem = args->overrides.UsageProblem(map.slam); !problem.empty()) {
       fmt::print(stderr, "dpslam run: {}\n", problem);
@@ -116,6 +120,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     simulate.out_dir = dir;
     simulate.seed = args->sim_seed;
     simulate.quiet = args->quiet;
+    simulate.max_memory_bytes = budget;
     const SimulateResult simulated = RunSimulateJob(simulate, std::move(scenario));
 
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
@@ -131,6 +136,10 @@ VerbMain AddRunVerb(CLI::App& app) {
     eval.map_path = mapped.map_yaml;
     eval.truth_map_path = dir / "world.yaml";
     eval.log_path = dir / "log.clf";  // map recall counts the walls the laser truly saw
+    eval.max_memory_bytes = budget;
+    // The run made its own inputs; with --max-scans they cover part of the truth: score what
+    // can be scored (warnings), the expect: bounds judge (a missing metric fails its bound).
+    eval.partial = true;
     EvalResult result = RunEval(eval);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);

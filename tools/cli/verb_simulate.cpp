@@ -6,6 +6,7 @@
 
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/memory_option.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/verbs.hpp"
 
@@ -24,7 +25,10 @@ VerbMain AddSimulateVerb(CLI::App& app) {
   AddOutputFolder(*command, job->out_dir, "output folder");
   AddSimSeed(*command, job->seed);
   AddQuiet(*command, job->quiet, "no progress line and no summary");
-  return [job] {
+  auto memory = std::make_shared<MemoryOption>();
+  memory->AddTo(*command);
+  return [job, memory] {
+    job->max_memory_bytes = memory->Bytes();
     const SimulateResult result = RunSimulateJob(*job);
     if (!result.summary.route_completed) {
       fmt::print(stderr, "warning: {}: the robot did not finish its route in {:.0f} s (stuck?)\n",

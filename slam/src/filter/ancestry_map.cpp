@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace dpslam {
 namespace {
@@ -19,16 +20,30 @@ struct AncestryMap::Scratch {
   tbb::enumerable_thread_specific<std::vector<std::int32_t>> per_thread;
 };
 
-AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells)
+AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells,
+                         std::uint64_t max_bytes)
+    : AncestryMap(max_particles, prior_distance_cells, std::make_shared<MemoryAccount>(max_bytes)) {
+}
+
+AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells,
+                         std::shared_ptr<MemoryAccount> account)
     : max_particles_(std::max<std::size_t>(1, max_particles)),
       prior_distance_cells_(prior_distance_cells),
+      account_(std::move(account)),
       chunk_ints_(std::max(kChunkInts, max_particles_)),
       chunks_(new std::atomic<std::int32_t*>[kMaxChunks]),
       scratch_(std::make_unique<Scratch>()) {
   for (std::size_t i = 0; i < kMaxChunks; ++i) chunks_[i].store(nullptr);
 }
 
-AncestryMap::~AncestryMap() = default;
+AncestryMap::~AncestryMap() {
+  account_->Charge(-static_cast<double>(charged_bytes_.load(std::memory_order_relaxed)), "");
+}
+
+void AncestryMap::Charge(double bytes, const char* what) const {
+  account_->Charge(bytes, what);
+  charged_bytes_.fetch_add(static_cast<std::int64_t>(bytes), std::memory_order_relaxed);
+}
 
 // --- Grid ----------------------------------------------------------------------------------
 
@@ -43,6 +58,9 @@ AncestryMap::Cell& AncestryMap::CellAt(int cx, int cy) {
     int y0 = tiles_h_ == 0 ? gy - kMargin : std::min(tile_y0_, gy - kMargin);
     int x1 = tiles_w_ == 0 ? gx + kMargin + 1 : std::max(tile_x0_ + tiles_w_, gx + kMargin + 1);
     int y1 = tiles_h_ == 0 ? gy + kMargin + 1 : std::max(tile_y0_ + tiles_h_, gy + kMargin + 1);
+    Charge((static_cast<double>(x1 - x0) * (y1 - y0) - static_cast<double>(tiles_w_) * tiles_h_) *
+               (kTileSize * kTileSize) * kBytesPerExtentCell,
+           "the map's extent (with its images)");
     std::vector<std::unique_ptr<Tile>> grown(static_cast<std::size_t>(x1 - x0) * (y1 - y0));
     for (int ty = 0; ty < tiles_h_; ++ty) {
       for (int tx = 0; tx < tiles_w_; ++tx) {
@@ -57,7 +75,10 @@ AncestryMap::Cell& AncestryMap::CellAt(int cx, int cy) {
     tiles_h_ = y1 - y0;
   }
   auto& tile = tiles_[static_cast<std::size_t>(gy - tile_y0_) * tiles_w_ + (gx - tile_x0_)];
-  if (!tile) tile = std::make_unique<Tile>();
+  if (!tile) {
+    Charge(sizeof(Tile), "the map's grid");
+    tile = std::make_unique<Tile>();
+  }
   return tile->cells[(cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1))];
 }
 
@@ -295,6 +316,7 @@ void AncestryMap::ReleaseUnusedRowChunks() {
   const std::size_t keep = 2 * chunks_in_use_high_ + 1;
   for (std::size_t chunk = keep; chunk < chunk_storage_.size(); ++chunk) {
     chunks_[chunk].store(nullptr, std::memory_order_relaxed);
+    if (chunk_storage_[chunk]) Charge(-static_cast<double>(chunk_ints_ * sizeof(std::int32_t)), "");
     chunk_storage_[chunk].reset();
   }
   if (chunk_storage_.size() > keep) chunk_storage_.resize(keep);
@@ -309,6 +331,7 @@ std::int32_t* AncestryMap::RowPointer(std::uint32_t row) const {
     base = chunks_[chunk].load(std::memory_order_acquire);
     if (base == nullptr) {
       if (chunk_storage_.size() <= chunk) chunk_storage_.resize(chunk + 1);
+      Charge(static_cast<double>(chunk_ints_ * sizeof(std::int32_t)), "the observation cache");
       chunk_storage_[chunk] = std::make_unique_for_overwrite<std::int32_t[]>(chunk_ints_);
       base = chunk_storage_[chunk].get();
       chunks_[chunk].store(base, std::memory_order_release);

@@ -28,6 +28,7 @@
 
 #include "dpslam/filter/block_pool.hpp"
 #include "dpslam/filter/penetration_model.hpp"
+#include "dpslam/memory_budget.hpp"
 #include "dpslam/pose.hpp"
 
 namespace dpslam {
@@ -41,7 +42,15 @@ class AncestryMap {
 
   // `max_particles` bounds the particles of any epoch (the width of a cache row);
   // `prior_distance_cells` is the distance a lineage's first entry for a cell starts with.
-  AncestryMap(std::size_t max_particles, double prior_distance_cells);
+  // Growing the grid's extent, its tiles or the cache rows past `max_bytes` throws
+  // MemoryBudgetError (the extent is charged kBytesPerExtentCell a cell for the map images).
+  AncestryMap(std::size_t max_particles, double prior_distance_cells,
+              std::uint64_t max_bytes = kDefaultMaxMemoryBytes);
+  // ... charging `account`, which other maps share (what this map holds is credited back when
+  // it is destroyed).
+  AncestryMap(std::size_t max_particles, double prior_distance_cells,
+              std::shared_ptr<MemoryAccount> account);
+  static constexpr double kBytesPerExtentCell = 8.0;
   ~AncestryMap();
   AncestryMap(const AncestryMap&) = delete;
   AncestryMap& operator=(const AncestryMap&) = delete;
@@ -164,8 +173,14 @@ class AncestryMap {
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
 
+  // Adds `bytes` (negative: frees) to what the map holds; MemoryBudgetError past the account's
+  // budget.
+  void Charge(double bytes, const char* what) const;
+
   std::size_t max_particles_;
   double prior_distance_cells_;
+  std::shared_ptr<MemoryAccount> account_;
+  mutable std::atomic<std::int64_t> charged_bytes_{0};  // this map's share of account_
   BlockPool<Entry> entry_pool_;
 
   // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.

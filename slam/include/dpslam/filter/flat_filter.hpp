@@ -95,7 +95,8 @@ BasicFlatFilter<Backend>::BasicFlatFilter(const SlamOptions& options)
     : options_((options.Validate(), options)),
       executor_(options.filter.threads),
       engine_(ScanLevelEngineOptions(options), BeamModel(options.laser), executor_,
-              options.filter.particles, options.laser.prior_distance_cells),
+              options.filter.particles, options.laser.prior_distance_cells,
+              options.filter.max_memory_bytes),
       gate_(options.filter) {}
 
 template <MapBackend Backend>

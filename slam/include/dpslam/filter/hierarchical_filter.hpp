@@ -134,6 +134,8 @@ class BasicHierarchicalFilter {
   ParallelExecutor executor_;
   ScanGate gate_;
   ScanPoseBook book_;
+  // filter.max_memory_bytes, shared by every level's map (the maps live at the same time).
+  std::shared_ptr<MemoryAccount> memory_;
   std::vector<Level> levels_;
   std::size_t processed_ = 0;               // processed scans so far
   std::vector<std::size_t> scan_index_of_;  // processed number -> index among the scans fed
@@ -152,6 +154,7 @@ BasicHierarchicalFilter<Backend>::BasicHierarchicalFilter(const SlamOptions& opt
     : options_((options.Validate(), options)),
       executor_(options.filter.threads),
       gate_(options.filter),
+      memory_(std::make_shared<MemoryAccount>(options.filter.max_memory_bytes)),
       levels_(options.hierarchy.levels) {}
 
 template <MapBackend Backend>
@@ -166,7 +169,7 @@ std::unique_ptr<FilterEngine<Backend>> BasicHierarchicalFilter<Backend>::NewEngi
   engine_options.first_iteration = first_iteration;
   return std::make_unique<FilterEngine<Backend>>(
       engine_options, HierarchyBeamModel(options_, level), executor_, engine_options.particles,
-      options_.laser.prior_distance_cells);
+      options_.laser.prior_distance_cells, memory_);
 }
 
 template <MapBackend Backend>
