@@ -134,3 +134,20 @@ dpslam_add_test(cli_convention_test
   SOURCES tools/cli_convention_test.cpp)
 target_compile_definitions(cli_convention_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(cli_convention_test dpslam)
+dpslam_add_test(cli_support_test
+  SOURCES tools/cli_support_test.cpp
+  LIBS dpslam_cli_support)
+
+# Signals, killed processes, reused folders, full disks (issue 13 item 4), with child processes.
+dpslam_add_test(cli_fault_test
+  SOURCES tools/cli_fault_test.cpp
+  LIBS dpslam_cli_support)
+target_compile_definitions(cli_fault_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(cli_fault_test dpslam)
+
+# The hostile suite's command-line cases (issue 13): flags and output paths.
+dpslam_add_test(cli_hostile_test
+  SOURCES hostile/cli_hostile_test.cpp
+  LIBS dpslam::slam)
+target_compile_definitions(cli_hostile_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(cli_hostile_test dpslam)

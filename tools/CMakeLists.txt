@@ -17,15 +17,24 @@ target_link_libraries(dpslam_slam_config PUBLIC dpslam::slam nlohmann_json::nloh
                                          PRIVATE yaml-cpp)
 dpslam_set_warnings(dpslam_slam_config)
 
+# The command-line convention, the progress line and the output folders (a library so that the
+# tests can check them).
+add_library(dpslam_cli_support STATIC
+  cli/command_line.cpp
+  cli/output_folder.cpp
+  cli/progress.cpp
+)
+target_include_directories(dpslam_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dpslam_cli_support PUBLIC dpslam::slam CLI11::CLI11 fmt::fmt)
+dpslam_set_warnings(dpslam_cli_support)
+
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
-  cli/command_line.cpp
   cli/eval_job.cpp
   cli/eval_report.cpp
   cli/main.cpp
   cli/map_yaml.cpp
   cli/map_job.cpp
-  cli/progress.cpp
   cli/verb_eval.cpp
   cli/verb_fit_motion.cpp
   cli/verb_info.cpp
@@ -36,7 +45,7 @@ add_executable(dpslam
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json dpslam_slam_config)
+                                     nlohmann_json::nlohmann_json dpslam_slam_config dpslam_cli_support)
 dpslam_set_warnings(dpslam)
 
 # Benchmarks (Google Benchmark); numbers go to BENCHMARKS.md, never into tests (DESIGN.md 7).

@@ -4,6 +4,9 @@
 // write where -o says; usage errors exit 2 with a message that names what is wrong.
 
 #include <gtest/gtest.h>
+#include <pty.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <regex>
@@ -167,6 +170,71 @@ TEST(CliConventionTest, UsageErrorsExit2AndSayWhat) {
       "--sim-seed -1");
   EXPECT_EQ(seed.exit_code, 2);
   EXPECT_NE(seed.err.find("--sim-seed: '-1' is negative"), std::string::npos) << seed.err;
+}
+
+// Runs `dpslam ARGUMENTS...` with stderr (and stdout) on a pseudo-terminal; returns what it
+// wrote there.
+std::string RunOnATerminal(const std::vector<std::string>& arguments) {
+  std::vector<char*> argv{const_cast<char*>(DPSLAM_BINARY)};
+  for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+  argv.push_back(nullptr);
+  int terminal = -1;
+  const pid_t child = ::forkpty(&terminal, nullptr, nullptr, nullptr);
+  if (child == 0) {
+    ::execv(DPSLAM_BINARY, argv.data());
+    ::_exit(127);
+  }
+  std::string output;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(terminal, buffer, sizeof buffer)) > 0;) output.append(buffer, n);
+  ::close(terminal);
+  ::waitpid(child, nullptr, 0);
+  return output;
+}
+
+TEST(CliConventionTest, TheProgressLineTakesItsTotalFromAQuickCount) {
+  const fs::path dir = TempDir("progress");
+  const std::string crisp = kEvalData + "crisp.log";  // two scans
+  // No --max-scans: the total comes from counting the log's laser lines.
+  const std::string shown =
+      RunOnATerminal({"map", crisp, "--particles", "2", "-o", (dir / "a").string()});
+  EXPECT_NE(shown.find("\rmap: 2/2 scans (100.0 %), "), std::string::npos) << shown;
+  EXPECT_NE(shown.find(" elapsed"), std::string::npos) << shown;
+  const std::string limited = RunOnATerminal(
+      {"map", crisp, "--particles", "2", "--max-scans", "1", "-o", (dir / "b").string()});
+  EXPECT_NE(limited.find("\rmap: 1/1 scans (100.0 %), "), std::string::npos) << limited;
+  // Quiet on a terminal with -q, and when stderr is no terminal.
+  const std::string quiet =
+      RunOnATerminal({"map", crisp, "--particles", "2", "-q", "-o", (dir / "c").string()});
+  EXPECT_EQ(quiet.find("scans ("), std::string::npos) << quiet;
+  const CommandResult piped =
+      RunDpslam("map " + crisp + " --particles 2 -o '" + (dir / "d").string() + "'");
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.err.find("scans ("), std::string::npos) << piped.err;
+  fs::remove_all(dir);
+}
+
+TEST(CliConventionTest, InfoMarksAssumedValuesAndAPileOfIdenticalReadings) {
+  const std::string aces = std::string(DPSLAM_SHARED_DATA_DIR) + "/carmen/aces-corrected.log.gz";
+  const CommandResult text = RunDpslam("info '" + aces + "'");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("max range:       81.91 m (assumed for every scan: no PARAM "
+                          "robot_front_laser_max before them)"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("likely no return: 620 readings at exactly 50.00 m"), std::string::npos)
+      << text.out;
+  const CommandResult json = RunDpslam("info --json '" + aces + "'");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_NE(json.out.find("\"assumed\": true"), std::string::npos) << json.out;
+  EXPECT_NE(json.out.find("\"likely_no_return\": {\n    \"range_m\": 50.0,\n    \"readings\": 620"),
+            std::string::npos)
+      << json.out;
+  const CommandResult native = RunDpslam("info '" + kLoop5 + "'");
+  EXPECT_NE(native.out.find("8.18 m (assumed: the DP-SLAM native format's convention)"),
+            std::string::npos)
+      << native.out;
+  EXPECT_EQ(native.out.find("likely no return"), std::string::npos) << native.out;
 }
 
 }  // namespace

@@ -11,6 +11,14 @@
 #include "cli/exit_codes.hpp"
 
 namespace dpslam::cli {
+namespace {
+
+CLI::Validator NonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& text) { return text.empty() ? std::string("the path is empty") : ""; }, "");
+}
+
+}  // namespace
 
 CLI::App* AddVerb(CLI::App& app, const std::string& name, const std::string& description,
                   const std::string& example) {
@@ -26,12 +34,15 @@ std::string WithDefault(const std::string& description, const std::string& defau
 CLI::Option* AddOutputFolder(CLI::App& verb, std::filesystem::path& dir, const std::string& what) {
   return verb.add_option("-o,--output", dir, what + " (created if needed)")
       ->required()
-      ->type_name("DIR");
+      ->type_name("DIR")
+      ->check(NonEmptyPath());
 }
 
 CLI::Option* AddOutputFile(CLI::App& verb, std::filesystem::path& file, const std::string& what,
                            const std::string& default_text) {
-  return verb.add_option("-o,--output", file, WithDefault(what, default_text))->type_name("FILE");
+  return verb.add_option("-o,--output", file, WithDefault(what, default_text))
+      ->type_name("FILE")
+      ->check(NonEmptyPath());
 }
 
 CLI::Option* AddQuiet(CLI::App& verb, bool& quiet, const std::string& what) {

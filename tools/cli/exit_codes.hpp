@@ -12,8 +12,9 @@ inline constexpr int kExitSignalBase = 128;
 
 // The list that ends every verb's --help.
 inline constexpr const char* kExitCodesHelp =
-    "Exit codes: 0 ok, 1 bad input (the message names file, line and field), 2 bad usage,\n"
-    "  3 expectations failed (run: an expect: bound missed), 130 / 143 interrupted (SIGINT /\n"
-    "  SIGTERM).\n";
+    "Exit codes: 0 ok, 1 bad input (the message names file, line and field) or an output that\n"
+    "  cannot be written, 2 bad usage, 3 expectations failed (run: an expect: bound missed),\n"
+    "  130 / 143 interrupted (SIGINT / SIGTERM: temporaries removed, the output folder left\n"
+    "  marked incomplete by its dpslam-incomplete file).\n";
 
 }  // namespace dpslam::cli

@@ -1,9 +1,12 @@
 // dpslam: DP-SLAM and its simulator testbed, one program with git-style verbs.
 
 #include <fmt/core.h>
+#include <signal.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -14,6 +17,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/io/atomic_file.hpp"
 
 namespace dpslam::cli {
 
@@ -51,22 +55,48 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-// The usage error for a first argument that is no verb, naming it and the verbs.
-int UnknownVerb(const std::string& word, const std::vector<std::string>& verbs) {
+std::string Lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// The usage error for a command line whose first argument is no verb: `problem` says what it is
+// ("unknown verb 'mpa'"); near misses of a verb get a suggestion; then the list of verbs.
+int NoVerb(const std::string& problem, const std::string& word,
+           const std::vector<std::string>& verbs) {
   std::string list;
   std::string closest;
   std::size_t closest_distance = 3;  // suggest only near misses
   for (const std::string& verb : verbs) {
     list += (list.empty() ? "" : ", ") + verb;
-    const std::size_t distance = EditDistance(word, verb);
-    if (distance < closest_distance) {
+    const std::size_t distance = EditDistance(Lowercase(word), verb);
+    if (!word.empty() && distance < closest_distance) {
       closest_distance = distance;
       closest = verb;
     }
   }
-  fmt::print(stderr, "dpslam: unknown verb '{}'{}\nverbs: {} (dpslam VERB --help)\n", word,
+  fmt::print(stderr, "dpslam: {}{}\nverbs: {} (dpslam VERB --help)\n", problem,
              closest.empty() ? "" : fmt::format(" (did you mean '{}'?)", closest), list);
   return kExitBadUsage;
+}
+
+// SIGINT, SIGTERM, SIGHUP: remove the temporaries of the outputs being written (the output
+// folder keeps its incomplete marker) and exit 128 + the signal (130, 143, 129).
+extern "C" void OnStopSignal(int signal) {
+  dpslam::RemoveLiveTemporaries();
+  constexpr char kMessage[] = "\ndpslam: stopped by a signal; temporary files removed\n";
+  [[maybe_unused]] const ssize_t ignored = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::_exit(kExitSignalBase + signal);
+}
+
+void InstallStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    sigaddset(&action.sa_mask, signal);  // one handler at a time
+  }
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(signal, &action, nullptr);
 }
 
 }  // namespace
@@ -74,6 +104,7 @@ int UnknownVerb(const std::string& word, const std::vector<std::string>& verbs) 
 
 int main(int argc, char** argv) {
   using namespace dpslam::cli;
+  InstallStopHandlers();
   CLI::App app{"dpslam: DP-SLAM (Eliazar & Parr) with a Box2D simulator-in-the-loop testbed",
                "dpslam"};
   app.set_version_flag("--version", std::string("dpslam ") + DPSLAM_VERSION);
@@ -96,13 +127,14 @@ int main(int argc, char** argv) {
   add(AddRunVerb);
   add(AddFitMotionVerb);
 
-  if (argc == 1) {
-    fmt::print(stderr, "{}", app.help());
-    return kExitBadUsage;
-  }
-  if (argv[1][0] != '-' &&
-      std::find(verb_names.begin(), verb_names.end(), argv[1]) == verb_names.end()) {
-    return UnknownVerb(argv[1], verb_names);
+  if (argc == 1) return NoVerb("no verb given", "", verb_names);
+  const std::string first = argv[1];
+  if (first[0] == '-') {
+    if (first != "-h" && first != "--help" && first != "--version") {
+      return NoVerb(fmt::format("unknown option '{}' before the verb", first), "", verb_names);
+    }
+  } else if (std::find(verb_names.begin(), verb_names.end(), first) == verb_names.end()) {
+    return NoVerb(fmt::format("unknown verb '{}'", first), first, verb_names);
   }
   for (int i = 2; i < argc; ++i) {
     for (const RenamedOption& renamed : kRenamedOptions) {

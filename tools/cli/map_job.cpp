@@ -50,7 +50,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   FlatFilter filter(options.slam);
   std::vector<LaserScan> scans;
   MapJobResult result;
-  ProgressLine progress("map", options.max_scans, options.quiet);
+  ProgressLine progress("map", "scans", 0, options.quiet);
+  progress.SetTotalFromLog(options.log_path, options.max_scans);
   while (options.max_scans == 0 || scans.size() < options.max_scans) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;

@@ -16,7 +16,8 @@ SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario) 
   result.scenario = std::move(scenario);
   result.seed = job.seed.value_or(result.scenario.seed);
   const double expected_s = dpsim::ExpectedDuration(result.scenario);
-  ProgressLine progress("simulate (s)", static_cast<std::size_t>(std::ceil(expected_s)), job.quiet);
+  ProgressLine progress("simulate", "simulated s", static_cast<std::size_t>(std::ceil(expected_s)),
+                        job.quiet);
   result.summary = dpsim::WriteSimulation(
       result.scenario, result.seed, job.out_dir,
       [&](double done_s, double) { progress.Update(static_cast<std::size_t>(done_s)); });

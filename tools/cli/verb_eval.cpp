@@ -12,6 +12,7 @@
 #include "cli/eval_job.hpp"
 #include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/io/atomic_file.hpp"
 
@@ -59,7 +60,8 @@ VerbMain AddEvalVerb(CLI::App& app) {
   command
       ->add_option(
           "--report", *report_dir,
-          WithDefault("also write DIR/report.html and its pictures (DIR must exist)", "no report"))
+          WithDefault("also write DIR/report.html and its pictures (DIR created if needed)",
+                      "no report"))
       ->type_name("DIR");
   file(command->add_option(
       "--events", *events_path,
@@ -74,6 +76,13 @@ VerbMain AddEvalVerb(CLI::App& app) {
       fmt::print(stderr, "dpslam eval: {}\n", problem);
       return kExitBadUsage;
     }
+    for (const std::filesystem::path* input :
+         {&options->estimate_path, &options->truth_path, &options->relations_path,
+          &options->odometry_path, &options->map_path, &options->truth_map_path,
+          &options->log_path}) {
+      if (!input->empty()) RequireComplete(*input);
+    }
+    if (!events_path->empty()) RequireComplete(*events_path);
     const EvalResult result = RunEval(*options);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);
@@ -99,7 +108,9 @@ VerbMain AddEvalVerb(CLI::App& app) {
       if (!events_path->empty()) report.events = ReadEventsCsv(*events_path);
       report::ReportInputs inputs = MakeRunReport(result, report);
       inputs.title = "dpslam eval report";
+      OutputFolder folder(*report_dir, "eval", OutputStage::kEvaluation, OutputStage::kEvaluation);
       report::WriteReportFiles(*report_dir, inputs);
+      folder.Done(OutputStage::kEvaluation);
     }
     return kExitOk;
   };

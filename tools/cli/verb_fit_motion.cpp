@@ -12,6 +12,7 @@
 
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
 #include "dpeval/motion_fit.hpp"
@@ -36,11 +37,14 @@ struct FitMotionArgs {
 };
 
 int RunFitMotion(const FitMotionArgs& args) {
+  RequireComplete(args.log);
+  RequireComplete(args.truth);
   const Trajectory truth = ReadTum(args.truth);
   std::unique_ptr<LogReader> reader = OpenLog(args.log);
   std::vector<Pose2> odometry_poses, truth_poses;
   std::size_t scans = 0, skipped = 0;
-  ProgressLine progress("fit-motion", 0, args.quiet);
+  ProgressLine progress("fit-motion", "scans", 0, args.quiet);
+  progress.SetTotalFromLog(args.log, 0);
   while (std::optional<LaserScan> scan = NextScan(*reader)) {
     progress.Update(++scans);
     const std::optional<Pose2> true_pose =

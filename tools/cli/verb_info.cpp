@@ -12,6 +12,7 @@
 
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/progress.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/io/atomic_file.hpp"
@@ -69,7 +70,15 @@ nlohmann::json ToJson(const LogSummary& s) {
   };
   if (s.stats.scans > 0) {
     j["fov_deg"] = {{"min", s.min_fov_deg}, {"max", s.max_fov_deg}};
-    j["max_range_m"] = {{"min", s.min_max_range_m}, {"max", s.max_max_range_m}};
+    j["max_range_m"] = {{"min", s.min_max_range_m},
+                        {"max", s.max_max_range_m},
+                        {"assumed", s.max_range_assumed()},
+                        {"scans_assumed", s.scans_with_assumed_max_range}};
+    j["likely_no_return"] = nullptr;
+    if (s.likely_no_return) {
+      j["likely_no_return"] = {{"range_m", s.likely_no_return->range_m},
+                               {"readings", s.likely_no_return->readings}};
+    }
   }
   if (s.has_timestamps) {
     j["first_timestamp_s"] = s.first_timestamp_s;
@@ -84,6 +93,17 @@ nlohmann::json ToJson(const LogSummary& s) {
                                     {"max_y", s.odometry_max_y_m}};
   }
   return j;
+}
+
+// How the max range was known: "" when every scan states it.
+std::string MaxRangeSource(const LogSummary& s) {
+  if (!s.max_range_assumed()) return "";
+  if (s.format == LogFormat::kNative) return " (assumed: the DP-SLAM native format's convention)";
+  const std::string scans =
+      s.scans_with_assumed_max_range == s.stats.scans
+          ? "every scan"
+          : fmt::format("{} of {} scans", s.scans_with_assumed_max_range, s.stats.scans);
+  return fmt::format(" (assumed for {}: no PARAM {} before them)", scans, kParamFrontLaserMaxRange);
 }
 
 std::string Range(double lo, double hi, const char* format) {
@@ -117,11 +137,19 @@ std::string FormatText(const LogSummary& s) {
     fmt::format_to(out, "beams per scan:  {}\n", beams);
     fmt::format_to(out, "field of view:   {} deg (first to last beam)\n",
                    Range(s.min_fov_deg, s.max_fov_deg, "{:.2f}"));
-    fmt::format_to(out, "max range:       {} m\n",
-                   Range(s.min_max_range_m, s.max_max_range_m, "{:g}"));
+    fmt::format_to(out, "max range:       {} m{}\n",
+                   Range(s.min_max_range_m, s.max_max_range_m, "{:g}"), MaxRangeSource(s));
     fmt::format_to(out,
                    "readings:        {}, no return {} ({:.2f} %: NaN, inf, <= 0 or >= max range)\n",
                    s.stats.readings, s.stats.no_return_readings, 100.0 * s.no_return_share());
+    if (s.likely_no_return) {
+      const LogSummary::ReadingPile& pile = *s.likely_no_return;
+      fmt::format_to(out,
+                     "likely no return: {} readings at exactly {:.2f} m, at the top of the "
+                     "ranges: most likely the laser's no-return value, counted here as returns "
+                     "(a PARAM {} {:g} would make them no return)\n",
+                     pile.readings, pile.range_m, kParamFrontLaserMaxRange, pile.range_m);
+    }
   }
   if (s.has_timestamps) {
     fmt::format_to(out, "duration:        {:.3f} s (ipc timestamps {:.6f} to {:.6f})\n",
@@ -161,7 +189,9 @@ VerbMain AddInfoVerb(CLI::App& app) {
   AddOutputFile(*command, options->output, "write the summary to this file", "stdout");
   AddQuiet(*command, options->quiet, "no progress line");
   return [options] {
-    ProgressLine progress("info", 0, options->quiet);
+    RequireComplete(options->log);
+    ProgressLine progress("info", "scans", 0, options->quiet);
+    progress.SetTotalFromLog(options->log, 0);
     const LogSummary summary =
         SummarizeLog(options->log, ParseFormat(options->format),
                      [&progress](std::size_t scans) { progress.Update(scans); });

@@ -10,9 +10,11 @@
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/io/log_io.hpp"
 
 namespace dpslam::cli {
 
@@ -44,10 +46,14 @@ VerbMain AddMapVerb(CLI::App& app) {
   command->add_flag("--flat", args->flat, "flat DP-SLAM (the only mode built so far)");
   AddQuiet(*command, args->quiet, "no progress line and no summary");
   return [args] {
+    RequireComplete(args->log);
     MapJobOptions job;
     job.log_path = args->log;
     job.output_dir = args->output;
-    if (!args->config.empty()) job.slam = LoadSlamConfig(args->config);
+    if (!args->config.empty()) {
+      RequireComplete(args->config);
+      job.slam = LoadSlamConfig(args->config);
+    }
     args->overrides.ApplyTo(job.slam.filter);
     if (const std::string problem = args->overrides.UsageProblem(job.slam); !problem.empty()) {
       fmt::print(stderr, "dpslam map: {}\n", problem);
@@ -55,7 +61,10 @@ VerbMain AddMapVerb(CLI::App& app) {
     }
     if (args->overrides.max_scans) job.max_scans = *args->overrides.max_scans;
     job.quiet = args->quiet;
+    DetectLogFormat(job.log_path);  // a log that cannot be read fails before the folder changes
+    OutputFolder folder(job.output_dir, "map", OutputStage::kMap, OutputStage::kMap);
     const MapJobResult result = RunMapJob(job);
+    folder.Done(OutputStage::kMap);
     if (!args->quiet) {
       fmt::print(
           "dpslam map: {} scans ({} processed), {:.1f} ms per processed scan (p95 {:.1f}), "

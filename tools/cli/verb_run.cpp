@@ -22,6 +22,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -82,6 +83,7 @@ VerbMain AddRunVerb(CLI::App& app) {
   AddQuiet(*command, args->quiet, "no progress lines and no summary");
   return [args] {
     // The scenario and its filter options are checked before anything is simulated.
+    RequireComplete(args->scenario);
     dpsim::Scenario scenario = dpsim::LoadScenario(args->scenario);
     const std::filesystem::path dir = args->output;
     MapJobOptions map;
@@ -96,17 +98,19 @@ VerbMain AddRunVerb(CLI::App& app) {
       return kExitBadUsage;
     }
 
-    std::filesystem::create_directories(dir);
+    OutputFolder folder(dir, "run", OutputStage::kSimulation, OutputStage::kEvaluation);
     SimulateJob simulate;
     simulate.scenario_path = args->scenario;
     simulate.out_dir = dir;
     simulate.seed = args->sim_seed;
     simulate.quiet = args->quiet;
     const SimulateResult simulated = RunSimulateJob(simulate, std::move(scenario));
+    folder.Done(OutputStage::kSimulation);
 
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
     const MapJobResult mapped = RunMapJob(map);
+    folder.Done(OutputStage::kMap);
 
     EvalJobOptions eval;
     eval.estimate_path = mapped.trajectory_tum;
@@ -142,6 +146,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     };
     const report::ReportInputs inputs = MakeRunReport(result, report);
     report::WriteReportFiles(dir, inputs);
+    folder.Done(OutputStage::kEvaluation);
 
     const std::vector<report::BoundCheck> checks =
         report::CheckBounds(result.metrics, simulated.scenario.expect);

@@ -3,9 +3,11 @@
 #include <fmt/core.h>
 
 #include <memory>
+#include <utility>
 
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/verbs.hpp"
 
@@ -25,7 +27,12 @@ VerbMain AddSimulateVerb(CLI::App& app) {
   AddSimSeed(*command, job->seed);
   AddQuiet(*command, job->quiet, "no progress line and no summary");
   return [job] {
-    const SimulateResult result = RunSimulateJob(*job);
+    RequireComplete(job->scenario_path);
+    dpsim::Scenario scenario = dpsim::LoadScenario(job->scenario_path);
+    OutputFolder folder(job->out_dir, "simulate", OutputStage::kSimulation,
+                        OutputStage::kSimulation);
+    const SimulateResult result = RunSimulateJob(*job, std::move(scenario));
+    folder.Done(OutputStage::kSimulation);
     if (!result.summary.route_completed) {
       fmt::print(stderr, "warning: {}: the robot did not finish its route in {:.0f} s (stuck?)\n",
                  job->scenario_path.string(), result.summary.simulated_s);

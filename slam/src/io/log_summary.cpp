@@ -6,7 +6,12 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <string_view>
 #include <variant>
+
+#include "dpslam/error.hpp"
+#include "line_reader.hpp"
+#include "number_parsing.hpp"
 
 namespace dpslam {
 namespace {
@@ -34,6 +39,41 @@ struct PathAccumulator {
   }
 };
 
+// Exact counts of the largest distinct reading values (at most kCapacity of them): once full,
+// a value below the smallest kept one is ignored and a new larger one evicts the smallest, so
+// the counts of every value kept are exact.
+class TopReadings {
+ public:
+  void Add(double range_m) {
+    if (counts_.size() == kCapacity && range_m < counts_.begin()->first) return;
+    ++counts_[range_m];
+    if (counts_.size() > kCapacity) counts_.erase(counts_.begin());
+  }
+
+  // See LogSummary::likely_no_return.
+  std::optional<LogSummary::ReadingPile> FindPile() const {
+    if (counts_.empty()) return std::nullopt;
+    const double band_start_m = 0.9 * counts_.rbegin()->first;
+    LogSummary::ReadingPile best;
+    std::size_t runner_up = 0;
+    for (auto it = counts_.lower_bound(band_start_m); it != counts_.end(); ++it) {
+      if (it->second >= best.readings) {
+        runner_up = best.readings;
+        best = {it->first, it->second};
+      } else {
+        runner_up = std::max(runner_up, it->second);
+      }
+    }
+    if (best.readings < LogSummary::kMinPileReadings) return std::nullopt;
+    if (best.readings < 10 * std::max<std::size_t>(runner_up, 1)) return std::nullopt;
+    return best;
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = 4096;
+  std::map<double, std::size_t> counts_;
+};
+
 bool IsGzipped(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   unsigned char magic[2] = {0, 0};
@@ -42,6 +82,25 @@ bool IsGzipped(const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+std::size_t CountScanLines(const std::filesystem::path& path) {
+  std::size_t scans = 0;
+  try {
+    detail::LineSource lines(path);
+    std::string_view line;
+    while (lines.Next(line)) {
+      std::size_t begin = 0;
+      while (begin < line.size() && detail::IsSpace(line[begin])) ++begin;
+      std::size_t end = begin;
+      while (end < line.size() && !detail::IsSpace(line[end])) ++end;
+      const std::string_view keyword = line.substr(begin, end - begin);
+      if (keyword == "FLASER" || keyword == "ROBOTLASER1" || keyword == "Laser") ++scans;
+    }
+  } catch (const InputError&) {
+    // Counted up to the fault; the reader will name it.
+  }
+  return scans;
+}
 
 const char* OdometrySourceName(LogSummary::OdometrySource source) {
   switch (source) {
@@ -75,8 +134,18 @@ LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format,
     summary.last_timestamp_s = std::max(summary.last_timestamp_s, s.ipc_timestamp_s);
   };
   std::size_t scans = 0;
+  bool max_range_stated = false;  // a PARAM robot_front_laser_max was read
+  TopReadings top_readings;
   while (std::optional<LogRecord> record = reader->Next()) {
-    if (const auto* scan = std::get_if<LaserScan>(&*record)) {
+    if (const auto* param = std::get_if<ParamRecord>(&*record)) {
+      max_range_stated = max_range_stated || param->name == kParamFrontLaserMaxRange;
+    } else if (const auto* scan = std::get_if<LaserScan>(&*record)) {
+      const bool assumed = scan->kind == LaserMessageKind::kNative ||
+                           (scan->kind == LaserMessageKind::kFlaser && !max_range_stated);
+      if (assumed) ++summary.scans_with_assumed_max_range;
+      for (std::size_t i = 0; i < scan->size(); ++i) {
+        if (!scan->IsNoReturn(i)) top_readings.Add(scan->ranges_m[i]);
+      }
       ++summary.scans_by_beam_count[scan->size()];
       const double fov_deg = scan->size() > 1
                                  ? static_cast<double>(scan->size() - 1) *
@@ -106,6 +175,7 @@ LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format,
     if (on_progress && ++records % 256 == 0) on_progress(scans);
   }
   summary.stats = reader->stats();
+  summary.likely_no_return = top_readings.FindPile();
   const PathAccumulator* chosen = nullptr;
   if (scans > 0 && summary.scans_with_odometry == scans) {
     summary.odometry_source = LogSummary::OdometrySource::kScans;

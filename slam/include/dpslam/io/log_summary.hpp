@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "dpslam/io/log_io.hpp"
@@ -23,6 +24,25 @@ struct LogSummary {
   double max_fov_deg = 0.0;
   double min_max_range_m = 0.0;  // the scans' max_range_m, smallest and largest
   double max_max_range_m = 0.0;
+  // Scans whose max range the log does not state, so that the reader assumed it: FLASER lines
+  // with no `PARAM robot_front_laser_max` before them (kDefaultFlaserMaxRange_m) and native
+  // scans (kNativeMaxRange_m, the format's convention). ROBOTLASER1 lines state their own.
+  std::size_t scans_with_assumed_max_range = 0;
+  bool max_range_assumed() const { return scans_with_assumed_max_range > 0; }
+
+  // A pile of identical readings at the top of the log's ranges, below the max range: most
+  // likely the laser's own "no return" value, counted as returns at that range (the ACES log:
+  // 620 readings of exactly 50 m under an assumed 81.91 m). Found among the returns (readings
+  // that are not no-return) as the most frequent value within 10 % below the largest return,
+  // when it occurs at least kMinPileReadings times and at least 10 times as often as any other
+  // value there. (A robot that stands still before the same far wall for many scans can look
+  // like one: hence "likely".)
+  struct ReadingPile {
+    double range_m = 0.0;
+    std::size_t readings = 0;
+  };
+  std::optional<ReadingPile> likely_no_return;
+  static constexpr std::size_t kMinPileReadings = 50;
   std::size_t scans_with_odometry = 0;
   std::size_t true_poses = 0;  // TRUEPOS records
 
@@ -58,5 +78,11 @@ const char* OdometrySourceName(LogSummary::OdometrySource source);
 // the readers do.
 LogSummary SummarizeLog(const std::filesystem::path& path, LogFormat format = LogFormat::kAuto,
                         const std::function<void(std::size_t scans)>& on_progress = {});
+
+// A quick count of the laser lines of a log (FLASER, ROBOTLASER1, native `Laser`: the lines the
+// readers turn into scans), reading lines without parsing their numbers; gzipped logs too. For
+// progress totals: a file that cannot be read counts what was read before the fault (the
+// readers report the fault itself).
+std::size_t CountScanLines(const std::filesystem::path& path);
 
 }  // namespace dpslam
