@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct HostileCase {
   int exit_code;
   std::string fragment;  // must appear in stderr (or stdout for exit 0)
 };
+
+// gtest (and ctest's test list) show a case by its command line.
+void PrintTo(const HostileCase& c, std::ostream* os) { *os << "dpslam " << c.arguments; }
 
 // Short forms for the cases.
 const std::string kMap = "map {LOG} -o {T}/out_map ";
