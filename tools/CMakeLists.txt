@@ -23,10 +23,20 @@ target_link_libraries(dpslam_slam_config PUBLIC dpslam::slam dpslam::sim
                                                 nlohmann_json::nlohmann_json)
 dpslam_set_warnings(dpslam_slam_config)
 
+# The command-line convention, the progress line and the output folders (a library so that the
+# tests can check them).
+add_library(dpslam_cli_support STATIC
+  cli/command_line.cpp
+  cli/output_folder.cpp
+  cli/progress.cpp
+)
+target_include_directories(dpslam_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dpslam_cli_support PUBLIC dpslam::slam CLI11::CLI11 fmt::fmt)
+dpslam_set_warnings(dpslam_cli_support)
+
 # The sweep machinery of `dpslam sweep` (issue 14): plan, run execution, engines, aggregation
 # (a library so that the tests can check it).
 add_library(dpslam_sweep STATIC
-  cli/progress.cpp
   cli/sweep_engines.cpp
   cli/sweep_execute.cpp
   cli/sweep_plan.cpp
@@ -35,13 +45,12 @@ add_library(dpslam_sweep STATIC
 target_include_directories(dpslam_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(dpslam_sweep PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam_sweep
-  PUBLIC dpslam::sim dpslam::eval dpslam_report dpslam_slam_config
+  PUBLIC dpslam::sim dpslam::eval dpslam_report dpslam_slam_config dpslam_cli_support
   PRIVATE yaml-cpp fmt::fmt nlohmann_json::nlohmann_json OpenSSL::Crypto)
 dpslam_set_warnings(dpslam_sweep)
 
 # The `dpslam` program: one executable, verbs in the style of git (DESIGN.md section 2).
 add_executable(dpslam
-  cli/command_line.cpp
   cli/eval_job.cpp
   cli/eval_report.cpp
   cli/main.cpp
@@ -58,7 +67,8 @@ add_executable(dpslam
 )
 target_compile_definitions(dpslam PRIVATE DPSLAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpslam_report CLI11::CLI11 fmt::fmt
-                                     nlohmann_json::nlohmann_json dpslam_slam_config dpslam_sweep)
+                                     nlohmann_json::nlohmann_json dpslam_slam_config dpslam_sweep
+                                     dpslam_cli_support)
 dpslam_set_warnings(dpslam)
 
 # Benchmarks (Google Benchmark); numbers go to BENCHMARKS.md, never into tests (DESIGN.md 7).

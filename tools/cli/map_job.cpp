@@ -162,7 +162,8 @@ std::vector<LaserScan> FeedScans(const MapJobOptions& options, SlamFilter& filte
   auto reader = OpenLog(options.log_path, options.log_read);
   std::vector<LaserScan> scans;
   double kept_bytes = 0.0;
-  ProgressLine progress("map", options.max_scans, options.quiet);
+  ProgressLine progress("map", "scans", 0, options.quiet);
+  progress.SetTotalFromLog(options.log_path, options.max_scans);
   while (options.max_scans == 0 || scans.size() < options.max_scans) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;

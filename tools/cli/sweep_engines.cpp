@@ -71,7 +71,7 @@ LocalEngineResult RunLocalEngine(const SweepPlan& plan, const std::filesystem::p
   std::map<int, std::size_t> running;  // worker pid -> run index
   std::size_t next = 0;
   fs::create_directories(dir / "logs");
-  ProgressLine progress("sweep", pending.size(), quiet);
+  ProgressLine progress("sweep", "runs", pending.size(), quiet);
   auto detail = [&] { return fmt::format("{} failed, {} running", result.failed, running.size()); };
   bool stopping = false;
   while (next < pending.size() || !running.empty()) {

@@ -3,10 +3,12 @@
 #include <fmt/core.h>
 
 #include <memory>
+#include <utility>
 
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/memory_option.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/verbs.hpp"
 
@@ -28,8 +30,13 @@ VerbMain AddSimulateVerb(CLI::App& app) {
   auto memory = std::make_shared<MemoryOption>();
   memory->AddTo(*command);
   return [job, memory] {
+    RequireComplete(job->scenario_path);
     job->max_memory_bytes = memory->Bytes();
-    const SimulateResult result = RunSimulateJob(*job);
+    dpsim::Scenario scenario = LoadScenarioForTools(job->scenario_path, job->max_memory_bytes);
+    OutputFolder folder(job->out_dir, "simulate", OutputStage::kSimulation,
+                        OutputStage::kSimulation);
+    const SimulateResult result = RunSimulateJob(*job, std::move(scenario));
+    folder.Done(OutputStage::kSimulation);
     if (!result.summary.route_completed) {
       fmt::print(stderr, "warning: {}: the robot did not finish its route in {:.0f} s (stuck?)\n",
                  job->scenario_path.string(), result.summary.simulated_s);
