@@ -6,15 +6,17 @@
 #include <optional>
 #include <string>
 
-#include "cli/eval_report.hpp"
 #include "cli/command_line.hpp"
+#include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
 #include "cli/memory_option.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/io/log_io.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "report/verdict.hpp"
 
@@ -56,10 +58,14 @@ VerbMain AddMapVerb(CLI::App& app) {
                     "also write DIR/animation.png (animated PNG: the map growing, the particles, "
                     "the estimate)");
   return [args] {
+    RequireComplete(args->log);
     MapJobOptions job;
     job.log_path = args->log;
     job.output_dir = args->output;
-    if (!args->config.empty()) job.slam = LoadSlamConfig(args->config);
+    if (!args->config.empty()) {
+      RequireComplete(args->config);
+      job.slam = LoadSlamConfig(args->config);
+    }
     args->overrides.ApplyTo(job.slam);
     if (const std::string problem = args->overrides.UsageProblem(job.slam); !problem.empty()) {
       fmt::print(stderr, "dpslam map: {}\n", problem);
@@ -70,11 +76,14 @@ VerbMain AddMapVerb(CLI::App& app) {
     job.max_memory_bytes = args->memory.Bytes();
     job.log_read.ignore_timestamps = args->ignore_timestamps;
     job.record_particles = args->animate;
+    DetectLogFormat(job.log_path);  // a log that cannot be read fails before the folder changes
+    OutputFolder folder(job.output_dir, "map", OutputStage::kMap, OutputStage::kMap);
     const MapJobResult result = RunMapJob(job);
     if (args->animate) {
       WriteRunAnimation(job.log_path, ReadTum(result.trajectory_tum), {}, result.particle_history,
                         {}, result.health.lost_at_s, job.output_dir / "animation.png");
     }
+    folder.Done(OutputStage::kMap);
     const std::string track = report::TrackHealthLine(result.health, result.levels);
     if (result.health.lost) fmt::print(stderr, "dpslam map: {}\n", track);
     if (!args->quiet) {

@@ -24,6 +24,7 @@
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
 #include "cli/memory_option.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -40,11 +41,11 @@ std::string FilterSummary(const SlamOptions& slam) {
       slam.filter.mode == FilterMode::kFlat
           ? fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles,
                         slam.filter.Samples())
-          : fmt::format("hierarchical DP-SLAM, {} levels: low P = {}, S = {}; high P = {}, "
-                        "S = {}; segments of {} scans",
-                        slam.hierarchy.levels, slam.filter.particles, slam.filter.Samples(),
-                        slam.hierarchy.particles, slam.hierarchy.Samples(),
-                        slam.hierarchy.segment_scans);
+          : fmt::format(
+                "hierarchical DP-SLAM, {} levels: low P = {}, S = {}; high P = {}, "
+                "S = {}; segments of {} scans",
+                slam.hierarchy.levels, slam.filter.particles, slam.filter.Samples(),
+                slam.hierarchy.particles, slam.hierarchy.Samples(), slam.hierarchy.segment_scans);
   if (slam.motion.outlier_share > 0.0) {
     line +=
         fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)", slam.motion.outlier_share,
@@ -100,6 +101,7 @@ VerbMain AddRunVerb(CLI::App& app) {
   return [args] {
     // The scenario (its world, expect: names and slam: block) and its filter options are
     // checked before anything is simulated.
+    RequireComplete(args->scenario);
     const std::uint64_t budget = args->memory.Bytes();
     dpsim::Scenario scenario = LoadScenarioForTools(args->scenario, budget);
     const std::filesystem::path dir = args->output;
@@ -114,7 +116,7 @@ VerbMain AddRunVerb(CLI::App& app) {
       return kExitBadUsage;
     }
 
-    std::filesystem::create_directories(dir);
+    OutputFolder folder(dir, "run", OutputStage::kSimulation, OutputStage::kEvaluation);
     SimulateJob simulate;
     simulate.scenario_path = args->scenario;
     simulate.out_dir = dir;
@@ -122,11 +124,13 @@ VerbMain AddRunVerb(CLI::App& app) {
     simulate.quiet = args->quiet;
     simulate.max_memory_bytes = budget;
     const SimulateResult simulated = RunSimulateJob(simulate, std::move(scenario));
+    folder.Done(OutputStage::kSimulation);
 
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
     map.record_particles = args->animate;
     const MapJobResult mapped = RunMapJob(map);
+    folder.Done(OutputStage::kMap);
 
     EvalJobOptions eval;
     eval.estimate_path = mapped.trajectory_tum;
@@ -178,13 +182,15 @@ VerbMain AddRunVerb(CLI::App& app) {
     };
     const report::ReportInputs inputs = MakeRunReport(result, report);
     report::WriteReportFiles(dir, inputs);
+    folder.Done(OutputStage::kEvaluation);
 
     const std::vector<report::BoundCheck> checks =
         report::CheckBounds(result.metrics, simulated.scenario.expect);
     const bool pass = report::AllPass(checks);
     const report::Verdict verdict = report::MakeVerdict(checks, &health, filter_run.levels);
     if (health.lost) {
-      fmt::print(stderr, "dpslam run {}: {}\n", simulated.scenario.name, report::VerdictLine(verdict));
+      fmt::print(stderr, "dpslam run {}: {}\n", simulated.scenario.name,
+                 report::VerdictLine(verdict));
     }
     if (!args->quiet) {
       if (!health.lost) {
