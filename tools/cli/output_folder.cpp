@@ -51,7 +51,7 @@ std::optional<Marker> ReadMarker(const std::filesystem::path& dir) {
 }  // namespace
 
 std::optional<OutputStage> StageOfOutput(const std::string& file_name) {
-  static const std::array<std::pair<const char*, OutputStage>, 16> kNames = {{
+  static const std::array<std::pair<const char*, OutputStage>, 17> kNames = {{
       {"log.clf", OutputStage::kSimulation},
       {"truth.tum", OutputStage::kSimulation},
       {"odometry.tum", OutputStage::kSimulation},
@@ -68,6 +68,7 @@ std::optional<OutputStage> StageOfOutput(const std::string& file_name) {
       {"run.json", OutputStage::kMap},
       {"metrics.json", OutputStage::kEvaluation},
       {"report.html", OutputStage::kEvaluation},
+      {"track_health.json", OutputStage::kEvaluation},
   }};
   for (const auto& [name, stage] : kNames) {
     if (file_name == name) return stage;
