@@ -149,6 +149,15 @@ dpslam_add_test(cli_convention_test
 target_compile_definitions(cli_convention_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(cli_convention_test dpslam)
 
+# The hostile input suite (issue 13): tests/hostile/cases.tsv and tests/data/hostile, written by
+# tests/hostile/make_cases.py; each case runs the dpslam binary under a 1 GiB address-space limit
+# and a 60 s liveness limit.
+dpslam_add_test(hostile_test
+  SOURCES hostile/hostile_test.cpp)
+target_compile_definitions(hostile_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>"
+  DPSLAM_HOSTILE_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases.tsv")
+add_dependencies(hostile_test dpslam)
+
 # `dpslam sweep` (issue 14): the plan and the aggregation as libraries, the command line
 # (including the Slurm --dry-run script) through the program, resuming after SIGINT, SIGKILL and
 # a crashed run, and the Slurm engine against real daemons (skipped, with the reason, where
@@ -170,3 +179,21 @@ add_test(NAME sweep.slurm
           tests/data/sweep/tiny.yaml ${CMAKE_BINARY_DIR}/sweep_runs/slurm
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep.slurm PROPERTIES LABELS scenario PROCESSORS 2 SKIP_RETURN_CODE 77)
+
+dpslam_add_test(cli_support_test
+  SOURCES tools/cli_support_test.cpp
+  LIBS dpslam_cli_support)
+
+# Signals, killed processes, reused folders, full disks (issue 13 item 4), with child processes.
+dpslam_add_test(cli_fault_test
+  SOURCES tools/cli_fault_test.cpp
+  LIBS dpslam_cli_support)
+target_compile_definitions(cli_fault_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(cli_fault_test dpslam)
+
+# The hostile suite's command-line cases (issue 13): flags and output paths.
+dpslam_add_test(cli_hostile_test
+  SOURCES hostile/cli_hostile_test.cpp
+  LIBS dpslam::slam)
+target_compile_definitions(cli_hostile_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(cli_hostile_test dpslam)

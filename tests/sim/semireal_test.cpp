@@ -99,7 +99,8 @@ TEST(SemiRealLog, AcesReadsBackWithItsScansTruthAndOdometry) {
   while (std::optional<dpslam::LaserScan> scan = dpslam::NextScan(*reader)) {
     ASSERT_LT(k, truth.size());
     EXPECT_EQ(scan->size(), 180u);
-    EXPECT_TRUE(scan->has_mounting);  // the input's PARAM robot_frontlaser_offset 0.0
+    EXPECT_EQ(scan->mounting,
+              dpslam::MountingSource::kParam);  // the input's PARAM robot_frontlaser_offset 0.0
     EXPECT_DOUBLE_EQ(scan->stamp.ipc_timestamp_s, static_cast<double>(k));
     EXPECT_NEAR(scan->odom_T_robot.x, odometry[k].pose.x, 1e-6);
     EXPECT_NEAR(scan->odom_T_robot.y, odometry[k].pose.y, 1e-6);

@@ -34,7 +34,10 @@ class CopyMapBackend {
   using CellMap = std::unordered_map<std::uint64_t, CellStats>;
   static constexpr bool kConcurrentViews = false;  // View records the cells it reads
 
-  CopyMapBackend(std::size_t /*max_particles*/, double prior_distance_cells)
+  // The memory budget (bytes, or a MemoryAccount shared by several maps) is not charged.
+  template <class Budget = std::uint64_t>
+  CopyMapBackend(std::size_t /*max_particles*/, double prior_distance_cells,
+                 const Budget& /*budget*/ = Budget{})
       : prior_distance_cells_(prior_distance_cells) {}
 
   NodeId CreateRoot() { return Add(Lineage{}); }

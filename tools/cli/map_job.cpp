@@ -15,6 +15,7 @@
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/filter/slam_filter.hpp"
 #include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/log_io.hpp"
@@ -143,38 +144,105 @@ nlohmann::json MotionJson(const SlamFilter& filter) {
           {"updates", std::move(updates)}};
 }
 
-}  // namespace
-
-MapJobResult RunMapJob(const MapJobOptions& options) {
-  try {
-    options.slam.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError("options", 0, "", e.what());
-  }
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double cpu_start = CpuSeconds();
-
-  auto reader = OpenLog(options.log_path);
-  const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(options.slam);
-  std::vector<LaserScan> scans;
+// run.json's `beams`: for each beam count among the scans, which beams the filter uses and how
+// many scans had it.
+nlohmann::json BeamsJson(const std::vector<LaserScan>& scans, const LaserModelOptions& laser) {
   std::map<std::size_t, std::size_t> scans_by_beam_count;
-  MapJobResult result;
-  ProgressLine progress("map", options.max_scans, options.quiet);
+  for (const LaserScan& scan : scans) ++scans_by_beam_count[scan.size()];
+  nlohmann::json beams = nlohmann::json::array();
+  for (const auto& [beam_count, scan_count] : scans_by_beam_count) {
+    nlohmann::json entry = BeamSelectionToJson(SelectBeams(beam_count, laser), laser);
+    entry["scans"] = scan_count;
+    beams.push_back(std::move(entry));
+  }
+  return beams;
+}
+
+// The mounting the filter used, where it came from, and how many scans had each source.
+nlohmann::json MountingJson(const std::vector<LaserScan>& scans, const LaserModelOptions& laser) {
+  std::map<std::string, std::size_t> by_source;
+  for (const LaserScan& scan : scans) {
+    ++by_source[laser.mounting_from_log && scan.StatesMounting() ? MountingSourceName(scan.mounting)
+                                                                 : "config"];
+  }
+  const LaserScan& first = scans.front();
+  const Pose2 mounting = LaserMounting(first, laser);
+  return {{"source", laser.mounting_from_log && first.StatesMounting()
+                         ? MountingSourceName(first.mounting)
+                         : "config"},
+          {"x_m", mounting.x},
+          {"y_m", mounting.y},
+          {"yaw_rad", mounting.theta},
+          {"scans_by_source", by_source}};
+}
+
+// A map for a log whose scans observed no cell: one unknown pixel at the origin.
+OccupancyImage UnknownMap(const LaserModelOptions& laser) {
+  OccupancyImage map;
+  map.width = map.height = 1;
+  map.pixels = {OccupancyImage::kUnknown};
+  map.resolution_m = 1.0 / laser.cells_per_m;
+  return map;
+}
+
+// Feeds the log's scans to the filter (then Finish) and keeps them for the outputs, within the
+// budget; a budget refusal names the log line of the scan.
+std::vector<LaserScan> FeedScans(const MapJobOptions& options, SlamFilter& filter,
+                                 MapJobResult& result) {
+  auto reader = OpenLog(options.log_path, options.log_read);
+  std::vector<LaserScan> scans;
+  double kept_bytes = 0.0;
+  ProgressLine progress("map", "scans", 0, options.quiet);
+  progress.SetTotalFromLog(options.log_path, options.max_scans);
   while (options.max_scans == 0 || scans.size() < options.max_scans) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;
-    result.no_return_readings += scan->CountNoReturn();
-    ++scans_by_beam_count[scan->size()];
-    const std::optional<IterationStats> stats = filter->ProcessScan(*scan);
-    if (stats && options.record_particles) {
-      result.particle_history.push_back({stats->scan_index, filter->ParticlePoses()});
+    kept_bytes += static_cast<double>(sizeof(LaserScan) +
+                                      8 * (scan->ranges_m.size() + scan->remissions.size()));
+    try {
+      if (kept_bytes > static_cast<double>(options.max_memory_bytes)) {
+        throw MemoryBudgetError("the scans kept for the outputs", kept_bytes,
+                                options.max_memory_bytes);
+      }
+      result.no_return_readings += scan->CountNoReturn();
+      const std::optional<IterationStats> stats = filter.ProcessScan(*scan);
+      if (stats && options.record_particles) {
+        result.particle_history.push_back({stats->scan_index, filter.ParticlePoses()});
+      }
+    } catch (const MemoryBudgetError& e) {
+      throw InputError(options.log_path.string(), reader->line_number(), "",
+                       "scan " + std::to_string(scans.size()) + ": " + e.what());
     }
     scans.push_back(std::move(*scan));
     progress.Update(scans.size());
   }
   progress.Finish();
   if (scans.empty()) throw InputError(options.log_path.string(), 0, "", "the log has no scans");
-  filter->Finish();
+  try {
+    filter.Finish();
+  } catch (const MemoryBudgetError& e) {
+    throw InputError(options.log_path.string(), reader->line_number(), "",
+                     std::string("the last segments: ") + e.what());
+  }
+  return scans;
+}
+
+}  // namespace
+
+MapJobResult RunMapJob(const MapJobOptions& options) {
+  SlamOptions slam = options.slam;
+  slam.filter.max_memory_bytes = options.max_memory_bytes;
+  try {
+    slam.Validate();
+  } catch (const OptionError& e) {
+    throw InputError("options", 0, e.field(), e.message());
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = CpuSeconds();
+
+  const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(slam);
+  MapJobResult result;
+  const std::vector<LaserScan> scans = FeedScans(options, *filter, result);
   result.scans = scans.size();
   result.iterations = filter->Statistics(0).size();
 
@@ -183,7 +251,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   result.trajectory_tum = options.output_dir / "trajectory.tum";
   WriteTrajectories(scans, poses, result.trajectory_tum, options.output_dir / "trajectory.clf");
 
-  const OccupancyImage map = filter->BestMap();
+  OccupancyImage map = filter->BestMap();
+  if (map.pixels.empty()) map = UnknownMap(slam.laser);
   result.map_yaml = options.output_dir / "map.yaml";
   WriteOccupancyImage(map, options.output_dir / "map.pgm", result.map_yaml);
   report::WriteMapPng(map, {report::MapOverlay{poses, {220, 30, 30}, 2, "estimate"}},
@@ -197,9 +266,12 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   nlohmann::json json;
   json["version"] = DPSLAM_VERSION;
   json["log"] = options.log_path.string();
-  json["mode"] = FilterModeName(options.slam.filter.mode);
-  json["config"] = SlamOptionsToJson(options.slam);
-  json["config"]["filter"]["samples_resolved"] = options.slam.filter.Samples();
+  json["mode"] = FilterModeName(slam.filter.mode);
+  json["config"] = SlamOptionsToJson(slam);
+  json["config"]["filter"]["samples_resolved"] = slam.filter.Samples();
+  json["max_memory_bytes"] = options.max_memory_bytes;
+  json["ignore_timestamps"] = options.log_read.ignore_timestamps;
+  json["laser_mounting"] = MountingJson(scans, slam.laser);
   json["max_scans"] = options.max_scans;
   json["wall_s"] = result.wall_s;
   json["cpu_s"] = result.cpu_s;
@@ -209,14 +281,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["scans_used"] = result.scans;
   json["scans_processed"] = result.iterations;
   json["no_return_readings"] = result.no_return_readings;
-  nlohmann::json beams = nlohmann::json::array();
-  for (const auto& [beam_count, scan_count] : scans_by_beam_count) {
-    nlohmann::json entry =
-        BeamSelectionToJson(SelectBeams(beam_count, options.slam.laser), options.slam.laser);
-    entry["scans"] = scan_count;
-    beams.push_back(std::move(entry));
-  }
-  json["beams"] = std::move(beams);
+  json["beams"] = BeamsJson(scans, slam.laser);
   json["motion"] = MotionJson(*filter);
   json["map"] = {{"width", map.width},
                  {"height", map.height},
@@ -224,7 +289,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
                  {"origin_m", {map.origin_x_m, map.origin_y_m}}};
   nlohmann::json levels = nlohmann::json::array();
   for (std::size_t level = 0; level < filter->LevelCount(); ++level) {
-    levels.push_back(LevelJson(options.slam, *filter, level));
+    levels.push_back(LevelJson(slam, *filter, level));
   }
   json["levels"] = std::move(levels);
   // Track health from the filter's statistics alone (dpeval/track_health.hpp).
@@ -233,9 +298,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     const bool scan_level = level == 0;
     result.levels.push_back(report::LevelFromStatistics(
         filter->Statistics(level), scan_times_s,
-        scan_level ? options.slam.filter.particles : options.slam.hierarchy.particles,
-        scan_level ? options.slam.filter.Samples() : options.slam.hierarchy.Samples(),
-        LevelName(options.slam, level)));
+        scan_level ? slam.filter.particles : slam.hierarchy.particles,
+        scan_level ? slam.filter.Samples() : slam.hierarchy.Samples(), LevelName(slam, level)));
   }
   result.health = dpeval::AssessTrackHealth(result.levels, {});
   json["track_health"] =

@@ -3,12 +3,21 @@
 #include <cmath>
 #include <utility>
 
+#include "cli/eval_job.hpp"
 #include "cli/progress.hpp"
 
 namespace dpslam::cli {
 
+dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
+                                     std::uint64_t max_memory_bytes) {
+  dpsim::ScenarioLoadOptions options;
+  options.known_metrics = MetricNames();
+  options.max_memory_bytes = max_memory_bytes;
+  return dpsim::LoadScenario(path, options);
+}
+
 SimulateResult RunSimulateJob(const SimulateJob& job) {
-  return RunSimulateJob(job, dpsim::LoadScenario(job.scenario_path));
+  return RunSimulateJob(job, LoadScenarioForTools(job.scenario_path, job.max_memory_bytes));
 }
 
 SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario) {
@@ -16,7 +25,8 @@ SimulateResult RunSimulateJob(const SimulateJob& job, dpsim::Scenario scenario) 
   result.scenario = std::move(scenario);
   result.seed = job.seed.value_or(result.scenario.seed);
   const double expected_s = dpsim::ExpectedDuration(result.scenario);
-  ProgressLine progress("simulate (s)", static_cast<std::size_t>(std::ceil(expected_s)), job.quiet);
+  ProgressLine progress("simulate", "simulated s", static_cast<std::size_t>(std::ceil(expected_s)),
+                        job.quiet);
   result.summary = dpsim::WriteSimulation(
       result.scenario, result.seed, job.out_dir,
       [&](double done_s, double) { progress.Update(static_cast<std::size_t>(done_s)); });

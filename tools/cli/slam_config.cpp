@@ -3,13 +3,16 @@
 #include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "dpsim/yaml_file.hpp"
 #include "dpslam/error.hpp"
 
 namespace dpslam::cli {
@@ -23,34 +26,65 @@ struct Field {
   std::function<nlohmann::json(const SlamOptions&)> to_json;
 };
 
-// Reads one value of type T; std::invalid_argument says what is wrong with it.
+// A count written as 12, 1e3 or 2.0; a fraction, a negative or a non-number is refused (the
+// range is Validate's).
+std::uint64_t ParseCount(const YAML::Node& node) {
+  try {
+    const auto value = node.as<long long>();
+    if (value < 0) throw std::invalid_argument("must not be negative");
+    return static_cast<std::uint64_t>(value);
+  } catch (const YAML::Exception&) {
+  }
+  double value = 0.0;
+  try {
+    value = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument("must be a whole number, not '" + node.Scalar() + "'");
+  }
+  if (!(value >= 0.0) || value != std::floor(value)) {
+    throw std::invalid_argument("must be a whole number, not '" + node.Scalar() + "'");
+  }
+  if (value > 1e18)
+    throw std::invalid_argument(node.Scalar() + " is far outside the allowed range");
+  return static_cast<std::uint64_t>(value);
+}
+
+// Reads one value of type T from a scalar; std::invalid_argument says what is wrong with it
+// (the range is Validate's).
 template <class T>
 T ParseValue(const YAML::Node& node) {
+  if (!node.IsScalar()) throw std::invalid_argument("must be a single value, not a list or map");
+  const std::string text = node.Scalar();
   if constexpr (std::is_same_v<T, FilterMode>) {
-    const auto text = node.as<std::string>();
     if (text != "flat" && text != "hierarchical") {
-      throw std::invalid_argument("must be flat or hierarchical");
+      throw std::invalid_argument("must be flat or hierarchical, not '" + text + "'");
     }
     return text == "flat" ? FilterMode::kFlat : FilterMode::kHierarchical;
   } else if constexpr (std::is_same_v<T, MotionPrior>) {
-    const auto text = node.as<std::string>();
     for (MotionPrior p : {MotionPrior::kByLogFormat, MotionPrior::kDuke, MotionPrior::kUnbiased,
                           MotionPrior::kGiven}) {
       if (text == MotionPriorName(p)) return p;
     }
-    throw std::invalid_argument("must be auto, duke, unbiased or given");
+    throw std::invalid_argument("must be auto, duke, unbiased or given, not '" + text + "'");
   } else if constexpr (std::is_same_v<T, LearnMode>) {
-    const auto text = node.as<std::string>();
     if (text == "auto") return LearnMode::kAuto;
     if (text == "true") return LearnMode::kOn;
     if (text == "false") return LearnMode::kOff;
-    throw std::invalid_argument("must be true, false or auto");
+    throw std::invalid_argument("must be true, false or auto, not '" + text + "'");
   } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
-    const auto value = node.as<long long>();
-    if (value < 0) throw std::invalid_argument("must not be negative");
-    return static_cast<T>(value);
+    return static_cast<T>(ParseCount(node));
+  } else if constexpr (std::is_same_v<T, bool>) {
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument("must be true or false, not '" + text + "'");
+    }
   } else {
-    return node.as<T>();
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument("must be a number, not '" + text + "'");
+    }
   }
 }
 
@@ -176,24 +210,25 @@ const std::vector<Field>& Fields() {
   return kFields;
 }
 
-int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
-
 // The model's own numbers: given without motion.prior, they make the prior `given`.
 bool IsMotionNumber(const std::string& key) {
   return key.starts_with("mean_") || key.starts_with("sigma_") || key.starts_with("min_sigma_");
 }
 
-// Parses the mapping `node` of `section_name` ("motion", or "motion.learn" inside it).
-void ParseSection(const std::string& section_name, const YAML::Node& node,
-                  const std::string& source_name, SlamOptions& options) {
+// Parses the map `node` of `section_name` ("motion", or "motion.learn" inside it), whose key
+// is at `section_line`; records the line of every key given in `key_lines`.
+void ParseSection(const std::string& section_name, int section_line, const YAML::Node& node,
+                  const std::string& source_name, SlamOptions& options,
+                  std::map<std::string, int>& key_lines) {
   if (!node.IsMap()) {
-    throw InputError(source_name, LineOf(node), section_name, "expected a mapping");
+    throw InputError(source_name, section_line, section_name, "expected a map of keys");
   }
   int prior_line = -1;  // where motion.prior was given, if it was
   bool numbers_given = false;
   for (const auto& entry : node) {
     const auto key = entry.first.as<std::string>();
     const std::string name = section_name + "." + key;
+    const int line = dpsim::YamlLine(entry.first);
     const Field* field = nullptr;
     bool subsection = false;
     for (const Field& f : Fields()) {
@@ -201,18 +236,17 @@ void ParseSection(const std::string& section_name, const YAML::Node& node,
       subsection = subsection || f.section == name;
     }
     if (subsection) {
-      ParseSection(name, entry.second, source_name, options);
+      ParseSection(name, line, entry.second, source_name, options, key_lines);
       continue;
     }
-    if (field == nullptr) throw InputError(source_name, LineOf(entry.first), name, "unknown key");
+    if (field == nullptr) throw InputError(source_name, line, name, "unknown key");
+    key_lines[name] = line;
     try {
       field->parse(options, entry.second);
-    } catch (const YAML::Exception&) {
-      throw InputError(source_name, LineOf(entry.second), name, "value has the wrong type");
     } catch (const std::invalid_argument& e) {
-      throw InputError(source_name, LineOf(entry.second), name, e.what());
+      throw InputError(source_name, line, name, e.what());
     }
-    if (section_name == "motion" && key == "prior") prior_line = LineOf(entry.first);
+    if (section_name == "motion" && key == "prior") prior_line = line;
     numbers_given = numbers_given || (section_name == "motion" && IsMotionNumber(key));
   }
   if (!numbers_given) return;
@@ -226,40 +260,52 @@ void ParseSection(const std::string& section_name, const YAML::Node& node,
 
 }  // namespace
 
-SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
+SlamOptions ParseSlamConfigNode(const YAML::Node& root, const std::string& source_name,
                                 SlamOptions base) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source_name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", e.msg);
+  if (!root || root.IsNull()) return base;
+  if (!root.IsMap()) {
+    throw InputError(source_name, dpsim::YamlLine(root), "", "expected a map of sections");
   }
-  if (root.IsNull()) return base;
-  if (!root.IsMap()) throw InputError(source_name, LineOf(root), "", "expected a mapping");
+  std::map<std::string, int> key_lines;  // "laser.sigma_m" -> its line
   for (const auto& section : root) {
     const auto section_name = section.first.as<std::string>();
     bool known_section = false;
     for (const Field& f : Fields()) known_section = known_section || f.section == section_name;
     if (!known_section || section_name.find('.') != std::string::npos) {
-      throw InputError(source_name, LineOf(section.first), section_name,
+      throw InputError(source_name, dpsim::YamlLine(section.first), section_name,
                        "unknown section (expected laser, motion, filter or hierarchy)");
     }
-    ParseSection(section_name, section.second, source_name, base);
+    ParseSection(section_name, dpsim::YamlLine(section.first), section.second, source_name, base,
+                 key_lines);
   }
   try {
     base.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(source_name, 0, "", e.what());
+  } catch (const OptionError& e) {
+    const auto line = key_lines.find(e.field());
+    throw InputError(source_name, line == key_lines.end() ? 0 : line->second, e.field(),
+                     e.message());
   }
   return base;
 }
 
+SlamOptions ParseSlamConfigYaml(const std::string& yaml_text, const std::string& source_name,
+                                SlamOptions base) {
+  return ParseSlamConfigNode(dpsim::ParseYaml(yaml_text, source_name), source_name,
+                             std::move(base));
+}
+
 SlamOptions LoadSlamConfig(const std::filesystem::path& path, SlamOptions base) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), 0, "", "cannot open the config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseSlamConfigYaml(text.str(), path.string(), std::move(base));
+  return ParseSlamConfigNode(dpsim::LoadYamlFile(path), path.string(), std::move(base));
+}
+
+SlamOptions ScenarioSlamOptions(const dpsim::Scenario& scenario, SlamOptions base) {
+  if (scenario.source.empty()) {
+    return ParseSlamConfigYaml(scenario.slam_config_yaml, "the scenario's slam block",
+                               std::move(base));
+  }
+  // Read again from the file, so that errors name the scenario file's own lines.
+  return ParseSlamConfigNode(dpsim::LoadYamlFile(scenario.source)["slam"], scenario.source.string(),
+                             std::move(base));
 }
 
 nlohmann::json SlamOptionsToJson(const SlamOptions& options) {

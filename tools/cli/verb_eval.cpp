@@ -12,6 +12,7 @@
 #include "cli/eval_job.hpp"
 #include "cli/eval_report.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/verbs.hpp"
 #include "dpslam/io/atomic_file.hpp"
 
@@ -59,12 +60,18 @@ VerbMain AddEvalVerb(CLI::App& app) {
   command
       ->add_option(
           "--report", *report_dir,
-          WithDefault("also write DIR/report.html and its pictures (DIR must exist)", "no report"))
+          WithDefault("also write DIR/report.html and its pictures (DIR created if needed)",
+                      "no report"))
       ->type_name("DIR");
   file(command->add_option(
       "--events", *events_path,
       WithDefault("the simulator's events.csv, marked on the error plot of --report", "none")));
   AddQuiet(*command, *quiet, "print no table");
+  command->add_flag("--partial", options->partial,
+                    "score what can be scored instead of refusing inputs that cannot be scored "
+                    "(fewer than two poses, no time overlap): warnings instead of exit 1");
+  command->add_flag("--ignore-timestamps", options->log_read.ignore_timestamps,
+                    "read --log in file order regardless of its time stamps (as map did)");
   return [options, output_path, json, quiet, report_dir, events_path]() {
     if (!events_path->empty() && report_dir->empty()) {
       fmt::print(stderr, "dpslam eval: --events needs --report\n");
@@ -74,6 +81,13 @@ VerbMain AddEvalVerb(CLI::App& app) {
       fmt::print(stderr, "dpslam eval: {}\n", problem);
       return kExitBadUsage;
     }
+    for (const std::filesystem::path* input :
+         {&options->estimate_path, &options->truth_path, &options->relations_path,
+          &options->odometry_path, &options->map_path, &options->truth_map_path,
+          &options->log_path}) {
+      if (!input->empty()) RequireComplete(*input);
+    }
+    if (!events_path->empty()) RequireComplete(*events_path);
     const EvalResult result = RunEval(*options);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);
@@ -99,7 +113,9 @@ VerbMain AddEvalVerb(CLI::App& app) {
       if (!events_path->empty()) report.events = ReadEventsCsv(*events_path);
       report::ReportInputs inputs = MakeRunReport(result, report);
       inputs.title = "dpslam eval report";
+      OutputFolder folder(*report_dir, "eval", OutputStage::kEvaluation, OutputStage::kEvaluation);
       report::WriteReportFiles(*report_dir, inputs);
+      folder.Done(OutputStage::kEvaluation);
     }
     return kExitOk;
   };

@@ -15,6 +15,7 @@
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -52,7 +53,8 @@ PosePairs AgainstTruth(const FitMotionArgs& args) {
   const Trajectory truth = ReadTum(args.truth);
   std::unique_ptr<LogReader> reader = OpenLog(args.log);
   PosePairs poses;
-  ProgressLine progress("fit-motion", 0, args.quiet);
+  ProgressLine progress("fit-motion", "scans", 0, args.quiet);
+  progress.SetTotalFromLog(args.log, 0);
   while (std::optional<LaserScan> scan = NextScan(*reader)) {
     progress.Update(++poses.scans);
     const std::optional<Pose2> true_pose =
@@ -75,7 +77,8 @@ PosePairs AgainstSlam(const FitMotionArgs& args, const SlamOptions& slam) {
   const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(slam);
   std::vector<LaserScan> scans;
   const std::size_t max_scans = args.overrides.max_scans.value_or(0);
-  ProgressLine progress("fit-motion: map", max_scans, args.quiet);
+  ProgressLine progress("fit-motion: map", "scans", 0, args.quiet);
+  progress.SetTotalFromLog(args.log, max_scans);
   while (max_scans == 0 || scans.size() < max_scans) {
     std::optional<LaserScan> scan = NextScan(*reader);
     if (!scan) break;
@@ -101,6 +104,8 @@ PosePairs AgainstSlam(const FitMotionArgs& args, const SlamOptions& slam) {
 }
 
 int RunFitMotion(const FitMotionArgs& args) {
+  RequireComplete(args.log);
+  if (!args.truth.empty()) RequireComplete(args.truth);
   SlamOptions slam;
   if (!args.config.empty()) slam = LoadSlamConfig(args.config);
   args.overrides.ApplyTo(slam);

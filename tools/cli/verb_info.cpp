@@ -9,9 +9,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -27,12 +29,51 @@ struct InfoOptions {
   std::filesystem::path output;  // empty: stdout
   bool json = false;
   bool quiet = false;
+  bool ignore_timestamps = false;
 };
 
 LogFormat ParseFormat(const std::string& name) {
   if (name == "carmen") return LogFormat::kCarmen;
   if (name == "native") return LogFormat::kNative;
   return LogFormat::kAuto;
+}
+
+std::string FormatMounting(const Pose2& mounting) {
+  return fmt::format("x {:.3f} m, y {:.3f} m, yaw {:.2f} deg", mounting.x, mounting.y,
+                     mounting.theta * 180.0 / 3.14159265358979323846);
+}
+
+// The laser mounting per source (log_io.hpp), one entry a source.
+std::vector<std::string> MountingLines(const LogSummary& s) {
+  std::vector<std::string> lines;
+  for (const auto& [source, count] : s.scans_by_mounting) {
+    if (source == MountingSource::kNativeDefault) {
+      lines.push_back(
+          fmt::format("{} ({} scans): the log states none; the filter's "
+                      "laser.laser_x_m/_y_m/_yaw_rad apply (0.40 m ahead by default, "
+                      "the Duke robot)",
+                      MountingSourceName(source), count));
+    } else {
+      lines.push_back(fmt::format("{} ({} scans): {}", MountingSourceName(source), count,
+                                  FormatMounting(s.first_mounting.at(source))));
+    }
+  }
+  return lines;
+}
+
+// What is wrong with the time stamps, or "" when nothing is.
+std::string StampProblems(const LogSummary& s) {
+  std::string text;
+  if (s.stats.zero_timestamps > 0) {
+    text += fmt::format("{} stamped 0 (not stamped)", s.stats.zero_timestamps);
+  }
+  if (s.stats.backward_timestamps > 0) {
+    if (!text.empty()) text += "; ";
+    text +=
+        fmt::format("{} go back by more than {:g} s within their stream (largest step {:g} s)",
+                    s.stats.backward_timestamps, kLogTimeTolerance_s, s.stats.max_backward_step_s);
+  }
+  return text;
 }
 
 std::string Counts(const std::map<std::string, std::size_t>& counts) {
@@ -73,10 +114,28 @@ nlohmann::json ToJson(const LogSummary& s) {
       {"has_timestamps", s.has_timestamps},
       {"odometry_source", OdometrySourceName(s.odometry_source)},
       {"odometry_poses", s.odometry_poses},
+      {"zero_timestamps", s.stats.zero_timestamps},
+      {"backward_timestamps", s.stats.backward_timestamps},
+      {"max_backward_step_s", s.stats.max_backward_step_s},
   };
+  nlohmann::json mounting = nlohmann::json::object();
+  for (const auto& [source, count] : s.scans_by_mounting) {
+    const Pose2& m = s.first_mounting.at(source);
+    mounting[MountingSourceName(source)] = {
+        {"scans", count}, {"x_m", m.x}, {"y_m", m.y}, {"yaw_rad", m.theta}};
+  }
+  j["mounting"] = mounting;
   if (s.stats.scans > 0) {
     j["fov_deg"] = {{"min", s.min_fov_deg}, {"max", s.max_fov_deg}};
-    j["max_range_m"] = {{"min", s.min_max_range_m}, {"max", s.max_max_range_m}};
+    j["max_range_m"] = {{"min", s.min_max_range_m},
+                        {"max", s.max_max_range_m},
+                        {"assumed", s.max_range_assumed()},
+                        {"scans_assumed", s.scans_with_assumed_max_range}};
+    j["likely_no_return"] = nullptr;
+    if (s.likely_no_return) {
+      j["likely_no_return"] = {{"range_m", s.likely_no_return->range_m},
+                               {"readings", s.likely_no_return->readings}};
+    }
   }
   if (s.has_timestamps) {
     j["first_timestamp_s"] = s.first_timestamp_s;
@@ -91,6 +150,17 @@ nlohmann::json ToJson(const LogSummary& s) {
                                     {"max_y", s.odometry_max_y_m}};
   }
   return j;
+}
+
+// How the max range was known: "" when every scan states it.
+std::string MaxRangeSource(const LogSummary& s) {
+  if (!s.max_range_assumed()) return "";
+  if (s.format == LogFormat::kNative) return " (assumed: the DP-SLAM native format's convention)";
+  const std::string scans =
+      s.scans_with_assumed_max_range == s.stats.scans
+          ? "every scan"
+          : fmt::format("{} of {} scans", s.scans_with_assumed_max_range, s.stats.scans);
+  return fmt::format(" (assumed for {}: no PARAM {} before them)", scans, kParamFrontLaserMaxRange);
 }
 
 std::string Range(double lo, double hi, const char* format) {
@@ -129,17 +199,34 @@ std::string FormatText(const LogSummary& s) {
     }
     fmt::format_to(out, "field of view:   {} deg (first to last beam)\n",
                    Range(s.min_fov_deg, s.max_fov_deg, "{:.2f}"));
-    fmt::format_to(out, "max range:       {} m\n",
-                   Range(s.min_max_range_m, s.max_max_range_m, "{:g}"));
+    fmt::format_to(out, "max range:       {} m{}\n",
+                   Range(s.min_max_range_m, s.max_max_range_m, "{:g}"), MaxRangeSource(s));
     fmt::format_to(out,
                    "readings:        {}, no return {} ({:.2f} %: NaN, inf, <= 0 or >= max range)\n",
                    s.stats.readings, s.stats.no_return_readings, 100.0 * s.no_return_share());
+    if (s.likely_no_return) {
+      const LogSummary::ReadingPile& pile = *s.likely_no_return;
+      fmt::format_to(out,
+                     "likely no return: {} readings at exactly {:.2f} m, at the top of the "
+                     "ranges: most likely the laser's no-return value, counted here as returns "
+                     "(a PARAM {} {:g} would make them no return)\n",
+                     pile.readings, pile.range_m, kParamFrontLaserMaxRange, pile.range_m);
+    }
+  }
+  for (const std::string& line : MountingLines(s)) {
+    fmt::format_to(out, "laser mounting:  {}\n", line);
   }
   if (s.has_timestamps) {
     fmt::format_to(out, "duration:        {:.3f} s (ipc timestamps {:.6f} to {:.6f})\n",
                    s.duration_s(), s.first_timestamp_s, s.last_timestamp_s);
   } else {
-    fmt::format_to(out, "duration:        no timestamps\n");
+    fmt::format_to(out, "duration:        no timestamps{}\n",
+                   s.format == LogFormat::kCarmen ? " (ignored: records in file order, scans "
+                                                    "stamped by their index)"
+                                                  : "");
+  }
+  if (const std::string problems = StampProblems(s); !problems.empty()) {
+    fmt::format_to(out, "time stamps:     {}\n", problems);
   }
   if (s.true_poses > 0) fmt::format_to(out, "true poses:      {}\n", s.true_poses);
   if (s.odometry_poses > 0) {
@@ -172,11 +259,18 @@ VerbMain AddInfoVerb(CLI::App& app) {
   command->add_flag("--json", options->json, "print the summary as JSON");
   AddOutputFile(*command, options->output, "write the summary to this file", "stdout");
   AddQuiet(*command, options->quiet, "no progress line");
+  command->add_flag("--ignore-timestamps", options->ignore_timestamps,
+                    "read the records in file order and count what is wrong with their time "
+                    "stamps instead of refusing them (zero, garbage or going backwards)");
   return [options] {
-    ProgressLine progress("info", 0, options->quiet);
-    const LogSummary summary =
-        SummarizeLog(options->log, ParseFormat(options->format),
-                     [&progress](std::size_t scans) { progress.Update(scans); });
+    RequireComplete(options->log);
+    ProgressLine progress("info", "scans", 0, options->quiet);
+    progress.SetTotalFromLog(options->log, 0);
+    LogReadOptions read;
+    read.format = ParseFormat(options->format);
+    read.ignore_timestamps = options->ignore_timestamps;
+    const LogSummary summary = SummarizeLog(
+        options->log, read, [&progress](std::size_t scans) { progress.Update(scans); });
     progress.Finish();
     const std::string text = options->json ? ToJson(summary).dump(2) + "\n" : FormatText(summary);
     if (options->output.empty()) {

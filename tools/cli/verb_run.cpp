@@ -23,6 +23,8 @@
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
 #include "cli/map_job.hpp"
+#include "cli/memory_option.hpp"
+#include "cli/output_folder.hpp"
 #include "cli/simulate_job.hpp"
 #include "cli/slam_config.hpp"
 #include "cli/verbs.hpp"
@@ -39,11 +41,11 @@ std::string FilterSummary(const SlamOptions& slam) {
       slam.filter.mode == FilterMode::kFlat
           ? fmt::format("flat DP-SLAM, P = {}, S = {}", slam.filter.particles,
                         slam.filter.Samples())
-          : fmt::format("hierarchical DP-SLAM, {} levels: low P = {}, S = {}; high P = {}, "
-                        "S = {}; segments of {} scans",
-                        slam.hierarchy.levels, slam.filter.particles, slam.filter.Samples(),
-                        slam.hierarchy.particles, slam.hierarchy.Samples(),
-                        slam.hierarchy.segment_scans);
+          : fmt::format(
+                "hierarchical DP-SLAM, {} levels: low P = {}, S = {}; high P = {}, "
+                "S = {}; segments of {} scans",
+                slam.hierarchy.levels, slam.filter.particles, slam.filter.Samples(),
+                slam.hierarchy.particles, slam.hierarchy.Samples(), slam.hierarchy.segment_scans);
   if (slam.motion.outlier_share > 0.0) {
     line +=
         fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)", slam.motion.outlier_share,
@@ -75,6 +77,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     std::filesystem::path output;
     std::optional<std::uint64_t> sim_seed;
     FilterOverrides overrides;
+    MemoryOption memory;
     bool quiet = false;
     bool animate = false;
   };
@@ -91,37 +94,43 @@ VerbMain AddRunVerb(CLI::App& app) {
   AddSimSeed(*command, args->sim_seed);
   args->overrides.AddTo(*command, "the scenario's slam: block");
   AddQuiet(*command, args->quiet, "no progress lines and no summary");
+  args->memory.AddTo(*command);
   command->add_flag("--animate", args->animate,
                     "also write DIR/animation.png (animated PNG: the map growing, the particles, "
                     "the estimate against the truth), shown in the report");
   return [args] {
-    // The scenario and its filter options are checked before anything is simulated.
-    dpsim::Scenario scenario = dpsim::LoadScenario(args->scenario);
+    // The scenario (its world, expect: names and slam: block) and its filter options are
+    // checked before anything is simulated.
+    RequireComplete(args->scenario);
+    const std::uint64_t budget = args->memory.Bytes();
+    dpsim::Scenario scenario = LoadScenarioForTools(args->scenario, budget);
     const std::filesystem::path dir = args->output;
     MapJobOptions map;
     map.log_path = dir / "log.clf";
     map.output_dir = dir;
-    map.slam =
-        ParseSlamConfigYaml(scenario.slam_config_yaml,
-                            scenario.source.empty() ? args->scenario : scenario.source.string());
+    map.max_memory_bytes = budget;
+    map.slam = ScenarioSlamOptions(scenario);
     args->overrides.ApplyTo(map.slam);
     if (const std::string problem = args->overrides.UsageProblem(map.slam); !problem.empty()) {
       fmt::print(stderr, "dpslam run: {}\n", problem);
       return kExitBadUsage;
     }
 
-    std::filesystem::create_directories(dir);
+    OutputFolder folder(dir, "run", OutputStage::kSimulation, OutputStage::kEvaluation);
     SimulateJob simulate;
     simulate.scenario_path = args->scenario;
     simulate.out_dir = dir;
     simulate.seed = args->sim_seed;
     simulate.quiet = args->quiet;
+    simulate.max_memory_bytes = budget;
     const SimulateResult simulated = RunSimulateJob(simulate, std::move(scenario));
+    folder.Done(OutputStage::kSimulation);
 
     if (args->overrides.max_scans) map.max_scans = *args->overrides.max_scans;
     map.quiet = args->quiet;
     map.record_particles = args->animate;
     const MapJobResult mapped = RunMapJob(map);
+    folder.Done(OutputStage::kMap);
 
     EvalJobOptions eval;
     eval.estimate_path = mapped.trajectory_tum;
@@ -131,6 +140,10 @@ VerbMain AddRunVerb(CLI::App& app) {
     eval.map_path = mapped.map_yaml;
     eval.truth_map_path = dir / "world.yaml";
     eval.log_path = dir / "log.clf";  // map recall counts the walls the laser truly saw
+    eval.max_memory_bytes = budget;
+    // The run made its own inputs; with --max-scans they cover part of the truth: score what
+    // can be scored (warnings), the expect: bounds judge (a missing metric fails its bound).
+    eval.partial = true;
     EvalResult result = RunEval(eval);
     for (const std::string& warning : result.warnings) {
       fmt::print(stderr, "warning: {}\n", warning);
@@ -169,13 +182,15 @@ VerbMain AddRunVerb(CLI::App& app) {
     };
     const report::ReportInputs inputs = MakeRunReport(result, report);
     report::WriteReportFiles(dir, inputs);
+    folder.Done(OutputStage::kEvaluation);
 
     const std::vector<report::BoundCheck> checks =
         report::CheckBounds(result.metrics, simulated.scenario.expect);
     const bool pass = report::AllPass(checks);
     const report::Verdict verdict = report::MakeVerdict(checks, &health, filter_run.levels);
     if (health.lost) {
-      fmt::print(stderr, "dpslam run {}: {}\n", simulated.scenario.name, report::VerdictLine(verdict));
+      fmt::print(stderr, "dpslam run {}: {}\n", simulated.scenario.name,
+                 report::VerdictLine(verdict));
     }
     if (!args->quiet) {
       if (!health.lost) {

@@ -1,0 +1,3 @@
+motion:
+  learn:
+    every: 0

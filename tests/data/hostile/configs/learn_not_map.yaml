@@ -1,0 +1,1 @@
+motion: {learn: 3}

@@ -1,0 +1,1 @@
+motion: {learn: {min_sigma_share: 2}}

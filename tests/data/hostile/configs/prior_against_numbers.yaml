@@ -1,0 +1,3 @@
+motion:
+  prior: duke
+  mean_d_d: 1.0
