@@ -24,5 +24,7 @@ slam:
            sigma_d_t: 0, sigma_t_d: 0.0034652, sigma_t_t: 0.37244,
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.15347, min_sigma_t_rad: 0.002}
   filter: {particles: 30, samples: 300}
-expect: {ate_rmse_m: 0.855, loop_closure_error_max_m: 0.594, map_f1: 0.43,
-         map_ghost_share: 0.071, ate_ratio_to_odometry: 0.023}
+# Bounds: the goals of issue 10 (the flat and the hierarchical filter both miss them; label slow,
+# scenarios/README.md), the loop-closure error held to the ATE goal, the ratio by the rule.
+expect: {ate_rmse_m: 0.10, loop_closure_error_max_m: 0.10, map_f1: 0.90,
+         map_ghost_share: 0.01, ate_ratio_to_odometry: 0.023}

@@ -23,5 +23,7 @@ slam:
            sigma_d_t: 0, sigma_t_d: 0.0024378, sigma_t_t: 0.030007,
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002}
   filter: {particles: 30, samples: 300}
-expect: {ate_rmse_m: 0.539, loop_closure_error_max_m: 0.951, map_f1: 0.48,
-         map_ghost_share: 0.219, ate_ratio_to_odometry: 0.036}
+# Bounds: the least that issue 10 accepts (the flat filter misses it; label slow,
+# scenarios/README.md), the loop-closure error held to the ATE goal, the ratio by the rule.
+expect: {ate_rmse_m: 0.15, loop_closure_error_max_m: 0.15, map_f1: 0.85,
+         map_ghost_share: 0.02, ate_ratio_to_odometry: 0.036}

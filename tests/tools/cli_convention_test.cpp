@@ -173,8 +173,9 @@ TEST(CliConventionTest, UsageErrorsExit2AndSayWhat) {
   EXPECT_NE(seed.err.find("--sim-seed: '-1' is negative"), std::string::npos) << seed.err;
 }
 
-// Hierarchical by default (issue 10); --flat and a scenario's filter: {mode: flat} turn it off,
-// --hierarchical turns it back on; the two flags exclude each other.
+// Flat by default; --hierarchical or filter: {mode: hierarchical} turn the hierarchy on,
+// --flat turns it off again where a scenario's block says hierarchical; the two flags exclude
+// each other.
 TEST(CliConventionTest, TheFilterModeFollowsTheDefaultTheBlockAndTheFlags) {
   const fs::path dir = TempDir("modes");
   const auto mode_of = [&dir](const std::string& command, const std::string& name) {
@@ -190,8 +191,12 @@ TEST(CliConventionTest, TheFilterModeFollowsTheDefaultTheBlockAndTheFlags) {
                : std::string("none");
   };
   const std::string loop5 = "map '" + kLoop5 + "' --max-scans 5 --particles 5";
-  EXPECT_EQ(mode_of(loop5, "default"), "hierarchical");
-  EXPECT_EQ(mode_of(loop5 + " --flat", "flat"), "flat");
+  EXPECT_EQ(mode_of(loop5, "default"), "flat");
+  EXPECT_EQ(mode_of(loop5 + " --hierarchical", "hierarchical"), "hierarchical");
+  const fs::path config = dir / "hierarchical.yaml";
+  std::ofstream(config) << "filter: {mode: hierarchical}\n";
+  EXPECT_EQ(mode_of(loop5 + " --config '" + config.string() + "'", "config"), "hierarchical");
+  EXPECT_EQ(mode_of(loop5 + " --config '" + config.string() + "' --flat", "config_flat"), "flat");
   const std::string tiny = "run scenarios/tiny_room.yaml --max-scans 5 --particles 5";
   EXPECT_EQ(mode_of(tiny, "block"), "flat");
   EXPECT_EQ(mode_of(tiny + " --hierarchical", "flag"), "hierarchical");

@@ -61,11 +61,14 @@ struct FilterOverrides {
         ->type_name("K")
         ->check(CountIn(1, UINT64_MAX));
     auto* flat_flag = command.add_flag(
-        "--flat", flat, fmt::format("the flat filter alone (else {}'s filter.mode)", source));
+        "--flat", flat,
+        fmt::format("the flat filter alone (the default, unless {}'s filter.mode says "
+                    "hierarchical)",
+                    source));
     command
         .add_flag("--hierarchical", hierarchical,
-                  fmt::format("the hierarchical filter (the default, unless {}'s filter.mode "
-                              "says flat)",
+                  fmt::format("hierarchical DP-SLAM (paper section 5; else {}'s filter.mode, "
+                              "else flat)",
                               source))
         ->excludes(flat_flag);
     const HierarchyOptions high;

@@ -15,7 +15,10 @@
 namespace dpsim {
 
 inline constexpr int kMaxYamlDepth = 64;
-inline constexpr std::size_t kMaxYamlNodes = 2'000'000;
+// The largest shipped file (worlds/warehouse.yaml) has under 800 nodes. At 2 million an alias
+// bomb took 0.8 s to refuse in the release build and over 10 s under the fuzzers' sanitizers
+// (the libFuzzer timeout).
+inline constexpr std::size_t kMaxYamlNodes = 100'000;
 
 // Parses `text`, named `source` in errors.
 YAML::Node ParseYaml(const std::string& text, const std::string& source);

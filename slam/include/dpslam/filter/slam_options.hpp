@@ -106,8 +106,11 @@ struct MotionModelOptions {
   void Validate() const;
 };
 
-// Which filter maps the log: the hierarchical filter (paper section 5, as in the authors'
-// release) or the flat filter alone.
+// Which filter maps the log: the flat filter alone (the default) or the hierarchical filter
+// (paper section 5; the authors' release runs it by default). The default stays flat until the
+// hierarchy beats it where it should: measured (README "Status and known limits"), it is no
+// better on loop5 and worse on the simulated long_hall and loop_1lap, at about three times the
+// CPU time.
 enum class FilterMode { kHierarchical, kFlat };
 // "hierarchical" or "flat", as in the `filter: {mode: ...}` option.
 inline const char* FilterModeName(FilterMode mode) {
@@ -116,7 +119,7 @@ inline const char* FilterModeName(FilterMode mode) {
 
 // Particles, culling, resampling, gating, threads of the scan level (DESIGN.md section 5).
 struct FilterOptions {
-  FilterMode mode = FilterMode::kHierarchical;
+  FilterMode mode = FilterMode::kFlat;
   std::size_t particles = 50;         // P, kept particles
   std::size_t samples = 0;            // S, proposals per iteration; 0 means 10 P
   std::size_t culling_passes = 9;     // k interleaved beam subsets
