@@ -2,7 +2,8 @@
 # Builds the libFuzzer harnesses (preset fuzz: clang, ASan + UBSan) and runs each for a fixed
 # time with the seed corpora of the repository:
 #   tests/fuzz/run_fuzzers.sh [SECONDS_PER_FUZZER] [FUZZER ...]
-# Default 20 s each, every fuzzer. Corpora grow in build/fuzz/corpus/NAME (kept between runs);
+# Default 20 s each, every fuzzer, mutation seed 1 (a CI run repeats the sequence checked
+# here, from the same seed corpora). Corpora grow in build/fuzz/corpus/NAME (kept between runs);
 # a crash, hang (10 s per input) or memory beyond 2 GB stops the fuzzer, leaves its reproducer
 # in build/fuzz/findings/NAME/ and makes the script exit 1. Prints one line per fuzzer:
 # executions, corpus size, result.
@@ -47,7 +48,7 @@ for name in "${fuzzers[@]}"; do
     [ -f "$seed" ] && cp -n "$seed" "$corpus/seed_$(basename "$seed")" 2>/dev/null || true
   done < <(seeds "$name")
   log="build/fuzz/$name.log"
-  if build/fuzz/bin/fuzz_"$name" "$corpus" -max_total_time="$seconds" -timeout=10 \
+  if build/fuzz/bin/fuzz_"$name" "$corpus" -max_total_time="$seconds" -seed=1 -timeout=10 \
        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
        -artifact_prefix="$findings/" >"$log" 2>&1; then
     result=ok
