@@ -85,7 +85,7 @@ TEST(HierarchicalFilterTest, WithoutDriftNoiseTheSegmentsReplayTheScanLevelPath)
   const std::vector<Pose2> path = top->BestPath();
   const std::vector<Segment>& units = filter.TopUnits();
   ASSERT_EQ(path.size(), units.size());
-  ASSERT_GT(units.size(), 3u);
+  ASSERT_GE(units.size(), 3u);  // 3 in sanitizer builds (half the scans), more otherwise
   // Each segment ends where the scan level's best path ended it: the high level adds nothing.
   for (std::size_t k = 0; k < units.size(); ++k) {
     EXPECT_NEAR(path[k].x, units[k].end_pose.x, 1e-9) << "segment " << k;
@@ -130,8 +130,7 @@ TEST_P(HierarchyEquivalence, AncestryMapMatchesMapCopiesAtEveryLevel) {
       ASSERT_EQ(a[i].kept_distinct, b[i].kept_distinct) << "level " << level << " step " << i;
     }
   }
-  testing::ExpectSamePoses(library.EstimatedPoses(), reference.EstimatedPoses(), "trajectory",
-                           0);
+  testing::ExpectSamePoses(library.EstimatedPoses(), reference.EstimatedPoses(), "trajectory", 0);
   const OccupancyImage a = library.BestMap(), b = reference.BestMap();
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.pixels, b.pixels);
@@ -191,7 +190,7 @@ TEST(HierarchyNoDoubleCounting, AllScansOfASegmentAreScoredBeforeAnyIsAdded) {
   const SlamOptions options = SmallHierarchy();
   std::vector<Pose2> motions;
   const auto segments = SegmentsOfTheLog(options, Scans(40), motions);
-  ASSERT_GT(segments.size(), 3u);
+  ASSERT_GE(segments.size(), 3u);  // 3 in sanitizer builds (half the scans), more otherwise
   const ParallelExecutor serial(1);
   FilterEngine<OrderCheckingBackend> engine(HierarchyEngineOptions(options, 1),
                                             HierarchyBeamModel(options, 1), serial, 4, 4.0);
