@@ -113,12 +113,22 @@ dpslam_add_test(slam_config_test
 # The scenario suite (issue 5; scenarios/README.md): `dpslam run` end to end, failing on exit 3
 # (an expect: bound missed) or any other error. Label `scenario`: the fast set, part of
 # `ctest --preset release`; label `slow`: the long runs and the scenarios that miss a goal
-# (`ctest --preset release-slow`). Each run uses both cores.
+# (`ctest --preset release-slow`). Each run maps on one thread (the bytes are the same on any
+# thread count, FilterDeterminismTest and scenario.determinism_tiny_room check that), so that
+# ctest -j2 runs two at once: the second core of one run buys only about 1.35x (issue 12).
+# COST is about the run's seconds on one core, so that the longest start first.
 # Slow for their length.
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
     stress_encoder_spike stress_wheel_slip stress_bump)
 set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall warehouse
     cluttered_lab image_rooms stress_wedged)
+set(DPSLAM_SCENARIO_COST_loop_5laps 360)
+set(DPSLAM_SCENARIO_COST_stress_corrupted_scan 110)
+set(DPSLAM_SCENARIO_COST_stress_people 85)
+set(DPSLAM_SCENARIO_COST_loop_1lap 75)
+set(DPSLAM_SCENARIO_COST_stress_bump 65)
+set(DPSLAM_SCENARIO_COST_stress_wheel_slip 65)
+set(DPSLAM_SCENARIO_COST_stress_encoder_spike 60)
 foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   set(label scenario)
   if(scenario IN_LIST DPSLAM_SLOW_SCENARIOS)
@@ -126,9 +136,13 @@ foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   endif()
   add_test(NAME scenario.${scenario}
     COMMAND $<TARGET_FILE:dpslam> run scenarios/${scenario}.yaml
-            -o ${CMAKE_BINARY_DIR}/scenario_runs/${scenario} -q
+            -o ${CMAKE_BINARY_DIR}/scenario_runs/${scenario} -q --threads 1
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(scenario.${scenario} PROPERTIES LABELS ${label} PROCESSORS 2)
+  set(cost 5)
+  if(DEFINED DPSLAM_SCENARIO_COST_${scenario})
+    set(cost ${DPSLAM_SCENARIO_COST_${scenario}})
+  endif()
+  set_tests_properties(scenario.${scenario} PROPERTIES LABELS ${label} COST ${cost})
 endforeach()
 add_test(NAME scenario.determinism_tiny_room
   COMMAND ${CMAKE_COMMAND} -DDPSLAM=$<TARGET_FILE:dpslam> -DSCENARIO=scenarios/tiny_room.yaml
