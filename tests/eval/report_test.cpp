@@ -377,5 +377,45 @@ TEST(RunJsonTest, ReadsTheFlatAndTheLevelsLayouts) {
   EXPECT_THROW(ParseRunJson("not json", "run.json"), InputError);
 }
 
+TEST(RunJsonTest, ReadsTheMotionModelAndSummarisesHowItMoved) {
+  const std::string head = std::string(R"({"mode": "flat", "config": {"filter": {"particles": 30,
+      "samples_resolved": 300}}, "iterations": [)") + kIteration + "], ";
+  const std::string learned = head + R"("motion": {"source": "unbiased", "learn": true,
+      "start": {"mean_d_d": 1.0, "mean_t_t": 1.0, "sigma_t_t": 0.1405},
+      "final": {"mean_d_d": 0.95, "mean_t_t": 1.03, "sigma_t_t": 0.05},
+      "updates": [{"step": 20, "pairs": 20, "model": {"mean_d_d": 0.97}},
+                  {"step": 40, "pairs": 40, "model": {"mean_d_d": 0.95}}]}})";
+  const FilterRun run = ParseRunJson(learned, "run.json");
+  ASSERT_TRUE(run.motion.has_value());
+  EXPECT_EQ(run.motion->source, "unbiased");
+  EXPECT_TRUE(run.motion->learn);
+  ASSERT_EQ(run.motion->updates.size(), 2u);
+  EXPECT_EQ(run.motion->updates[1].step, 40u);
+  EXPECT_DOUBLE_EQ(run.motion->updates[0].model.at("mean_d_d"), 0.97);
+  EXPECT_EQ(MotionModelSummary(*run.motion),
+            "unbiased, learned: 2 updates (the last at processed scan 40), travel mean 1.0000 -> "
+            "0.9500, turn mean 1.0000 -> 1.0300, turn sigma per rad 0.1405 -> 0.0500");
+
+  // A given model, a learner that has not updated yet, and no motion entry at all.
+  const std::string given = head + R"("motion": {"source": "given", "learn": false,
+      "start": {}, "final": {}, "updates": []}})";
+  EXPECT_EQ(MotionModelSummary(*ParseRunJson(given, "run.json").motion), "given, not learned");
+  const std::string waiting = head + R"("motion": {"source": "unbiased", "learn": true,
+      "start": {}, "final": {}, "updates": []}})";
+  EXPECT_EQ(MotionModelSummary(*ParseRunJson(waiting, "run.json").motion),
+            "unbiased, learning (no update yet)");
+  EXPECT_FALSE(ParseRunJson(head + R"("motion": null})", "run.json").motion.has_value());
+
+  // A bad motion entry names its field.
+  try {
+    ParseRunJson(head + R"("motion": {"source": "unbiased", "learn": true, "start": {},
+        "final": {}, "updates": [{"step": 20, "pairs": 20, "model": {"mean_d_d": "x"}}]}})",
+                 "run.json");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "motion.updates[0].model.mean_d_d");
+  }
+}
+
 }  // namespace
 }  // namespace dpslam::report

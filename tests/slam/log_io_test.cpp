@@ -394,6 +394,25 @@ TEST_F(LogIo, MountingComesFromTheParamFirst) {
   }
 }
 
+TEST_F(LogIo, MountingParamsStateTheSideAndAngularOffsetToo) {
+  // CARMEN's three mounting PARAMs; each one read is the PARAM mounting from its line on, the
+  // others 0 until stated. The laser pose says something else and is ignored.
+  const Pose2 robot{1.0, 2.0, 0.5};
+  const std::string laser_line = FlaserLine(robot * Pose2{0.3, 0.0, 0.0}, robot, 1.0);
+  const std::string text = "PARAM robot_frontlaser_side_offset -0.12 h 0\n" + laser_line +
+                           "PARAM robot_frontlaser_offset 0.2 h 0\n"
+                           "PARAM robot_frontlaser_angular_offset 0.05 h 0\n" +
+                           laser_line;
+  const std::vector<LogRecord> records = ReadAll(Write("side.clf", text));
+  ASSERT_EQ(records.size(), 5u);
+  const auto& side_only = std::get<LaserScan>(records[1]);
+  EXPECT_EQ(side_only.mounting, MountingSource::kParam);
+  EXPECT_EQ(side_only.robot_T_laser, (Pose2{0.0, -0.12, 0.0}));
+  const auto& all_three = std::get<LaserScan>(records[4]);
+  EXPECT_EQ(all_three.mounting, MountingSource::kParam);
+  EXPECT_EQ(all_three.robot_T_laser, (Pose2{0.2, -0.12, 0.05}));
+}
+
 TEST_F(LogIo, MountingComesFromTheLaserPoseInTheRobotFrameWhenConsistent) {
   // The laser 0.2 m ahead and 0.05 m left, turned 0.1 rad: the logged laser pose is the robot
   // pose composed with that, whatever the robot's heading; FLASER and ROBOTLASER1 alike.
@@ -694,6 +713,10 @@ TEST_F(LogIo, NumbersOutsideTheLimitsAreLocatedErrorsWithTheRange) {
            Case{"TRUEPOS 0 0 0 0 0 0 1 h 2e10\n", "logger_timestamp", "[0, 1e+10] s"},
            Case{"PARAM robot_frontlaser_offset 1e308 h 0\n", "robot_frontlaser_offset",
                 "[-10, 10] m"},
+           Case{"PARAM robot_frontlaser_side_offset -11 h 0\n", "robot_frontlaser_side_offset",
+                "[-10, 10] m"},
+           Case{"PARAM robot_frontlaser_angular_offset 4 h 0\n",
+                "robot_frontlaser_angular_offset", "[-3.14159"},
            Case{"PARAM robot_front_laser_max 1e4 h 0\n", "robot_front_laser_max", "[0, 1000] m"},
            Case{"PARAM laser_front_laser_resolution 90 h 0\n", "laser_front_laser_resolution",
                 "[0, 45] deg"},

@@ -199,6 +199,41 @@ std::vector<std::uint8_t> DrawFilterLevel(const dpeval::FilterLevel& level,
   return report::DrawTimePanelsPng(panels, marks, title, {1300, 1100});
 }
 
+// The learned motion model over time (run.json's motion updates), the start at time 0's scan:
+// the travel and turn means in one panel, the deviations per metre-equivalent and per radian
+// and the turn floor in another. An update at processed scan k is drawn at that scan's time on
+// the scan level's clock.
+std::vector<std::uint8_t> DrawMotionModel(const report::MotionModelRun& motion,
+                                          const dpeval::FilterLevel& scan_level,
+                                          const report::TimeMarks& marks) {
+  auto time_of_step = [&](std::size_t step) {
+    if (scan_level.iterations.empty()) return static_cast<double>(step);
+    return scan_level.iterations[std::min(step, scan_level.iterations.size() - 1)].time_s;
+  };
+  auto series = [&](const char* key, const std::string& label, report::Rgb colour) {
+    report::TimeSeries s{label, {}, {}, colour, 2};
+    auto add = [&](double t, const report::MotionModelRun::Numbers& numbers) {
+      const auto it = numbers.find(key);
+      if (it == numbers.end()) return;
+      s.t_s.push_back(t);
+      s.values.push_back(it->second);
+    };
+    add(time_of_step(0), motion.start);
+    for (const report::MotionModelRun::Update& u : motion.updates) add(time_of_step(u.step), u.model);
+    return s;
+  };
+  const std::vector<report::TimePanel> panels = {
+      {"means (x the odometry)",
+       {series("mean_d_d", "travel (mean_d_d)", {31, 119, 180}),
+        series("mean_t_t", "turn (mean_t_t)", {214, 39, 40})}},
+      {"deviations",
+       {series("sigma_d_d", "travel per travel (sigma_d_d)", {31, 119, 180}),
+        series("sigma_t_t", "turn per turn (sigma_t_t)", {214, 39, 40}),
+        series("min_sigma_t_rad", "turn floor [rad] (min_sigma_t_rad)", {148, 103, 189})}},
+  };
+  return report::DrawTimePanelsPng(panels, marks, "The motion model as it learned", {1300, 600});
+}
+
 }  // namespace
 
 report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOptions& options) {
@@ -293,6 +328,20 @@ report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOpti
            "entries and the wall time per iteration.",
            DrawFilterLevel(levels[l], MakeTimeMarks(result, options, l), heading),
            several ? "filter_" + levels[l].name + ".png" : "filter.png"});
+    }
+  }
+  if (options.filter_run && options.filter_run->motion) {
+    const report::MotionModelRun& motion = *options.filter_run->motion;
+    inputs.facts.emplace_back("motion model", report::MotionModelSummary(motion));
+    if (motion.learn && !motion.updates.empty() && !options.filter_run->levels.empty()) {
+      inputs.figures.push_back(
+          {"The motion model over time",
+           "From run.json's motion: the model's travel and turn means (1 is the odometry "
+           "as read) and its deviations at the start and after every update of the learner, "
+           "which refits them to the motion the best lineage chose.",
+           DrawMotionModel(motion, options.filter_run->levels.front(),
+                           MakeTimeMarks(result, options, 0)),
+           "motion_model.png"});
     }
   }
   if (!options.map_png.empty()) {

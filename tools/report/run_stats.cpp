@@ -1,5 +1,7 @@
 #include "report/run_stats.hpp"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -35,6 +37,15 @@ class Fields {
     const Json& v = Get(object, key, path);
     if (!v.is_number()) Fail(path + key, "is not a number");
     return v.get<double>();
+  }
+  // An object of numbers (the motion model's), every value a number.
+  std::map<std::string, double> Numbers(const Json& object, const std::string& key,
+                                        const std::string& path) const {
+    const Json& v = Get(object, key, path);
+    if (!v.is_object()) Fail(path + key, "is not an object");
+    std::map<std::string, double> numbers;
+    for (const auto& [name, value] : v.items()) numbers[name] = Number(v, name, path + key + ".");
+    return numbers;
   }
 
  private:
@@ -75,7 +86,42 @@ std::vector<dpeval::FilterIteration> ParseIterations(const Json& array, const st
   return iterations;
 }
 
+MotionModelRun ParseMotion(const Json& j, const Fields& f) {
+  MotionModelRun motion;
+  const Json& source = f.Get(j, "source", "motion.");
+  if (!source.is_string()) f.Fail("motion.source", "is not a string");
+  motion.source = source.get<std::string>();
+  const Json& learn = f.Get(j, "learn", "motion.");
+  if (!learn.is_boolean()) f.Fail("motion.learn", "is not true or false");
+  motion.learn = learn.get<bool>();
+  motion.start = f.Numbers(j, "start", "motion.");
+  motion.final = f.Numbers(j, "final", "motion.");
+  const Json& updates = f.Get(j, "updates", "motion.");
+  if (!updates.is_array()) f.Fail("motion.updates", "is not an array");
+  for (std::size_t i = 0; i < updates.size(); ++i) {
+    const std::string at = "motion.updates[" + std::to_string(i) + "].";
+    motion.updates.push_back({f.Count(updates[i], "step", at), f.Count(updates[i], "pairs", at),
+                              f.Numbers(updates[i], "model", at)});
+  }
+  return motion;
+}
+
 }  // namespace
+
+std::string MotionModelSummary(const MotionModelRun& motion) {
+  if (!motion.learn) return motion.source + ", not learned";
+  if (motion.updates.empty()) return motion.source + ", learning (no update yet)";
+  auto moved = [&](const char* key, const char* name) {
+    const auto from = motion.start.find(key);
+    const auto to = motion.final.find(key);
+    if (from == motion.start.end() || to == motion.final.end()) return std::string();
+    return fmt::format(", {} {:.4f} -> {:.4f}", name, from->second, to->second);
+  };
+  return fmt::format("{}, learned: {} updates (the last at processed scan {}){}{}{}",
+                     motion.source, motion.updates.size(), motion.updates.back().step,
+                     moved("mean_d_d", "travel mean"), moved("mean_t_t", "turn mean"),
+                     moved("sigma_t_t", "turn sigma per rad"));
+}
 
 FilterRun ParseRunJson(const std::string& text, const std::string& source) {
   const Fields f(source);
@@ -90,6 +136,9 @@ FilterRun ParseRunJson(const std::string& text, const std::string& source) {
   if (json.contains("mode")) {
     if (!json["mode"].is_string()) f.Fail("mode", "is not a string");
     run.mode = json["mode"].get<std::string>();
+  }
+  if (json.contains("motion") && !json["motion"].is_null()) {
+    run.motion = ParseMotion(json["motion"], f);
   }
   if (json.contains("levels")) {
     const Json& levels = json["levels"];

@@ -12,10 +12,15 @@
 // Each iteration has the fields of dpslam::IterationStats as `dpslam map` writes them
 // (iteration, scan, proposals, recovery_proposals, after_cheap, after_full, kept_distinct,
 // ancestry_nodes, grid_entries, cache_rows, best_log_weight, ms).
+// Optional `"motion"` (null, or absent before issue 11): `{"source": "...", "learn": bool,
+// "start": {numbers}, "final": {numbers}, "updates": [{"step": n, "pairs": n, "model":
+// {numbers}}, ...]}`, the numbers being the motion model's mean_*, sigma_* and min_sigma_*.
 
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,10 +30,31 @@
 
 namespace dpslam::report {
 
+// The motion model of a run (run.json's `motion`): where it started and, when it learns, every
+// update. Numbers by their option names (mean_d_d, sigma_t_t, min_sigma_t_rad, ...).
+struct MotionModelRun {
+  using Numbers = std::map<std::string, double>;
+  struct Update {
+    std::size_t step = 0;   // processed scans before the update
+    std::size_t pairs = 0;  // steps of the best lineage it fitted
+    Numbers model;
+  };
+  std::string source;  // "unbiased", "given", "duke (DP-SLAM native log)", ...
+  bool learn = false;
+  Numbers start;
+  Numbers final;
+  std::vector<Update> updates;
+};
+
 struct FilterRun {
   std::string mode = "flat";
   std::vector<dpeval::FilterLevel> levels;  // in level order; time_s still unset (0)
+  std::optional<MotionModelRun> motion;     // absent in run.json files before issue 11
 };
+
+// One line for a person: the model's source, and when it learned, how many updates moved the
+// travel and turn means (mean_d_d, mean_t_t) and the turn deviation from where to where.
+std::string MotionModelSummary(const MotionModelRun& motion);
 
 // Parses run.json text; `source` names the file in errors. Throws InputError naming the file
 // and the field (e.g. "levels[1].iterations[3].best_log_weight") when a field is missing or

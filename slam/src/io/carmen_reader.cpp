@@ -217,9 +217,17 @@ class CarmenReader final : public LogReader {
       if (deg == 0.0) line_.Fail(name, "0 is not a positive angle in degrees");
       front_laser_resolution_rad_ = deg * std::numbers::pi / 180.0;
     } else if (name == kParamFrontLaserOffset) {
-      front_laser_offset_m_ =
+      param_mounting_.x =
           ParamValue(name, value, single, -kMaxLaserOffset_m, kMaxLaserOffset_m, "m");
-      front_laser_offset_seen_ = true;
+      param_mounting_seen_ = true;
+    } else if (name == kParamFrontLaserSideOffset) {
+      param_mounting_.y =
+          ParamValue(name, value, single, -kMaxLaserOffset_m, kMaxLaserOffset_m, "m");
+      param_mounting_seen_ = true;
+    } else if (name == kParamFrontLaserAngularOffset) {
+      param_mounting_.theta =
+          ParamValue(name, value, single, -std::numbers::pi, std::numbers::pi, "rad");
+      param_mounting_seen_ = true;
     }
   }
 
@@ -260,8 +268,8 @@ class CarmenReader final : public LogReader {
 
   // The mounting of the scan (log_io.hpp): PARAM, else the laser pose, else the pivot.
   void SetMounting(LaserScan& scan) const {
-    if (front_laser_offset_seen_) {
-      scan.robot_T_laser = Pose2{front_laser_offset_m_, 0.0, 0.0};
+    if (param_mounting_seen_) {
+      scan.robot_T_laser = param_mounting_;
       scan.mounting = MountingSource::kParam;
     } else if (laser_pose_mounting_) {
       scan.robot_T_laser = *laser_pose_mounting_;
@@ -377,8 +385,9 @@ class CarmenReader final : public LogReader {
   std::optional<Pose2> laser_pose_mounting_;
   LogReadStats stats_;
   double front_laser_max_range_m_ = kDefaultFlaserMaxRange_m;
-  double front_laser_offset_m_ = 0.0;
-  bool front_laser_offset_seen_ = false;  // a robot_frontlaser_offset PARAM was read
+  // The mounting the PARAMs state (forward, side and angular offset) and whether any was read.
+  Pose2 param_mounting_;
+  bool param_mounting_seen_ = false;
   std::optional<double> front_laser_resolution_rad_;
   StreamClock laser_clock_;
   StreamClock odom_clock_;

@@ -21,8 +21,11 @@
 //   (81.91 m, the SICK's "no return" value). The first pose triple goes to
 //   LaserScan::logged_laser_pose, the odometry triple to odom_T_robot (has_odometry = true).
 //   Laser mounting (LaserScan::robot_T_laser and ::mounting, in this order): the last
-//   `PARAM robot_frontlaser_offset` before the scan (metres ahead of the pivot along x;
-//   MountingSource::kParam); else, when the laser pose of the laser lines differs from their
+//   `PARAM robot_frontlaser_offset` before the scan (metres ahead of the pivot along x), with
+//   the last `robot_frontlaser_side_offset` (metres to the left, y) and
+//   `robot_frontlaser_angular_offset` (radians, counter-clockwise) before it, 0 when absent
+//   (MountingSource::kParam; a side or angular offset alone also counts as the PARAM mounting,
+//   the forward offset 0); else, when the laser pose of the laser lines differs from their
 //   robot pose meaningfully (by more than kMountingMinOffset_m or kMountingMinYaw_rad) and
 //   consistently (the first kMountingProbeScans laser lines all agree with the first within
 //   kMountingTolerance_m / _rad), that difference in the robot frame, inv(robot) * laser
@@ -56,7 +59,8 @@
 //   [0, kMaxLogTimestamp_s] (1e10 s, the year 2286 as epoch seconds); at most kMaxLogBeams
 //   (100000) readings per scan and lines of at most 4 MiB; max ranges (PARAM
 //   robot_front_laser_max, ROBOTLASER1 max_range) in (0, kMaxLogRange_m] (1000 m); the laser
-//   offset |robot_frontlaser_offset| <= kMaxLaserOffset_m (10 m); a stated FLASER resolution
+//   offsets |robot_frontlaser_offset|, |robot_frontlaser_side_offset| <= kMaxLaserOffset_m
+//   (10 m), |robot_frontlaser_angular_offset| <= pi; a stated FLASER resolution
 //   in (0, 45] deg and ROBOTLASER1 angles within [-2 pi, 2 pi], the beams spanning at most a
 //   full turn. Fields that nothing computes with (velocities, accelerations, accuracy,
 //   safety distances, turn axis) must be finite.
@@ -93,9 +97,12 @@ inline constexpr double kMountingMinYaw_rad = 0.005;
 inline constexpr double kMountingTolerance_m = 0.01;
 inline constexpr double kMountingTolerance_rad = 0.01;
 inline constexpr std::size_t kMountingProbeScans = 100;
-// PARAM names the CARMEN reader interprets (the simulator writes the first two).
+// PARAM names the CARMEN reader interprets (the simulator writes the first three).
 inline constexpr const char* kParamFrontLaserMaxRange = "robot_front_laser_max";  // metres
 inline constexpr const char* kParamFrontLaserOffset = "robot_frontlaser_offset";  // metres, +x
+inline constexpr const char* kParamFrontLaserSideOffset = "robot_frontlaser_side_offset";  // m, +y
+inline constexpr const char* kParamFrontLaserAngularOffset =
+    "robot_frontlaser_angular_offset";  // radians, counter-clockwise
 inline constexpr const char* kParamFrontLaserResolution = "laser_front_laser_resolution";  // deg
 
 enum class LogFormat {
