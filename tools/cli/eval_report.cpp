@@ -210,25 +210,27 @@ std::vector<std::uint8_t> DrawMotionModel(const report::MotionModelRun& motion,
     if (scan_level.iterations.empty()) return static_cast<double>(step);
     return scan_level.iterations[std::min(step, scan_level.iterations.size() - 1)].time_s;
   };
-  auto series = [&](const char* key, const std::string& label, report::Rgb colour) {
+  // `key`'s value at the start and after each update, as (value - offset) x scale.
+  auto series = [&](const char* key, const std::string& label, report::Rgb colour,
+                    double offset = 0.0, double scale = 1.0) {
     report::TimeSeries s{label, {}, {}, colour, 2};
     auto add = [&](double t, const report::MotionModelRun::Numbers& numbers) {
       const auto it = numbers.find(key);
       if (it == numbers.end()) return;
       s.t_s.push_back(t);
-      s.values.push_back(it->second);
+      s.values.push_back((it->second - offset) * scale);
     };
     add(time_of_step(0), motion.start);
     for (const report::MotionModelRun::Update& u : motion.updates) add(time_of_step(u.step), u.model);
     return s;
   };
   const std::vector<report::TimePanel> panels = {
-      {"means (x the odometry)",
-       {series("mean_d_d", "travel (mean_d_d)", {31, 119, 180}),
-        series("mean_t_t", "turn (mean_t_t)", {214, 39, 40})}},
+      {"means: change from the odometry [%]",
+       {series("mean_d_d", "travel (mean_d_d - 1)", {31, 119, 180}, 1.0, 100.0),
+        series("mean_t_t", "turn (mean_t_t - 1)", {214, 39, 40}, 1.0, 100.0)}},
       {"deviations",
-       {series("sigma_d_d", "travel per travel (sigma_d_d)", {31, 119, 180}),
-        series("sigma_t_t", "turn per turn (sigma_t_t)", {214, 39, 40}),
+       {series("sigma_d_d", "travel per travel (sigma_d_d)", {44, 160, 44}),
+        series("sigma_t_t", "turn per turn (sigma_t_t)", {255, 127, 14}),
         series("min_sigma_t_rad", "turn floor [rad] (min_sigma_t_rad)", {148, 103, 189})}},
   };
   return report::DrawTimePanelsPng(panels, marks, "The motion model as it learned", {1300, 600});
@@ -336,9 +338,10 @@ report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOpti
     if (motion.learn && !motion.updates.empty() && !options.filter_run->levels.empty()) {
       inputs.figures.push_back(
           {"The motion model over time",
-           "From run.json's motion: the model's travel and turn means (1 is the odometry "
-           "as read) and its deviations at the start and after every update of the learner, "
-           "which refits them to the motion the best lineage chose.",
+           "From run.json's motion: how far the model's travel and turn means stand from the "
+           "odometry as read (0 %: the odometry taken as it is) and its deviations, at the start "
+           "and after every update of the learner, which refits them to the motion the best "
+           "lineage chose.",
            DrawMotionModel(motion, options.filter_run->levels.front(),
                            MakeTimeMarks(result, options, 0)),
            "motion_model.png"});

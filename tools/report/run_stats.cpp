@@ -117,8 +117,9 @@ std::string MotionModelSummary(const MotionModelRun& motion) {
     if (from == motion.start.end() || to == motion.final.end()) return std::string();
     return fmt::format(", {} {:.4f} -> {:.4f}", name, from->second, to->second);
   };
-  return fmt::format("{}, learned: {} updates (the last at processed scan {}){}{}{}",
-                     motion.source, motion.updates.size(), motion.updates.back().step,
+  return fmt::format("{}, learned: {} update{} (the last at processed scan {}){}{}{}",
+                     motion.source, motion.updates.size(), motion.updates.size() == 1 ? "" : "s",
+                     motion.updates.back().step,
                      moved("mean_d_d", "travel mean"), moved("mean_t_t", "turn mean"),
                      moved("sigma_t_t", "turn sigma per rad"));
 }
