@@ -60,10 +60,6 @@ target_compile_definitions(eval_lost_track_scenario_test PRIVATE
   DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
 add_dependencies(eval_lost_track_scenario_test dpslam)
 
-dpslam_add_test(eval_motion_fit_test
-  SOURCES eval/motion_fit_test.cpp
-  LIBS dpslam::eval)
-
 dpslam_add_test(eval_report_test
   SOURCES eval/report_test.cpp
   LIBS dpslam_report)
@@ -77,7 +73,7 @@ add_dependencies(eval_cli_test dpslam)
 
 dpslam_add_test(sim_test
   SOURCES sim/kinematics_test.cpp sim/laser_test.cpp sim/odometry_test.cpp sim/events_test.cpp
-          sim/determinism_test.cpp sim/world_scenario_test.cpp
+          sim/determinism_test.cpp sim/world_scenario_test.cpp sim/semireal_test.cpp
   LIBS dpslam::sim)
 dpslam_add_test(sim_scenario_test
   SOURCES sim/simulate_scenario_test.cpp
@@ -93,7 +89,7 @@ target_link_libraries(dpslam_reference_filter PUBLIC dpslam::slam dpslam_testing
 dpslam_set_warnings(dpslam_reference_filter)
 dpslam_add_test(slam_model_test
   SOURCES slam/penetration_model_test.cpp slam/motion_model_test.cpp slam/resampler_test.cpp
-          slam/culling_test.cpp slam/filter_steps_test.cpp
+          slam/culling_test.cpp slam/filter_steps_test.cpp slam/motion_fit_test.cpp
   LIBS dpslam::slam)
 dpslam_add_test(slam_ancestry_map_test
   SOURCES slam/ancestry_map_test.cpp
@@ -101,6 +97,7 @@ dpslam_add_test(slam_ancestry_map_test
 dpslam_add_test(slam_filter_test
   SOURCES slam/filter_equivalence_test.cpp slam/filter_determinism_test.cpp
           slam/filter_recovery_test.cpp slam/hierarchical_filter_test.cpp
+          slam/motion_learner_test.cpp
   LIBS dpslam_reference_filter)
 dpslam_add_test(slam_filter_loop5_test
   SOURCES slam/filter_loop5_equivalence_test.cpp
@@ -120,8 +117,10 @@ dpslam_add_test(slam_config_test
 # Slow for their length.
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
     stress_encoder_spike stress_wheel_slip stress_bump)
+# stress_wedged loses track on purpose (the lost-track detector); stress_clutter misses its
+# goal with the filter's defaults so far (issue 11).
 set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall warehouse
-    cluttered_lab image_rooms stress_wedged)
+    cluttered_lab image_rooms stress_wedged stress_clutter)
 set(DPSLAM_SCENARIO_COST_loop_5laps 360)
 set(DPSLAM_SCENARIO_COST_stress_corrupted_scan 110)
 set(DPSLAM_SCENARIO_COST_stress_people 85)

@@ -20,7 +20,7 @@ dpslam_set_warnings(dpslam_report)
 add_library(dpslam_slam_config STATIC cli/slam_config.cpp)
 target_include_directories(dpslam_slam_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dpslam_slam_config PUBLIC dpslam::slam dpslam::sim
-                                                nlohmann_json::nlohmann_json)
+                                                nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 dpslam_set_warnings(dpslam_slam_config)
 
 # The command-line convention, the progress line and the output folders (a library so that the
@@ -70,6 +70,11 @@ target_link_libraries(dpslam PRIVATE dpslam::slam dpslam::sim dpslam::eval dpsla
                                      nlohmann_json::nlohmann_json dpslam_slam_config dpslam_sweep
                                      dpslam_cli_support)
 dpslam_set_warnings(dpslam)
+
+# Semi-real logs from corrected CARMEN logs (issue 11): real scans, synthetic odometry.
+add_executable(dpslam_make_semireal semireal/make_semireal_log.cpp)
+target_link_libraries(dpslam_make_semireal PRIVATE dpslam::sim CLI11::CLI11 fmt::fmt)
+dpslam_set_warnings(dpslam_make_semireal)
 
 # Benchmarks (Google Benchmark); numbers go to BENCHMARKS.md, never into tests (DESIGN.md 7).
 if(DPSLAM_BUILD_BENCHMARKS)

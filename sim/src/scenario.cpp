@@ -29,7 +29,8 @@ constexpr std::size_t kMaxPeople = 1000;
 
 RobotOptions ReadRobot(const MapReader& r) {
   r.AllowOnly({"wheel_base_m", "wheel_radius_m", "radius_m", "max_speed_mps", "max_accel_mps2",
-               "max_turn_rate_radps", "max_turn_accel_radps2", "laser_offset_m"});
+               "max_turn_rate_radps", "max_turn_accel_radps2", "laser_offset_m", "laser_offset_y_m",
+               "laser_offset_param"});
   RobotOptions o;
   o.wheel_base_m = r.Double("wheel_base_m", o.wheel_base_m);
   o.wheel_radius_m = r.Double("wheel_radius_m", o.wheel_radius_m);
@@ -39,6 +40,8 @@ RobotOptions ReadRobot(const MapReader& r) {
   o.max_turn_rate_radps = r.Double("max_turn_rate_radps", o.max_turn_rate_radps);
   o.max_turn_accel_radps2 = r.Double("max_turn_accel_radps2", o.max_turn_accel_radps2);
   o.laser_offset_m = r.Double("laser_offset_m", o.laser_offset_m);
+  o.laser_offset_y_m = r.Double("laser_offset_y_m", o.laser_offset_y_m);
+  o.laser_offset_param = r.Bool("laser_offset_param", o.laser_offset_param);
   return o;
 }
 
@@ -111,13 +114,14 @@ EventSpec ReadEvent(const MapReader& r) {
 }
 
 Route ReadRoute(const MapReader& r) {
-  r.AllowOnly({"waypoints", "laps", "closed", "speed_mps", "tolerance_m"});
+  r.AllowOnly({"waypoints", "laps", "closed", "speed_mps", "tolerance_m", "stuck_timeout_s"});
   Route route;
   route.waypoints = r.Points("waypoints", 2);
   route.laps = r.Int("laps", 1);
   route.closed = r.Bool("closed", true);
   route.speed_mps = r.Double("speed_mps", route.speed_mps);
   route.tolerance_m = r.Double("tolerance_m", route.tolerance_m);
+  route.stuck_timeout_s = r.Double("stuck_timeout_s", route.stuck_timeout_s);
   return route;
 }
 
@@ -250,7 +254,8 @@ void EmitRobotAndSensors(YAML::Emitter& out, const Scenario& s) {
           KV("radius_m", r.radius_m), KV("max_speed_mps", r.max_speed_mps),
           KV("max_accel_mps2", r.max_accel_mps2), KV("max_turn_rate_radps", r.max_turn_rate_radps),
           KV("max_turn_accel_radps2", r.max_turn_accel_radps2),
-          KV("laser_offset_m", r.laser_offset_m));
+          KV("laser_offset_m", r.laser_offset_m), KV("laser_offset_y_m", r.laser_offset_y_m),
+          KV("laser_offset_param", r.laser_offset_param));
   const OdometryOptions& o = s.odometry;
   EmitMap(out, "odometry", KV("rate_hz", o.rate_hz), KV("left_radius_error", o.left_radius_error),
           KV("right_radius_error", o.right_radius_error),
@@ -271,6 +276,7 @@ void EmitRouteAndCommands(YAML::Emitter& out, const Scenario& s) {
     out << YAML::Key << "laps" << YAML::Value << s.route->laps << YAML::Key << "closed"
         << YAML::Value << s.route->closed << YAML::Key << "speed_mps" << YAML::Value
         << s.route->speed_mps << YAML::Key << "tolerance_m" << YAML::Value << s.route->tolerance_m
+        << YAML::Key << "stuck_timeout_s" << YAML::Value << s.route->stuck_timeout_s
         << YAML::EndMap;
   }
   if (s.commands.empty()) return;
@@ -401,12 +407,15 @@ void CheckRobotAndSensors(const Scenario& s, const Limits& l) {
   l.In("robot.max_accel_mps2", r.max_accel_mps2, Range::AboveZero(1e6, "m/s^2"));
   l.In("robot.max_turn_rate_radps", r.max_turn_rate_radps, Range::AboveZero(100, "rad/s"));
   l.In("robot.max_turn_accel_radps2", r.max_turn_accel_radps2, Range::AboveZero(1e6, "rad/s^2"));
-  if (r.laser_offset_m >= r.radius_m) {
+  if (std::hypot(r.laser_offset_m, r.laser_offset_y_m) >= r.radius_m) {
     // A laser outside the body could poke into a wall, and a ray that starts inside a Box2D
     // shape does not see that shape.
-    l.Fail("robot.laser_offset_m", "must be less than robot.radius_m (the laser sits on the body)");
+    l.Fail(r.laser_offset_y_m != 0.0 ? "robot.laser_offset_y_m" : "robot.laser_offset_m",
+           "must be less than robot.radius_m (the laser sits on the body; the distance of the "
+           "laser from the pivot counts)");
   }
   l.In("robot.laser_offset_m", r.laser_offset_m, Range::Closed(0, r.radius_m, "m"));
+  l.In("robot.laser_offset_y_m", r.laser_offset_y_m, Range::Closed(-r.radius_m, r.radius_m, "m"));
   const OdometryOptions& o = s.odometry;
   l.In("odometry.rate_hz", o.rate_hz, Range::AboveZero(200, "Hz"));
   const Range error{-0.5, 0.5, "", true, true};
@@ -449,6 +458,7 @@ void CheckMotion(const Scenario& s, const Limits& l) {
     l.In("route.speed_mps", r.speed_mps,
          Range::AboveZero(s.robot.max_speed_mps, "m/s (robot.max_speed_mps)"));
     l.In("route.tolerance_m", r.tolerance_m, Range::AboveZero(100, "m"));
+    l.In("route.stuck_timeout_s", r.stuck_timeout_s, Range::Closed(0, kMaxSimTime_s, "s"));
   }
   l.Count("commands", s.commands.size(), kMaxListItems);
   for (std::size_t i = 0; i < s.commands.size(); ++i) {

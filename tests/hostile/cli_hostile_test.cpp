@@ -133,7 +133,12 @@ const std::vector<HostileCase>& Cases() {
       {"EvalLoopRadiusHuge", kEval + "--loop-radius 1e999", 2, "'1e999' is not a finite number"},
       {"EvalLoopRadiusWord", kEval + "--loop-radius far", 2, "'far' is not a number"},
       {"EvalMinTravelNegative", kEval + "--loop-min-travel -1", 2, "-1 must be at least 0"},
-      {"FitMissingTruth", "fit-motion {T}/sim/log.clf", 2, "--truth is required"},
+      // Without --truth fit-motion maps the log: the map verb's filter options are checked.
+      {"FitWithoutTruthParticlesZero", "fit-motion {T}/sim/log.clf --particles 0", 2,
+       "--particles: 0 is too small (at least 1)"},
+      {"FitWithoutTruthSamplesBelowParticles",
+       "fit-motion {T}/sim/log.clf --particles 10 --samples 5", 2,
+       "filter.samples: 5 is outside the allowed range [10, 1000000]"},
       {"FitInflateZero", kFit + "--inflate 0", 2, "--inflate: 0 must be greater than 0"},
       {"FitInflateNegative", kFit + "--inflate -2", 2, "-2 must be greater than 0"},
       {"FitGateNan", kFit + "--gate-m nan", 2, "--gate-m: 'nan' is not a finite number"},

@@ -784,6 +784,18 @@ def configs():
     config("sigma_negative", "motion: {sigma_c_d: -1}\n", 1, "motion.sigma_c_d: -1 is outside")
     config("outlier_share_two", "motion: {outlier_share: 2}\n", 1,
            "motion.outlier_share: 2 is outside the allowed range [0, 1]")
+    config("prior_word", "motion: {prior: duck}\n", 1,
+           "motion.prior: must be auto, duke, unbiased or given, not 'duck'")
+    config("prior_against_numbers", "motion:\n  prior: duke\n  mean_d_d: 1.0\n", 1,
+           located(C("prior_against_numbers"), 2, "motion.prior") + "prior must be given")
+    config("learn_every_zero", "motion:\n  learn:\n    every: 0\n", 1,
+           located(C("learn_every_zero"), 3, "motion.learn.every") +
+           "0 is outside the allowed range [1, 1000000]")
+    config("learn_share_two", "motion: {learn: {min_sigma_share: 2}}\n", 1,
+           "motion.learn.min_sigma_share: 2 is outside the allowed range (0, 1]")
+    config("learn_enabled_maybe", "motion: {learn: {enabled: maybe}}\n", 1,
+           "motion.learn.enabled: must be true, false or auto, not 'maybe'")
+    config("learn_not_map", "motion: {learn: 3}\n", 1, "motion.learn: expected a map of keys")
     config("bool_maybe", "laser: {mounting_from_log: maybe}\n", 1,
            "laser.mounting_from_log: must be true or false, not 'maybe'")
     config("unknown_section", "lasers: {sigma_m: 1}\n", 1,

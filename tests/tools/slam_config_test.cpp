@@ -17,7 +17,8 @@ TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
   SlamOptions base;
   base.filter.seed = 99;
   const SlamOptions o = ParseSlamConfigYaml(
-      "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\n  mounting_from_log: false\nmotion:\n  mean_d_d: 1.0\n"
+      "laser:\n  sigma_m: 0.2\n  laser_x_m: 0.1\n  mounting_from_log: false\nmotion:\n  mean_d_d: "
+      "1.0\n"
       "filter:\n  particles: 7\n  samples: 70\n  cheap_score_first: false\n",
       "test.yaml", base);
   EXPECT_EQ(o.laser.sigma_m, 0.2);
@@ -27,8 +28,8 @@ TEST(SlamConfigTest, ReadsEverySectionOverTheBase) {
   EXPECT_EQ(o.filter.particles, 7u);
   EXPECT_EQ(o.filter.samples, 70u);
   EXPECT_FALSE(o.filter.cheap_score_first);
-  EXPECT_EQ(o.filter.seed, 99u);            // kept from the base
-  EXPECT_EQ(o.laser.cells_per_m, 35.0);     // default
+  EXPECT_EQ(o.filter.seed, 99u);         // kept from the base
+  EXPECT_EQ(o.laser.cells_per_m, 35.0);  // default
   const auto json = SlamOptionsToJson(o);
   EXPECT_EQ(json["filter"]["particles"], 7);
   EXPECT_EQ(json["laser"]["max_range_m"], 7.95);
@@ -58,6 +59,53 @@ TEST(SlamConfigTest, RejectsUnknownKeysBadTypesAndBadValues) {
   }
 }
 
+TEST(SlamConfigTest, MotionPriorAndLearning) {
+  const SlamOptions defaults = ParseSlamConfigYaml("", "empty.yaml");
+  EXPECT_EQ(defaults.motion.prior, MotionPrior::kByLogFormat);
+  EXPECT_EQ(defaults.motion.learn.enabled, LearnMode::kAuto);
+  // The model's numbers without a prior: the model is given (a fitted block).
+  EXPECT_EQ(ParseSlamConfigYaml("motion:\n  mean_d_d: 0.98\n", "t.yaml").motion.prior,
+            MotionPrior::kGiven);
+  EXPECT_EQ(ParseSlamConfigYaml("motion:\n  outlier_share: 0.1\n", "t.yaml").motion.prior,
+            MotionPrior::kByLogFormat);
+  const SlamOptions learn = ParseSlamConfigYaml(
+      "motion:\n  prior: unbiased\n  learn: {enabled: false, every: 7, window: 50, "
+      "min_sigma_share: 0.5}\n",
+      "t.yaml");
+  EXPECT_EQ(learn.motion.prior, MotionPrior::kUnbiased);
+  EXPECT_EQ(learn.motion.learn.enabled, LearnMode::kOff);
+  EXPECT_EQ(learn.motion.learn.every, 7u);
+  EXPECT_EQ(learn.motion.learn.window, 50u);
+  EXPECT_EQ(learn.motion.learn.min_sigma_share, 0.5);
+  const auto json = SlamOptionsToJson(learn);
+  EXPECT_EQ(json["motion"]["prior"], "unbiased");
+  EXPECT_EQ(json["motion"]["learn"]["enabled"], "false");
+  EXPECT_EQ(json["motion"]["learn"]["every"], 7);
+}
+
+TEST(SlamConfigTest, RejectsBadMotionLearning) {
+  ExpectError("motion:\n  prior: duck\n", 2, "motion.prior");
+  ExpectError("motion:\n  learn:\n    enabled: maybe\n", 3, "motion.learn.enabled");
+  ExpectError("motion:\n  learn:\n    evry: 3\n", 3, "motion.learn.evry");
+  ExpectError("motion:\n  learn: 3\n", 2, "motion.learn");
+  ExpectError("motion:\n  prior: duke\n  mean_d_d: 1.0\n", 2, "motion.prior");
+  ExpectError("learn:\n  every: 3\n", 1, "learn");
+  // Out of range: located at the key's line (a flow map's keys share the line of `learn`).
+  ExpectError("motion:\n  learn: {every: 0}\n", 2, "motion.learn.every");
+  ExpectError("motion:\n  learn:\n    window: 50\n    min_sigma_share: 1.5\n", 4,
+              "motion.learn.min_sigma_share");
+  ExpectError("motion:\n  learn:\n    inflate: .inf\n", 3, "motion.learn.inflate");
+  ExpectError("motion:\n  learn:\n    every: 2.5\n", 3, "motion.learn.every");
+  try {
+    ParseSlamConfigYaml("motion:\n  learn:\n    max_sigma_factor: 0.5\n", "bad.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is outside the allowed range [1, 1000]"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SlamConfigTest, LimitsAreCheckedWithTheLineOfTheKeyAndTheAllowedRange) {
   ExpectError("laser:\n  sigma_m: 0.1\n  max_range_m: 1e308\n", 3, "laser.max_range_m");
   ExpectError("filter:\n  seed: 3\n  particles: 1e12\n", 3, "filter.particles");
@@ -73,8 +121,7 @@ TEST(SlamConfigTest, LimitsAreCheckedWithTheLineOfTheKeyAndTheAllowedRange) {
         << e.what();
   }
   // Counts may be written in exponent notation.
-  EXPECT_EQ(ParseSlamConfigYaml("filter:\n  particles: 1e3\n", "ok.yaml").filter.particles,
-            1000u);
+  EXPECT_EQ(ParseSlamConfigYaml("filter:\n  particles: 1e3\n", "ok.yaml").filter.particles, 1000u);
 }
 
 TEST(SlamConfigTest, AKeyGivenTwiceIsAnError) {

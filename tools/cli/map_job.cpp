@@ -128,6 +128,36 @@ void FillScanTimes(const SlamFilter& filter, MapJobResult& result) {
   result.ms_per_scan_p95 = ms[std::min(ms.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
+// run.json's `motion`: the model the run started from, why, and every update of the learner.
+nlohmann::json MotionJson(const SlamFilter& filter) {
+  const MotionLearner* learner = filter.Motion();
+  if (learner == nullptr) return nullptr;
+  nlohmann::json updates = nlohmann::json::array();
+  for (const MotionModelUpdate& u : learner->updates()) {
+    updates.push_back(
+        {{"step", u.step}, {"pairs", u.pairs}, {"model", MotionNumbersToJson(u.model)}});
+  }
+  return {{"source", learner->start().source},
+          {"learn", learner->start().learn},
+          {"start", MotionNumbersToJson(learner->start().model)},
+          {"final", MotionNumbersToJson(learner->model())},
+          {"updates", std::move(updates)}};
+}
+
+// run.json's `beams`: for each beam count among the scans, which beams the filter uses and how
+// many scans had it.
+nlohmann::json BeamsJson(const std::vector<LaserScan>& scans, const LaserModelOptions& laser) {
+  std::map<std::size_t, std::size_t> scans_by_beam_count;
+  for (const LaserScan& scan : scans) ++scans_by_beam_count[scan.size()];
+  nlohmann::json beams = nlohmann::json::array();
+  for (const auto& [beam_count, scan_count] : scans_by_beam_count) {
+    nlohmann::json entry = BeamSelectionToJson(SelectBeams(beam_count, laser), laser);
+    entry["scans"] = scan_count;
+    beams.push_back(std::move(entry));
+  }
+  return beams;
+}
+
 // The mounting the filter used, where it came from, and how many scans had each source.
 nlohmann::json MountingJson(const std::vector<LaserScan>& scans, const LaserModelOptions& laser) {
   std::map<std::string, std::size_t> by_source;
@@ -251,6 +281,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["scans_used"] = result.scans;
   json["scans_processed"] = result.iterations;
   json["no_return_readings"] = result.no_return_readings;
+  json["beams"] = BeamsJson(scans, slam.laser);
+  json["motion"] = MotionJson(*filter);
   json["map"] = {{"width", map.width},
                  {"height", map.height},
                  {"resolution_m", map.resolution_m},

@@ -1,5 +1,6 @@
 #include "cli/slam_config.hpp"
 
+#include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -48,44 +49,82 @@ std::uint64_t ParseCount(const YAML::Node& node) {
   return static_cast<std::uint64_t>(value);
 }
 
-template <class Section, class T>
-Field MakeField(const char* section_name, const char* key, Section SlamOptions::*section,
-                T Section::*member) {
+// Reads one value of type T from a scalar; std::invalid_argument says what is wrong with it
+// (the range is Validate's).
+template <class T>
+T ParseValue(const YAML::Node& node) {
+  if (!node.IsScalar()) throw std::invalid_argument("must be a single value, not a list or map");
+  const std::string text = node.Scalar();
+  if constexpr (std::is_same_v<T, FilterMode>) {
+    if (text != "flat" && text != "hierarchical") {
+      throw std::invalid_argument("must be flat or hierarchical, not '" + text + "'");
+    }
+    return text == "flat" ? FilterMode::kFlat : FilterMode::kHierarchical;
+  } else if constexpr (std::is_same_v<T, MotionPrior>) {
+    for (MotionPrior p : {MotionPrior::kByLogFormat, MotionPrior::kDuke, MotionPrior::kUnbiased,
+                          MotionPrior::kGiven}) {
+      if (text == MotionPriorName(p)) return p;
+    }
+    throw std::invalid_argument("must be auto, duke, unbiased or given, not '" + text + "'");
+  } else if constexpr (std::is_same_v<T, LearnMode>) {
+    if (text == "auto") return LearnMode::kAuto;
+    if (text == "true") return LearnMode::kOn;
+    if (text == "false") return LearnMode::kOff;
+    throw std::invalid_argument("must be true, false or auto, not '" + text + "'");
+  } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
+    return static_cast<T>(ParseCount(node));
+  } else if constexpr (std::is_same_v<T, bool>) {
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument("must be true or false, not '" + text + "'");
+    }
+  } else {
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument("must be a number, not '" + text + "'");
+    }
+  }
+}
+
+template <class T>
+nlohmann::json ValueToJson(const T& value) {
+  if constexpr (std::is_same_v<T, FilterMode>) {
+    return FilterModeName(value);
+  } else if constexpr (std::is_same_v<T, MotionPrior>) {
+    return MotionPriorName(value);
+  } else if constexpr (std::is_same_v<T, LearnMode>) {
+    return LearnModeName(value);
+  } else {
+    return value;
+  }
+}
+
+// A field whose value `access` finds in the options.
+template <class T, class Access>
+Field MakeFieldAt(const char* section_name, const char* key, Access access) {
   Field field;
   field.section = section_name;
   field.key = key;
-  field.parse = [section, member](SlamOptions& options, const YAML::Node& node) {
-    if (!node.IsScalar()) throw std::invalid_argument("must be a single value, not a list or map");
-    if constexpr (std::is_same_v<T, FilterMode>) {
-      const std::string text = node.Scalar();
-      if (text != "flat" && text != "hierarchical") {
-        throw std::invalid_argument("must be flat or hierarchical, not '" + text + "'");
-      }
-      (options.*section).*member = text == "flat" ? FilterMode::kFlat : FilterMode::kHierarchical;
-    } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, std::uint64_t>) {
-      (options.*section).*member = static_cast<T>(ParseCount(node));
-    } else if constexpr (std::is_same_v<T, bool>) {
-      try {
-        (options.*section).*member = node.as<bool>();
-      } catch (const YAML::Exception&) {
-        throw std::invalid_argument("must be true or false, not '" + node.Scalar() + "'");
-      }
-    } else {
-      try {
-        (options.*section).*member = node.as<T>();
-      } catch (const YAML::Exception&) {
-        throw std::invalid_argument("must be a number, not '" + node.Scalar() + "'");
-      }
-    }
+  field.parse = [access](SlamOptions& options, const YAML::Node& node) {
+    access(options) = ParseValue<T>(node);
   };
-  field.to_json = [section, member](const SlamOptions& options) {
-    if constexpr (std::is_same_v<T, FilterMode>) {
-      return nlohmann::json(FilterModeName((options.*section).*member));
-    } else {
-      return nlohmann::json((options.*section).*member);
-    }
-  };
+  field.to_json = [access](const SlamOptions& options) { return ValueToJson<T>(access(options)); };
   return field;
+}
+
+template <class Section, class T>
+Field MakeField(const char* section_name, const char* key, Section SlamOptions::*section,
+                T Section::*member) {
+  return MakeFieldAt<T>(
+      section_name, key, [ section, member ](auto& o) -> auto& { return (o.*section).*member; });
+}
+
+template <class T>
+Field MakeLearnField(const char* key, T MotionLearnOptions::*member) {
+  return MakeFieldAt<T>(
+      "motion.learn", key, [member](auto& o) -> auto& { return o.motion.learn.*member; });
 }
 
 const std::vector<Field>& Fields() {
@@ -116,6 +155,7 @@ const std::vector<Field>& Fields() {
         MakeField("laser", "laser_x_m", laser, &L::laser_x_m),
         MakeField("laser", "laser_y_m", laser, &L::laser_y_m),
         MakeField("laser", "laser_yaw_rad", laser, &L::laser_yaw_rad),
+        MakeField("motion", "prior", motion, &M::prior),
         MakeField("motion", "mean_c_d", motion, &M::mean_c_d),
         MakeField("motion", "mean_c_t", motion, &M::mean_c_t),
         MakeField("motion", "mean_d_d", motion, &M::mean_d_d),
@@ -135,6 +175,14 @@ const std::vector<Field>& Fields() {
         MakeField("motion", "outlier_sigma_c_cells", motion, &M::outlier_sigma_c_cells),
         MakeField("motion", "outlier_sigma_d_cells", motion, &M::outlier_sigma_d_cells),
         MakeField("motion", "outlier_sigma_t_rad", motion, &M::outlier_sigma_t_rad),
+        MakeLearnField("enabled", &MotionLearnOptions::enabled),
+        MakeLearnField("every", &MotionLearnOptions::every),
+        MakeLearnField("window", &MotionLearnOptions::window),
+        MakeLearnField("prior_weight", &MotionLearnOptions::prior_weight),
+        MakeLearnField("inflate", &MotionLearnOptions::inflate),
+        MakeLearnField("max_mean_change", &MotionLearnOptions::max_mean_change),
+        MakeLearnField("min_sigma_share", &MotionLearnOptions::min_sigma_share),
+        MakeLearnField("max_sigma_factor", &MotionLearnOptions::max_sigma_factor),
         MakeField("filter", "mode", filter, &F::mode),
         MakeField("filter", "particles", filter, &F::particles),
         MakeField("filter", "samples", filter, &F::samples),
@@ -162,6 +210,54 @@ const std::vector<Field>& Fields() {
   return kFields;
 }
 
+// The model's own numbers: given without motion.prior, they make the prior `given`.
+bool IsMotionNumber(const std::string& key) {
+  return key.starts_with("mean_") || key.starts_with("sigma_") || key.starts_with("min_sigma_");
+}
+
+// Parses the map `node` of `section_name` ("motion", or "motion.learn" inside it), whose key
+// is at `section_line`; records the line of every key given in `key_lines`.
+void ParseSection(const std::string& section_name, int section_line, const YAML::Node& node,
+                  const std::string& source_name, SlamOptions& options,
+                  std::map<std::string, int>& key_lines) {
+  if (!node.IsMap()) {
+    throw InputError(source_name, section_line, section_name, "expected a map of keys");
+  }
+  int prior_line = -1;  // where motion.prior was given, if it was
+  bool numbers_given = false;
+  for (const auto& entry : node) {
+    const auto key = entry.first.as<std::string>();
+    const std::string name = section_name + "." + key;
+    const int line = dpsim::YamlLine(entry.first);
+    const Field* field = nullptr;
+    bool subsection = false;
+    for (const Field& f : Fields()) {
+      if (f.section == section_name && f.key == key) field = &f;
+      subsection = subsection || f.section == name;
+    }
+    if (subsection) {
+      ParseSection(name, line, entry.second, source_name, options, key_lines);
+      continue;
+    }
+    if (field == nullptr) throw InputError(source_name, line, name, "unknown key");
+    key_lines[name] = line;
+    try {
+      field->parse(options, entry.second);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(source_name, line, name, e.what());
+    }
+    if (section_name == "motion" && key == "prior") prior_line = line;
+    numbers_given = numbers_given || (section_name == "motion" && IsMotionNumber(key));
+  }
+  if (!numbers_given) return;
+  if (prior_line < 0) {
+    options.motion.prior = MotionPrior::kGiven;
+  } else if (options.motion.prior != MotionPrior::kGiven) {
+    throw InputError(source_name, prior_line, "motion.prior",
+                     "the model's numbers are given: prior must be given (or left out)");
+  }
+}
+
 }  // namespace
 
 SlamOptions ParseSlamConfigNode(const YAML::Node& root, const std::string& source_name,
@@ -175,30 +271,12 @@ SlamOptions ParseSlamConfigNode(const YAML::Node& root, const std::string& sourc
     const auto section_name = section.first.as<std::string>();
     bool known_section = false;
     for (const Field& f : Fields()) known_section = known_section || f.section == section_name;
-    if (!known_section) {
+    if (!known_section || section_name.find('.') != std::string::npos) {
       throw InputError(source_name, dpsim::YamlLine(section.first), section_name,
                        "unknown section (expected laser, motion, filter or hierarchy)");
     }
-    if (!section.second.IsMap()) {
-      throw InputError(source_name, dpsim::YamlLine(section.first), section_name,
-                       "expected a map of keys");
-    }
-    for (const auto& entry : section.second) {
-      const auto key = entry.first.as<std::string>();
-      const Field* field = nullptr;
-      for (const Field& f : Fields()) {
-        if (f.section == section_name && f.key == key) field = &f;
-      }
-      const std::string name = section_name + "." + key;
-      const int line = dpsim::YamlLine(entry.first);
-      if (field == nullptr) throw InputError(source_name, line, name, "unknown key");
-      key_lines[name] = line;
-      try {
-        field->parse(base, entry.second);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(source_name, line, name, e.what());
-      }
-    }
+    ParseSection(section_name, dpsim::YamlLine(section.first), section.second, source_name, base,
+                 key_lines);
   }
   try {
     base.Validate();
@@ -232,8 +310,57 @@ SlamOptions ScenarioSlamOptions(const dpsim::Scenario& scenario, SlamOptions bas
 
 nlohmann::json SlamOptionsToJson(const SlamOptions& options) {
   nlohmann::json json = nlohmann::json::object();
-  for (const Field& f : Fields()) json[f.section][f.key] = f.to_json(options);
+  for (const Field& f : Fields()) {
+    const std::size_t dot = f.section.find('.');
+    nlohmann::json& section = dot == std::string::npos
+                                  ? json[f.section]
+                                  : json[f.section.substr(0, dot)][f.section.substr(dot + 1)];
+    section[f.key] = f.to_json(options);
+  }
   return json;
+}
+
+nlohmann::json MotionNumbersToJson(const MotionModelOptions& model) {
+  SlamOptions options;
+  options.motion = model;
+  nlohmann::json json = nlohmann::json::object();
+  for (const Field& f : Fields()) {
+    if (f.section == "motion" && IsMotionNumber(f.key)) json[f.key] = f.to_json(options);
+  }
+  return json;
+}
+
+namespace {
+
+std::string BeamSelectionWhy(const BeamSelection& s, const LaserModelOptions& options) {
+  switch (s.reason) {
+    case BeamSelection::Reason::kAll:
+      return fmt::format("every beam: at most max_beams {}", options.max_beams);
+    case BeamSelection::Reason::kStride:
+      return fmt::format("laser.beam_stride {}", options.beam_stride);
+    case BeamSelection::Reason::kMaxBeams:
+      return fmt::format("more than max_beams {}: thinned evenly over the field of view",
+                         options.max_beams);
+  }
+  return "";
+}
+
+}  // namespace
+
+nlohmann::json BeamSelectionToJson(const BeamSelection& selection,
+                                   const LaserModelOptions& options) {
+  return {{"scan_beams", selection.scan_beams},
+          {"used", selection.count},
+          {"first", selection.first},
+          {"stride", selection.stride},
+          {"last", selection.last()},
+          {"reason", BeamSelectionReasonName(selection.reason)},
+          {"why", BeamSelectionWhy(selection, options)}};
+}
+
+std::string DescribeBeamSelection(const BeamSelection& s, const LaserModelOptions& options) {
+  return fmt::format("{} of {} (stride {}, beams {} to {}): {}", s.count, s.scan_beams, s.stride,
+                     s.first, s.last(), BeamSelectionWhy(s, options));
 }
 
 }  // namespace dpslam::cli

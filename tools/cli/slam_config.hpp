@@ -2,7 +2,7 @@
 // SLAM options from YAML (DESIGN.md section 2, `dpslam map --config`):
 //
 //   laser:  {cells_per_m: 35, sigma_m: 0.13, mounting_from_log: true, laser_x_m: 0.40, ...}
-//   motion: {mean_d_d: 0.9577, sigma_d_d: 0.1560, min_sigma_t_rad: 0.10, ...}
+//   motion: {prior: auto, learn: {enabled: auto, every: 20, ...}, mean_d_d: 0.9577, ...}
 //   filter: {particles: 50, samples: 500, culling_passes: 9, cull_threshold: 13, seed: 1, ...}
 //
 // Every key of dpslam::SlamOptions is accepted under its section with the member's name;
@@ -18,6 +18,7 @@
 #include <string>
 
 #include "dpsim/scenario.hpp"
+#include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam::cli {
@@ -39,5 +40,16 @@ SlamOptions ScenarioSlamOptions(const dpsim::Scenario& scenario, SlamOptions bas
 
 // The options as JSON, with the same section and key names as the YAML.
 nlohmann::json SlamOptionsToJson(const SlamOptions& options);
+
+// The model's numbers (means, deviations, floors) under their YAML keys.
+nlohmann::json MotionNumbersToJson(const MotionModelOptions& model);
+
+// Which beams of a scan the filter uses, and why (run.json, `dpslam info --json`):
+// {scan_beams, used, first, stride, last, reason, why}.
+nlohmann::json BeamSelectionToJson(const BeamSelection& selection,
+                                   const LaserModelOptions& options);
+
+// One line for people: "180 of 361 (stride 2, beams 0 to 358): more than max_beams 180, ...".
+std::string DescribeBeamSelection(const BeamSelection& selection, const LaserModelOptions& options);
 
 }  // namespace dpslam::cli

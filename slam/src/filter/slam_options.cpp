@@ -53,6 +53,60 @@ void LaserModelOptions::Validate() const {
   RequireIn(laser_yaw_rad, "laser.laser_yaw_rad", -kTwoPi, kTwoPi);
 }
 
+const char* MotionPriorName(MotionPrior prior) {
+  switch (prior) {
+    case MotionPrior::kByLogFormat:
+      return "auto";
+    case MotionPrior::kDuke:
+      return "duke";
+    case MotionPrior::kUnbiased:
+      return "unbiased";
+    case MotionPrior::kGiven:
+      return "given";
+  }
+  return "";
+}
+
+const char* LearnModeName(LearnMode mode) {
+  switch (mode) {
+    case LearnMode::kAuto:
+      return "auto";
+    case LearnMode::kOn:
+      return "true";
+    case LearnMode::kOff:
+      return "false";
+  }
+  return "";
+}
+
+void MotionLearnOptions::Validate() const {
+  RequireCount(every, "motion.learn.every", 1, 1000000);
+  RequireCount(window, "motion.learn.window", 3, 1000000);
+  RequireIn(prior_weight, "motion.learn.prior_weight", 0.0, 1e9);
+  RequireIn(inflate, "motion.learn.inflate", 0.0, 100.0, true);
+  RequireIn(max_mean_change, "motion.learn.max_mean_change", 0.0, 1000.0);
+  RequireIn(min_sigma_share, "motion.learn.min_sigma_share", 0.0, 1.0, true);
+  RequireIn(max_sigma_factor, "motion.learn.max_sigma_factor", 1.0, 1000.0);
+}
+
+void MotionModelOptions::SetNumbers(const MotionModelOptions& n) {
+  mean_c_d = n.mean_c_d, mean_c_t = n.mean_c_t, mean_d_d = n.mean_d_d, mean_d_t = n.mean_d_t;
+  mean_t_d = n.mean_t_d, mean_t_t = n.mean_t_t;
+  sigma_c_d = n.sigma_c_d, sigma_c_t = n.sigma_c_t, sigma_d_d = n.sigma_d_d;
+  sigma_d_t = n.sigma_d_t, sigma_t_d = n.sigma_t_d, sigma_t_t = n.sigma_t_t;
+  min_sigma_c_cells = n.min_sigma_c_cells, min_sigma_d_cells = n.min_sigma_d_cells;
+  min_sigma_t_rad = n.min_sigma_t_rad;
+}
+
+MotionModelOptions DukeMotionModel() {
+  MotionModelOptions m;
+  m.prior = MotionPrior::kDuke;
+  m.mean_c_d = -0.0107, m.mean_c_t = 0.0061;
+  m.mean_d_d = 0.9577, m.mean_d_t = -0.1731;
+  m.mean_t_d = -0.0003, m.mean_t_t = 0.9437;
+  return m;  // the deviations and floors are the defaults' (the same robot's)
+}
+
 void MotionModelOptions::Validate() const {
   const double means[] = {mean_c_d, mean_c_t, mean_d_d, mean_d_t, mean_t_d, mean_t_t};
   const char* mean_names[] = {"motion.mean_c_d", "motion.mean_c_t", "motion.mean_d_d",
@@ -69,6 +123,7 @@ void MotionModelOptions::Validate() const {
   RequireIn(outlier_sigma_c_cells, "motion.outlier_sigma_c_cells", 0.0, 1000.0);
   RequireIn(outlier_sigma_d_cells, "motion.outlier_sigma_d_cells", 0.0, 1000.0);
   RequireIn(outlier_sigma_t_rad, "motion.outlier_sigma_t_rad", 0.0, kTwoPi);
+  learn.Validate();
 }
 
 void FilterOptions::Validate() const {

@@ -53,8 +53,36 @@ struct Beam {
   bool no_return = false;    // no return (NaN, <= 0, or at/beyond max range): free space only
 };
 
-// Picks the beams the filter uses (beam_stride, max_beams) and converts ranges to cells.
-// "No return" readings (LaserScan::IsNoReturn, or >= max_range_m) become max-range beams.
+// Which beams of a scan the filter uses: indices first, first + stride, ... (count of them).
+struct BeamSelection {
+  enum class Reason {
+    kAll,       // the scan has at most max_beams beams and beam_stride is 1: every beam
+    kStride,    // beam_stride alone thins the scan
+    kMaxBeams,  // more beams than max_beams: the stride chosen from the count, the one beam
+                // past max_beams left out
+  };
+  std::size_t scan_beams = 0;
+  std::size_t first = 0;
+  std::size_t stride = 1;
+  std::size_t count = 0;
+  Reason reason = Reason::kAll;
+  std::size_t last() const { return count == 0 ? 0 : first + (count - 1) * stride; }
+  bool operator==(const BeamSelection&) const = default;
+};
+
+// The beams of a scan of `scan_beams` beams the filter uses: the whole field of view at an even
+// stride from the first beam, the smallest stride >= beam_stride that leaves at most
+// max_beams + 1 beams, of which at most max_beams are used. So the released code's rule, 180
+// beams of a 181-beam scan (all but the last), carries over to every count: 361 beams (0.5
+// degrees) give every second beam, 0 to 358, and 1081 every sixth, 0 to 1074. The unused end
+// is always less than two strides (the last beam is used when the count fits, e.g. 180 beams).
+BeamSelection SelectBeams(std::size_t scan_beams, const LaserModelOptions& options);
+
+// "all", "beam_stride" or "max_beams" (run.json and `dpslam info`).
+const char* BeamSelectionReasonName(BeamSelection::Reason reason);
+
+// The beams SelectBeams picks, with ranges in cells. "No return" readings
+// (LaserScan::IsNoReturn, or >= max_range_m) become max-range beams.
 std::vector<Beam> PrepareBeams(const LaserScan& scan, const LaserModelOptions& options);
 
 // The laser mounting (robot_T_laser, metres and radians) the filter uses for `scan`: the log's

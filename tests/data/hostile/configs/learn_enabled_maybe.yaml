@@ -1,0 +1,1 @@
+motion: {learn: {enabled: maybe}}
