@@ -199,10 +199,10 @@ std::vector<std::uint8_t> DrawFilterLevel(const dpeval::FilterLevel& level,
   return report::DrawTimePanelsPng(panels, marks, title, {1300, 1100});
 }
 
-// The learned motion model over time (run.json's motion updates), the start at time 0's scan:
-// the travel and turn means in one panel, the deviations per metre-equivalent and per radian
-// and the turn floor in another. An update at processed scan k is drawn at that scan's time on
-// the scan level's clock.
+// The learned motion model over time (run.json's motion updates; the start at the first
+// scan's time): the travel and turn means as their change from the odometry in percent in one
+// panel, the travel and turn deviations per unit and the turn floor in another. An update at
+// processed scan k is drawn at the time of the scan level's k-th iteration.
 std::vector<std::uint8_t> DrawMotionModel(const report::MotionModelRun& motion,
                                           const dpeval::FilterLevel& scan_level,
                                           const report::TimeMarks& marks) {
