@@ -144,6 +144,38 @@ TEST(MotionLearnerTest, StraightDrivingLeavesTheTurnTermsAtThePrior) {
   EXPECT_DOUBLE_EQ(learner.model().mean_c_t, 0.0);
 }
 
+// Straight driving whose odometry reports small random turns (encoder noise) while the robot
+// keeps its heading: a fit of the turn against that noise says 'the robot turns 0 x the
+// odometry'; with the excitation rule the turn terms keep the prior until the robot turns.
+BiasedRobot MakeStraightRobotWithTurnNoise(std::size_t steps, std::uint64_t seed) {
+  Random rng(seed);
+  BiasedRobot robot;
+  robot.path.push_back({0, 0, 0});
+  for (std::size_t i = 0; i < steps; ++i) {
+    robot.odometry.push_back({3.5, 0.003 * rng.Gaussian()});
+    robot.path.push_back(ApplyMotion(robot.path.back(), {0.0, 3.5, 0.0}, kCellsPerM));
+  }
+  return robot;
+}
+
+TEST(MotionLearnerTest, TurnNoiseOnStraightStepsLeavesTheTurnTermsAtThePrior) {
+  const BiasedRobot robot = MakeStraightRobotWithTurnNoise(400, 4);
+  MotionLearner learner(LearningOptions(), LaserMessageKind::kFlaser);
+  FeedAsFlatFilter(learner, robot);
+  ASSERT_EQ(learner.updates().size(), 20u);
+  EXPECT_DOUBLE_EQ(learner.model().mean_t_t, 1.0);
+  EXPECT_DOUBLE_EQ(learner.model().mean_d_t, 0.0);
+  EXPECT_DOUBLE_EQ(learner.model().sigma_t_t, MotionModelOptions{}.sigma_t_t);
+  EXPECT_NEAR(learner.model().mean_d_d, 1.0, 0.005);  // the travel is excited and fitted
+
+  // The rule is what keeps them: without it the turn mean is pulled to its bound.
+  SlamOptions unguarded = LearningOptions();
+  unguarded.motion.learn.min_turn_rad = 0.0;
+  MotionLearner fitted_to_noise(unguarded, LaserMessageKind::kFlaser);
+  FeedAsFlatFilter(fitted_to_noise, robot);
+  EXPECT_LT(fitted_to_noise.model().mean_t_t, 0.9);
+}
+
 // The hierarchical filter's scan level is fresh per segment: each segment's path starts with the
 // previous segment's end (the replay) and settles into the window when it closes. The learner
 // must see exactly the steps a single path would give.

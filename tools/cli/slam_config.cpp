@@ -183,6 +183,8 @@ const std::vector<Field>& Fields() {
         MakeLearnField("max_mean_change", &MotionLearnOptions::max_mean_change),
         MakeLearnField("min_sigma_share", &MotionLearnOptions::min_sigma_share),
         MakeLearnField("max_sigma_factor", &MotionLearnOptions::max_sigma_factor),
+        MakeLearnField("min_turn_rad", &MotionLearnOptions::min_turn_rad),
+        MakeLearnField("min_travel_m", &MotionLearnOptions::min_travel_m),
         MakeField("filter", "mode", filter, &F::mode),
         MakeField("filter", "particles", filter, &F::particles),
         MakeField("filter", "samples", filter, &F::samples),

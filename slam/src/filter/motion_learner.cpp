@@ -10,18 +10,37 @@ namespace {
 // A mean term and the unit of its bound: distance to distance and turn to turn are bounded as
 // they are, turn to distance in metres per radian, distance to turn in radians per metre.
 enum class TermUnit { kRatio, kCellsPerRad, kRadPerCell };
+// What a term multiplies: the odometry travel d, the odometry turn t, or nothing (a floor).
+enum class Regressor { kTravel, kTurn, kNone };
 struct MeanTerm {
   double MotionModelOptions::*member;
   TermUnit unit;
+  Regressor regressor;
 };
 constexpr std::array<MeanTerm, 6> kMeanTerms{{
-    {&MotionModelOptions::mean_c_d, TermUnit::kRatio},
-    {&MotionModelOptions::mean_c_t, TermUnit::kCellsPerRad},
-    {&MotionModelOptions::mean_d_d, TermUnit::kRatio},
-    {&MotionModelOptions::mean_d_t, TermUnit::kCellsPerRad},
-    {&MotionModelOptions::mean_t_d, TermUnit::kRadPerCell},
-    {&MotionModelOptions::mean_t_t, TermUnit::kRatio},
+    {&MotionModelOptions::mean_c_d, TermUnit::kRatio, Regressor::kTravel},
+    {&MotionModelOptions::mean_c_t, TermUnit::kCellsPerRad, Regressor::kTurn},
+    {&MotionModelOptions::mean_d_d, TermUnit::kRatio, Regressor::kTravel},
+    {&MotionModelOptions::mean_d_t, TermUnit::kCellsPerRad, Regressor::kTurn},
+    {&MotionModelOptions::mean_t_d, TermUnit::kRadPerCell, Regressor::kTravel},
+    {&MotionModelOptions::mean_t_t, TermUnit::kRatio, Regressor::kTurn},
 }};
+// The regressor of each of MotionModelDeviations(), in its order.
+constexpr std::array<Regressor, 9> kDeviationRegressors{
+    Regressor::kTravel, Regressor::kTurn, Regressor::kTravel, Regressor::kTurn, Regressor::kTravel,
+    Regressor::kTurn,   Regressor::kNone, Regressor::kNone,   Regressor::kNone};
+
+// The span (max - min) of the running sum of `value` over the pairs' odometry, from 0.
+template <class Value>
+double RunningSpan(const std::vector<MotionPair>& pairs, Value value) {
+  double sum = 0.0, low = 0.0, high = 0.0;
+  for (const MotionPair& p : pairs) {
+    sum += value(p.odometry);
+    low = std::min(low, sum);
+    high = std::max(high, sum);
+  }
+  return high - low;
+}
 
 // The motion `model` predicts for `odometry`, as a pair with no residual.
 MotionPair Predicted(const MotionModelOptions& model, const OdometryIncrement& odometry) {
@@ -143,15 +162,31 @@ void MotionLearner::Learn(const std::vector<Pose2>& best_path) {
   // Deviations: the window's own residuals, averaged with the current model's.
   const MotionModelOptions deviations = FitMotionModel(pairs, fit_options).model;
 
+  // Excitation (MotionLearnOptions::min_turn_rad, min_travel_m): a term whose regressor the
+  // window hardly moved keeps its value.
+  const double turn_span =
+      RunningSpan(pairs, [](const OdometryIncrement& o) { return o.turn_rad; });
+  const double travel_span_m =
+      RunningSpan(pairs, [](const OdometryIncrement& o) { return o.distance_cells; }) /
+      cells_per_m_;
+  auto excited = [&](Regressor r) {
+    if (r == Regressor::kTurn) return turn_span >= learn_.min_turn_rad;
+    if (r == Regressor::kTravel) return travel_span_m >= learn_.min_travel_m;
+    return true;
+  };
+
   MotionModelOptions next = model_;
   for (const MeanTerm& term : kMeanTerms) {
+    if (!excited(term.regressor)) continue;
     double bound = learn_.max_mean_change;
     if (term.unit == TermUnit::kCellsPerRad) bound *= cells_per_m_;
     if (term.unit == TermUnit::kRadPerCell) bound /= cells_per_m_;
     const double centre = start_.model.*term.member;
     next.*term.member = std::clamp(means.*term.member, centre - bound, centre + bound);
   }
-  for (double MotionModelOptions::*sigma : MotionModelDeviations()) {
+  for (std::size_t k = 0; k < MotionModelDeviations().size(); ++k) {
+    if (!excited(kDeviationRegressors[k])) continue;
+    double MotionModelOptions::*sigma = MotionModelDeviations()[k];
     const double blended = (w * (model_.*sigma) + n * (deviations.*sigma)) / (w + n);
     const double start = start_.model.*sigma;
     const double floor = learn_.min_sigma_share * start;

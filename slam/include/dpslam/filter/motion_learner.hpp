@@ -9,8 +9,11 @@
 // FitMotionModel (the fit `dpslam fit-motion` makes against ground truth). The fit is blended
 // with the model before the update: for the means, the model enters the least squares as
 // `learn.prior_weight` pseudo-steps (half a gate of pure travel, half a gate of pure turn, each
-// moved exactly as the model predicts), so a window without turns leaves the turn terms where
-// they were; the deviations are averaged with weights prior_weight and the window's steps. Then
+// moved exactly as the model predicts); the deviations are averaged with weights prior_weight
+// and the window's steps. A term in the odometry turn is updated only when the window turned
+// (its running odometry turn spans learn.min_turn_rad), a term in the travel only when it
+// travelled learn.min_travel_m: straight steps carry turn noise only, and a fit against noise
+// pulls a term toward 0, so a window without turns leaves the turn terms where they were. Then
 // every mean is bounded to within learn.max_mean_change of the starting model's (per metre of
 // travel or per radian of turn, whichever the term maps), and every deviation is kept between
 // learn.min_sigma_share and learn.max_sigma_factor times the starting model's, so that the model

@@ -39,7 +39,8 @@ class OptionError : public std::invalid_argument {
 //   motion: means within +-1000; sigmas, min_sigma_*_cells and outlier_sigma_*_cells
 //   [0, 1000]; min_sigma_t_rad and outlier_sigma_t_rad [0, 2 pi]; outlier_share [0, 1].
 //   motion.learn: every [1, 1e6]; window [3, 1e6]; prior_weight [0, 1e9]; inflate (0, 100];
-//   max_mean_change [0, 1000]; min_sigma_share (0, 1]; max_sigma_factor [1, 1000].
+//   max_mean_change [0, 1000]; min_sigma_share (0, 1]; max_sigma_factor [1, 1000];
+//   min_turn_rad [0, 1e6]; min_travel_m [0, 1e6].
 //   filter: particles [1, 100000]; samples 0 or [particles, 1000000]; culling_passes [1, 1000];
 //   cull_threshold (0, 1e6]; threads [0, 1024]; gate_distance_m [0, 100]; gate_angle_rad
 //   [0, 2 pi]; recovery_drop [0, 1e9]; recovery_window [1, 1e6]; recovery_factor [1, 100];
@@ -113,6 +114,14 @@ struct MotionLearnOptions {
   double max_mean_change = 0.2;
   double min_sigma_share = 0.25;  // every deviation and floor >= this x the starting model's
   double max_sigma_factor = 4.0;  // ... and <= this x the starting model's (where it is > 0)
+  // Excitation: the terms in the odometry turn (mean_*_t, sigma_*_t) are fitted only when the
+  // window's running sum of odometry turns spans at least min_turn_rad, the terms in the
+  // travel (mean_*_d, sigma_*_d) only when its running travel spans min_travel_m; otherwise they
+  // keep their values. On straight steps the odometry's turn is noise, and a fit against noise
+  // pulls a term toward 0 (measured: loop_1lap's turn mean fell to 0.83 in its first, straight,
+  // 24 s). The floors (min_sigma_*) are always fitted.
+  double min_turn_rad = 1.0;
+  double min_travel_m = 1.0;
 
   void Validate() const;
 };
