@@ -29,13 +29,29 @@ std::vector<Pose2> SquarePath() {
   return path;
 }
 
-TEST(SyntheticOdometry, WithoutNoiseScalesEveryMotion) {
-  const std::vector<Pose2> truth = SquarePath();
+// A straight line of `steps` steps of 0.1 m along x.
+std::vector<Pose2> StraightLine(int steps) {
+  std::vector<Pose2> line{{0.0, 0.0, 0.0}};
+  for (int i = 0; i < steps; ++i) line.push_back(line.back() * Pose2{0.1, 0.0, 0.0});
+  return line;
+}
+
+// Odometry options with no bias, drift or noise: each test sets the one it checks.
+SyntheticOdometryOptions ExactOdometry() {
   SyntheticOdometryOptions options;
-  options.scale_error = 0.05;
-  options.turn_error = -0.03;
+  options.scale_error = 0.0;
+  options.turn_error = 0.0;
+  options.drift_rad_per_m = 0.0;
   options.noise_m = 0.0;
   options.noise_rad = 0.0;
+  return options;
+}
+
+TEST(SyntheticOdometry, WithoutNoiseScalesEveryMotion) {
+  const std::vector<Pose2> truth = SquarePath();
+  SyntheticOdometryOptions options = ExactOdometry();
+  options.scale_error = 0.05;
+  options.turn_error = -0.03;
   const std::vector<Pose2> odometry = SyntheticOdometry(truth, options);
   ASSERT_EQ(odometry.size(), truth.size());
   EXPECT_EQ(odometry[0], truth[0]);
@@ -49,25 +65,15 @@ TEST(SyntheticOdometry, WithoutNoiseScalesEveryMotion) {
 }
 
 TEST(SyntheticOdometry, DriftTurnsPerMetre) {
-  std::vector<Pose2> line{{0.0, 0.0, 0.0}};
-  for (int i = 0; i < 100; ++i) line.push_back(line.back() * Pose2{0.1, 0.0, 0.0});
-  SyntheticOdometryOptions options;
-  options.scale_error = 0.0;
-  options.turn_error = 0.0;
+  SyntheticOdometryOptions options = ExactOdometry();
   options.drift_rad_per_m = 0.01;
-  options.noise_m = 0.0;
-  options.noise_rad = 0.0;
-  EXPECT_NEAR(SyntheticOdometry(line, options).back().theta, 0.1, 1e-9);  // 10 m
+  EXPECT_NEAR(SyntheticOdometry(StraightLine(100), options).back().theta, 0.1, 1e-9);  // 10 m
 }
 
 TEST(SyntheticOdometry, NoiseGrowsWithTheSquareRootOfDistanceAndIsSeeded) {
-  std::vector<Pose2> line{{0.0, 0.0, 0.0}};
-  for (int i = 0; i < 4000; ++i) line.push_back(line.back() * Pose2{0.1, 0.0, 0.0});
-  SyntheticOdometryOptions options;
-  options.scale_error = 0.0;
-  options.turn_error = 0.0;
+  const std::vector<Pose2> line = StraightLine(4000);
+  SyntheticOdometryOptions options = ExactOdometry();
   options.noise_m = 0.02;
-  options.noise_rad = 0.0;
   const std::vector<Pose2> odometry = SyntheticOdometry(line, options);
   double sum_sq = 0.0;
   for (std::size_t k = 1; k < odometry.size(); ++k) {
