@@ -294,7 +294,7 @@ void AncestryMap::BeginEpoch(const std::vector<NodeId>& leaves) {
   ++epoch_;
   leaves_ = leaves;
   row_width_ = std::max<std::size_t>(1, leaves_.size());
-  rows_per_chunk_ = chunk_ints_ / row_width_;
+  rows_per_chunk_ = std::min(chunk_ints_ / row_width_, std::size_t{1} << kSlotShift);
   next_row_.store(0, std::memory_order_relaxed);
   top_down_.clear();
   for (std::size_t id = 0; id < nodes_.size(); ++id) {
@@ -322,9 +322,13 @@ void AncestryMap::ReleaseUnusedRowChunks() {
   if (chunk_storage_.size() > keep) chunk_storage_.resize(keep);
 }
 
-std::int32_t* AncestryMap::RowPointer(std::uint32_t row) const {
+std::int32_t* AncestryMap::RowPointer(std::uint32_t row, std::uint32_t& slot) const {
+  static_assert(kMaxChunks <= (std::size_t{1} << (32 - kSlotShift)) - 1,
+                "a slot's chunk never reaches kBuilding's");
   const std::size_t chunk = row / rows_per_chunk_;
   if (chunk >= kMaxChunks) throw std::length_error("AncestryMap: observation cache is full");
+  const std::size_t in_chunk = row % rows_per_chunk_;
+  slot = static_cast<std::uint32_t>((chunk << kSlotShift) | in_chunk);
   std::int32_t* base = chunks_[chunk].load(std::memory_order_acquire);
   if (base == nullptr) {
     std::lock_guard<std::mutex> lock(chunk_mutex_);
@@ -337,7 +341,7 @@ std::int32_t* AncestryMap::RowPointer(std::uint32_t row) const {
       chunks_[chunk].store(base, std::memory_order_release);
     }
   }
-  return base + (row % rows_per_chunk_) * row_width_;
+  return base + in_chunk * row_width_;
 }
 
 // Paper section 3.3, "Building the observation cache": pass 1 registers the cell's entries by
@@ -346,8 +350,8 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
   const std::uint64_t epoch_bits = static_cast<std::uint64_t>(epoch_) << 32;
   while (true) {
     if ((tag >> 32) == epoch_) {
-      const auto row = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
-      if (row != kBuilding) return RowPointer(row);
+      const auto slot = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
+      if (slot != kBuilding) return RowAtSlot(slot);
       std::this_thread::yield();
       tag = cell.cache_tag.load(std::memory_order_acquire);
       continue;
@@ -356,11 +360,11 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
             tag, epoch_bits | kBuilding, std::memory_order_acq_rel, std::memory_order_acquire)) {
       continue;  // `tag` now holds the current value
     }
-    const std::uint32_t row = next_row_.fetch_add(1, std::memory_order_relaxed);
-    std::int32_t* out = RowPointer(row);
+    std::uint32_t slot = 0;
+    std::int32_t* out = RowPointer(next_row_.fetch_add(1, std::memory_order_relaxed), slot);
     if (cell.size == 0) {  // a cell nobody has seen yet (Observe): every particle sees none
       std::fill(out, out + leaves_.size(), -1);
-      cell.cache_tag.store(epoch_bits | row, std::memory_order_release);
+      cell.cache_tag.store(epoch_bits | slot, std::memory_order_release);
       return out;
     }
     std::vector<std::int32_t>& scratch = scratch_->per_thread.local();
@@ -377,7 +381,7 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
       }
     }
     for (std::size_t p = 0; p < leaves_.size(); ++p) out[p] = scratch[leaves_[p]];
-    cell.cache_tag.store(epoch_bits | row, std::memory_order_release);
+    cell.cache_tag.store(epoch_bits | slot, std::memory_order_release);
     return out;
   }
 }

@@ -89,6 +89,11 @@ class AncestryMap {
   // observed it. Thread-safe; the pointer stays valid until the next structure change.
   // Inline: this is the hot path of the likelihood (tile lookup, cache tag, row, entry).
   const CellStats* View(std::size_t particle, int cx, int cy) const;
+  // View's answers for one particle, cell after cell along a ray: keeps the tile of the last
+  // cell (a ray crosses runs of cells of one 64x64 tile), which takes two dependent loads off
+  // each cell's lookup. One per thread and trace; valid until the next structure change.
+  class ParticleView;
+  ParticleView ViewOf(std::size_t particle) const;
   // Adds one trace (chord in cells, hit or not) to particle p's own entry for the cell, creating
   // it from the visible statistics (or the prior) if the particle's node has none.
   void Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit);
@@ -121,7 +126,8 @@ class AncestryMap {
   // 16 bytes: the cache tag and the cell's block of entries in entry_pool_, whose size class
   // is always BlockClass(size): the smallest that holds the entries.
   struct Cell {
-    mutable std::atomic<std::uint64_t> cache_tag{0};  // (epoch << 32) | row; kBuilding while built
+    // (epoch << 32) | row slot (RowSlot); the slot is kBuilding while the row is built.
+    mutable std::atomic<std::uint64_t> cache_tag{0};
     std::uint32_t block = 0;  // block index in entry_pool_ (meaningless when size is 0)
     std::uint32_t size = 0;   // entries in the cell
   };
@@ -144,8 +150,17 @@ class AncestryMap {
   };
 
   static constexpr std::uint32_t kBuilding = 0xFFFFFFFFu;  // row part of a tag being built
+  // A row's slot: its chunk in the high 16 bits, its place in the chunk in the low 16, so that
+  // finding a row (Row, once per cell a beam crosses) takes shifts and no division.
+  static constexpr int kSlotShift = 16;
+  static constexpr std::uint32_t kSlotMask = (1u << kSlotShift) - 1;
 
   const Cell* FindCell(int cx, int cy) const;
+  // The tile of tile coordinates (tx, ty) (cell coordinates >> kTileShift); nullptr if none.
+  const Tile* FindTile(int tx, int ty) const;
+  static std::size_t CellInTile(int cx, int cy) {
+    return static_cast<std::size_t>((cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1)));
+  }
   Cell& CellAt(int cx, int cy);  // allocates tiles as needed
   // A cell known to exist (it holds an entry, or a tile was allocated for it): no growth check.
   Cell& ExistingCell(int cx, int cy) { return *const_cast<Cell*>(FindCell(cx, cy)); }
@@ -166,7 +181,13 @@ class AncestryMap {
   void MoveBlock(Cell& cell, int from, int to, std::uint32_t count);
   const std::int32_t* Row(const Cell& cell) const;  // builds lazily
   std::int32_t* BuildRow(const Cell& cell, std::uint64_t tag) const;
-  std::int32_t* RowPointer(std::uint32_t row) const;
+  // A finished row (its builder allocated the chunk before publishing the slot).
+  std::int32_t* RowAtSlot(std::uint32_t slot) const {
+    return chunks_[slot >> kSlotShift].load(std::memory_order_acquire) +
+           (slot & kSlotMask) * row_width_;
+  }
+  // The row numbered `row` of this epoch (allocating its chunk) and its slot.
+  std::int32_t* RowPointer(std::uint32_t row, std::uint32_t& slot) const;
   void RemoveEntry(Cell& cell, std::int32_t index);
   void ReleaseUnusedRowChunks();
   void DropAllEntries(NodeId node);
@@ -204,7 +225,7 @@ class AncestryMap {
   static constexpr std::size_t kMaxChunks = 1 << 15;
   std::size_t chunk_ints_;
   std::size_t row_width_ = 1;
-  std::size_t rows_per_chunk_ = 1;
+  std::size_t rows_per_chunk_ = 1;  // at most 1 << kSlotShift
   std::size_t chunks_in_use_high_ = 0;  // decaying maximum of the chunks recent epochs used
   mutable std::unique_ptr<std::atomic<std::int32_t*>[]> chunks_;
   mutable std::vector<std::unique_ptr<std::int32_t[]>> chunk_storage_;  // by chunk index
@@ -214,33 +235,61 @@ class AncestryMap {
   std::unique_ptr<Scratch> scratch_;
 };
 
-inline const AncestryMap::Cell* AncestryMap::FindCell(int cx, int cy) const {
-  const int tx = (cx >> kTileShift) - tile_x0_;
-  const int ty = (cy >> kTileShift) - tile_y0_;
+inline const AncestryMap::Tile* AncestryMap::FindTile(int tx, int ty) const {
+  tx -= tile_x0_;
+  ty -= tile_y0_;
   if (tx < 0 || ty < 0 || tx >= tiles_w_ || ty >= tiles_h_) return nullptr;
-  const Tile* tile = tiles_[static_cast<std::size_t>(ty) * tiles_w_ + tx].get();
-  if (tile == nullptr) return nullptr;
-  return &tile->cells[(cy & (kTileSize - 1)) * kTileSize + (cx & (kTileSize - 1))];
+  return tiles_[static_cast<std::size_t>(ty) * tiles_w_ + tx].get();
+}
+
+inline const AncestryMap::Cell* AncestryMap::FindCell(int cx, int cy) const {
+  const Tile* tile = FindTile(cx >> kTileShift, cy >> kTileShift);
+  return tile == nullptr ? nullptr : &tile->cells[CellInTile(cx, cy)];
 }
 
 inline const std::int32_t* AncestryMap::Row(const Cell& cell) const {
   const std::uint64_t tag = cell.cache_tag.load(std::memory_order_acquire);
   if ((tag >> 32) == epoch_) {
-    const auto row = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
-    // A finished row's chunk exists (its builder allocated it before publishing the tag).
-    if (row != kBuilding) {
-      return chunks_[row / rows_per_chunk_].load(std::memory_order_acquire) +
-             (row % rows_per_chunk_) * row_width_;
-    }
+    const auto slot = static_cast<std::uint32_t>(tag & 0xFFFFFFFFu);
+    if (slot != kBuilding) return RowAtSlot(slot);
   }
   return BuildRow(cell, tag);
 }
 
+class AncestryMap::ParticleView {
+ public:
+  ParticleView(const AncestryMap& map, std::size_t particle) : map_(map), particle_(particle) {}
+  const CellStats* operator()(int cx, int cy) const {
+    const int tx = cx >> kTileShift;
+    const int ty = cy >> kTileShift;
+    if (tx != tile_x_ || ty != tile_y_ || !tile_known_) {
+      tile_ = map_.FindTile(tx, ty);
+      tile_x_ = tx;
+      tile_y_ = ty;
+      tile_known_ = true;
+    }
+    if (tile_ == nullptr) return nullptr;
+    const Cell& cell = tile_->cells[CellInTile(cx, cy)];
+    if (cell.size == 0) return nullptr;
+    const std::int32_t index = map_.Row(cell)[particle_];
+    return index < 0 ? nullptr : &map_.Entries(cell)[index].stats;
+  }
+
+ private:
+  const AncestryMap& map_;
+  std::size_t particle_;
+  mutable const Tile* tile_ = nullptr;
+  mutable int tile_x_ = 0;
+  mutable int tile_y_ = 0;
+  mutable bool tile_known_ = false;
+};
+
+inline AncestryMap::ParticleView AncestryMap::ViewOf(std::size_t particle) const {
+  return ParticleView(*this, particle);
+}
+
 inline const CellStats* AncestryMap::View(std::size_t particle, int cx, int cy) const {
-  const Cell* cell = FindCell(cx, cy);
-  if (cell == nullptr || cell->size == 0) return nullptr;
-  const std::int32_t index = Row(*cell)[particle];
-  return index < 0 ? nullptr : &Entries(*cell)[index].stats;
+  return ViewOf(particle)(cx, cy);
 }
 
 template <class F>

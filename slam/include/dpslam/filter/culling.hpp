@@ -6,6 +6,7 @@
 // which only filters: the survivors are reset and scored again with the full likelihood. A level
 // of the hierarchy scores a segment one scan per pass, full score only.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -55,11 +56,22 @@ inline std::size_t CullBelowBest(std::vector<double>& log_weights, double thresh
   return alive;
 }
 
+// Proposals scored together, beam by beam (CullProposals).
+inline constexpr std::size_t kProposalBlock = 8;
+
 // Scores `num_proposals` proposals by `plan`. `score(i, BeamRef, cheap)` returns the (floored,
-// positive) likelihood of one beam for proposal i; `for_each(n, body)` runs body(i) for i in
-// [0, n), possibly in parallel (each i writes only its own slot). On return `log_weights[i]` is
+// positive) likelihood of one beam for proposal i; `for_each(n, body)` runs body(b) for b in
+// [0, n), possibly in parallel (each b writes only its own slots). On return `log_weights[i]` is
 // the sum of the logs of proposal i's full scores in plan order, or -infinity for a culled
 // proposal. The result does not depend on how for_each schedules the work.
+//
+// Within a pass, a block of kProposalBlock consecutive proposals is scored one beam at a time
+// across the block (each proposal's sum still adds its beams in plan order, so the sums are the
+// same as proposal by proposal). Consecutive proposals mostly share a parent (the engine draws a
+// particle's proposals one after the other) and differ by a little motion noise, so one beam's
+// rays of a block cross nearly the same cells: the block reads each cell's cache row and entries
+// from memory once instead of once per proposal, which is where the scoring's time went
+// (a load miss on the entry, BENCHMARKS.md "Scoring a block of proposals beam by beam").
 template <class Score, class ForEach>
 CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, double threshold,
                            Score&& score, ForEach&& for_each, std::vector<double>& log_weights) {
@@ -71,11 +83,22 @@ CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, d
 
   auto run_passes = [&](bool cheap) {
     for (const std::vector<BeamRef>& pass : plan.passes) {
-      for_each(num_proposals, [&](std::size_t i) {
-        if (log_weights[i] == kCulled) return;
-        double sum = log_weights[i];
-        for (const BeamRef& beam : pass) sum += std::log(score(i, beam, cheap));
-        log_weights[i] = sum;
+      const std::size_t blocks = (num_proposals + kProposalBlock - 1) / kProposalBlock;
+      for_each(blocks, [&](std::size_t block) {
+        const std::size_t begin = block * kProposalBlock;
+        const std::size_t end = std::min(begin + kProposalBlock, num_proposals);
+        std::size_t live[kProposalBlock];
+        double sums[kProposalBlock];
+        std::size_t n = 0;
+        for (std::size_t i = begin; i < end; ++i) {
+          if (log_weights[i] == kCulled) continue;
+          live[n] = i;
+          sums[n++] = log_weights[i];
+        }
+        for (const BeamRef& beam : pass) {
+          for (std::size_t k = 0; k < n; ++k) sums[k] += std::log(score(live[k], beam, cheap));
+        }
+        for (std::size_t k = 0; k < n; ++k) log_weights[live[k]] = sums[k];
       });
       alive = CullBelowBest(log_weights, threshold);
     }

@@ -121,6 +121,17 @@ concept MapBackend = requires(B b, const B cb, typename B::NodeId h,
   { cb.CacheRows() } -> std::convertible_to<std::size_t>;
 };
 
+// A lookup (cx, cy) -> const CellStats* of what current particle p sees: the backend's own
+// ViewOf(p) when it has one (a faster path with the same answers), else View.
+template <class Backend>
+auto ViewOf(const Backend& backend, std::size_t particle) {
+  if constexpr (requires { backend.ViewOf(particle); }) {
+    return backend.ViewOf(particle);
+  } else {
+    return [&backend, particle](int cx, int cy) { return backend.View(particle, cx, cy); };
+  }
+}
+
 template <MapBackend Backend>
 class FilterEngine {
  public:
@@ -271,9 +282,7 @@ CullingStats FilterEngine<Backend>::ScoreProposals(std::size_t first, std::size_
     const Beam& beam = observation.scans[ref.scan].beams[ref.beam];
     if (cheap && beam.no_return) return 1.0;  // CheapBeamScore's value for no-return beams
     const std::size_t particle = detail_.proposal_parents[i];
-    const auto lookup = [&backend, particle](int cx, int cy) {
-      return backend.View(particle, cx, cy);
-    };
+    const auto lookup = ViewOf(backend, particle);
     const Pose2& laser = lasers_[i * num_scans + ref.scan];
     double c, s;
     if (keep_directions) {
