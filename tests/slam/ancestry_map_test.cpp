@@ -156,6 +156,55 @@ TEST(AncestryMapTest, RandomLineagesMatchMapCopiesAndLeaveNoLeaks) {
   }
 }
 
+// ParticleView keeps the tile of the last cell and View finds rows by their packed slot: walked
+// back and forth across tile borders, into a tile hole and far outside, and over more cells
+// than one row chunk holds, both must answer what the tree says (SlowView, no cache).
+TEST(AncestryMapTest, ParticleViewAcrossTilesHolesAndRowChunksAgreesWithTheTree) {
+  AncestryMap map(3, 4.0);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  // Tiles are 64 cells wide: x in [-70, -1] and [128, 200] on row y = 5 leaves the tile
+  // x in [0, 63] of that row unallocated while the grid spans it; y = 300 is another tile row.
+  for (int cx = -70; cx <= 200; ++cx) {
+    if (cx < 0 || cx >= 128) map.Observe(0, cx, 5, 1.0, cx % 7 == 0);
+    if (cx % 3 == 0) map.Observe(0, cx, 300, 0.5, true);
+  }
+  // More cells than one chunk of rows holds at this width (65536 ints / 3 = 21845 rows).
+  for (int cx = 0; cx < 200; ++cx) {
+    for (int cy = 400; cy < 520; ++cy) map.Observe(0, cx, cy, 0.25, (cx + cy) % 5 == 0);
+  }
+  std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root), map.AddChild(root)};
+  map.BeginEpoch(leaves);
+  for (int cx = -70; cx <= 200; cx += 2) map.Observe(1, cx, 5, 2.0, true);  // particle 1 only
+  for (int cx = 0; cx < 200; cx += 5) map.Observe(2, cx, 450, 1.0, false);  // particle 2 only
+  map.BeginEpoch(leaves);
+
+  auto expect_same = [&](std::size_t p, const AncestryMap::ParticleView& view, int cx, int cy) {
+    const CellStats* seen = view(cx, cy);
+    const auto slow = map.SlowView(leaves[p], cx, cy);
+    ASSERT_EQ(seen != nullptr, slow.has_value()) << "p " << p << " cell " << cx << "," << cy;
+    if (seen != nullptr) {
+      EXPECT_EQ(*seen, *slow) << "p " << p << " cell " << cx << "," << cy;
+      EXPECT_EQ(map.View(p, cx, cy), seen);
+    }
+  };
+  for (std::size_t p = 0; p < leaves.size(); ++p) {
+    const AncestryMap::ParticleView view = map.ViewOf(p);
+    for (int cx = -80; cx <= 210; ++cx) expect_same(p, view, cx, 5);  // through the hole
+    for (int cx = 210; cx >= -80; --cx) {                             // back, switching rows
+      expect_same(p, view, cx, 300);
+      expect_same(p, view, cx, 5);
+    }
+    expect_same(p, view, 100000, 100000);  // outside the grid
+    expect_same(p, view, -100000, 5);
+    for (int cx = 0; cx < 200; ++cx) {
+      for (int cy = 400; cy < 520; ++cy) expect_same(p, view, cx, cy);
+    }
+  }
+  EXPECT_GT(map.CacheRows(), 21845u);  // the rows did span two chunks
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+}
+
 TEST(AncestryMapTest, GrowthPastTheMemoryBudgetIsRefusedNotAttempted) {
   // 64 MiB: a few hundred tiles near the origin fit; a cell 10^6 cells away would stretch the
   // grid's extent to 10^12 cells (8 bytes each for the map images) and is refused before any
