@@ -126,7 +126,7 @@ class AncestryMap {
   // 16 bytes: the cache tag and the cell's block of entries in entry_pool_, whose size class
   // is always BlockClass(size): the smallest that holds the entries.
   struct Cell {
-    // (epoch << 32) | row slot (RowSlot); the slot is kBuilding while the row is built.
+    // (epoch << 32) | row slot (kSlotShift); the slot is kBuilding while the row is built.
     mutable std::atomic<std::uint64_t> cache_tag{0};
     std::uint32_t block = 0;  // block index in entry_pool_ (meaningless when size is 0)
     std::uint32_t size = 0;   // entries in the cell

@@ -69,9 +69,8 @@ inline constexpr std::size_t kProposalBlock = 8;
 // across the block (each proposal's sum still adds its beams in plan order, so the sums are the
 // same as proposal by proposal). Consecutive proposals mostly share a parent (the engine draws a
 // particle's proposals one after the other) and differ by a little motion noise, so one beam's
-// rays of a block cross nearly the same cells: the block reads each cell's cache row and entries
-// from memory once instead of once per proposal, which is where the scoring's time went
-// (a load miss on the entry, BENCHMARKS.md "Scoring a block of proposals beam by beam").
+// rays of a block cross nearly the same cells one after another and find their rows and entries
+// in the processor's cache (BENCHMARKS.md, "Scoring a block of proposals beam by beam").
 template <class Score, class ForEach>
 CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, double threshold,
                            Score&& score, ForEach&& for_each, std::vector<double>& log_weights) {
