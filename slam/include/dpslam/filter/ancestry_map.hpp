@@ -20,6 +20,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -262,11 +263,10 @@ class AncestryMap::ParticleView {
   const CellStats* operator()(int cx, int cy) const {
     const int tx = cx >> kTileShift;
     const int ty = cy >> kTileShift;
-    if (tx != tile_x_ || ty != tile_y_ || !tile_known_) {
+    if (tx != tile_x_ || ty != tile_y_) {
       tile_ = map_.FindTile(tx, ty);
       tile_x_ = tx;
       tile_y_ = ty;
-      tile_known_ = true;
     }
     if (tile_ == nullptr) return nullptr;
     const Cell& cell = tile_->cells[CellInTile(cx, cy)];
@@ -278,10 +278,10 @@ class AncestryMap::ParticleView {
  private:
   const AncestryMap& map_;
   std::size_t particle_;
+  // No tile yet: INT_MIN is no cell's tile coordinate (cx >> kTileShift > INT_MIN).
   mutable const Tile* tile_ = nullptr;
-  mutable int tile_x_ = 0;
-  mutable int tile_y_ = 0;
-  mutable bool tile_known_ = false;
+  mutable int tile_x_ = std::numeric_limits<int>::min();
+  mutable int tile_y_ = std::numeric_limits<int>::min();
 };
 
 inline AncestryMap::ParticleView AncestryMap::ViewOf(std::size_t particle) const {
