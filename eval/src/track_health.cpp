@@ -144,6 +144,10 @@ std::vector<CollapseEpisode> FindCollapseEpisodes(const FilterLevel& level, std:
   return episodes;
 }
 
+// The band above the window's low, as a share of error_jump_m, within which the error has not
+// started its rise yet (FindErrorJump).
+constexpr double kRiseBandShare = 0.1;
+
 std::optional<ErrorJump> FindErrorJump(std::span<const PoseErrorSample> errors,
                                        const TrackHealthOptions& o) {
   CheckTrackHealthOptions(o);
@@ -169,7 +173,14 @@ std::optional<ErrorJump> FindErrorJump(std::span<const PoseErrorSample> errors,
     const PoseErrorSample& low = errors[lows.front()];
     if (e.position_error_m - low.position_error_m >= o.error_jump_m &&
         holds(i, low.position_error_m)) {
-      return ErrorJump{low.timestamp_s, e.timestamp_s, low.position_error_m, e.position_error_m};
+      // The rise starts where the error last left the window's low: the last sample before
+      // this one within a tenth of the jump of it. (The low itself may lie long before: the
+      // first sample of a run has no error at all, and the error then hovers above it.)
+      const double band_m = low.position_error_m + kRiseBandShare * o.error_jump_m;
+      std::size_t start = i;
+      while (start > lows.front() && errors[start].position_error_m > band_m) --start;
+      return ErrorJump{errors[start].timestamp_s, e.timestamp_s, low.position_error_m,
+                       e.position_error_m};
     }
   }
   return std::nullopt;

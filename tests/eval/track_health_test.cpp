@@ -121,8 +121,10 @@ TEST(TrackHealthTest, ErrorJumpDatesTheLossAtTheEpisodeBeforeIt) {
   const std::vector<PoseErrorSample> errors = Errors(400, 30.0, 0.03);  // 0.3 m in 10 s
   const std::optional<ErrorJump> jump = FindErrorJump(errors);
   ASSERT_TRUE(jump);
-  EXPECT_GE(jump->rise_start_s, 28.0);  // the lowest error of the window before the rise
-  EXPECT_LE(jump->rise_start_s, 30.2);
+  // Where the error left the band of 0.025 m above the window's low (about 0.015 m): the rise
+  // of 0.03 m/s from 30 s above a 0.02 m base crosses 0.04 m near 30.67 s.
+  EXPECT_GE(jump->rise_start_s, 30.0);
+  EXPECT_LE(jump->rise_start_s, 31.0);
   EXPECT_NEAR(jump->time_s, 38.3, 1.0);
   EXPECT_GE(jump->error_after_m - jump->error_before_m, 0.25);
   const TrackHealth health = AssessTrackHealth({&level, 1}, errors);
@@ -142,6 +144,24 @@ TEST(TrackHealthTest, ErrorJumpDatesTheLossAtTheEpisodeBeforeIt) {
   Collapse(long_collapse, 150, std::vector<double>(20, -300.0));
   EXPECT_TRUE(AssessTrackHealth({&long_collapse, 1}, {}).lost);
   EXPECT_FALSE(AssessTrackHealth({&long_collapse, 1}, Errors(400, 1e9, 0.0)).lost);
+}
+
+// A run starts at the truth (error 0 in its first sample) and then hovers a little above it:
+// the rise is dated where the error left that level, not at the run's first sample, which is
+// the window's least error (stress_encoder_spike seed 173 under other filter draws read "LOST
+// TRACK at 0.0 s" for a slide that began at 7 s).
+TEST(TrackHealthTest, RiseStartsWhereTheErrorLeftItsLowNotAtTheLowestSample) {
+  std::vector<PoseErrorSample> errors = Errors(300, 7.0, 0.1);
+  errors.front().position_error_m = 0.0;
+  const std::optional<ErrorJump> jump = FindErrorJump(errors);
+  ASSERT_TRUE(jump);
+  EXPECT_DOUBLE_EQ(jump->error_before_m, 0.0);
+  EXPECT_NEAR(jump->time_s, 9.5, 0.3);  // 0.25 m above 0 at about 7 + 0.23 / 0.1 s
+  // Left the band up to 0.025 m at about 7 + (0.025 - 0.02) / 0.1 = 7.05 s.
+  EXPECT_GE(jump->rise_start_s, 6.8);
+  EXPECT_LE(jump->rise_start_s, 7.2);
+  const FilterLevel quiet = HealthyLevel(300);
+  EXPECT_DOUBLE_EQ(*AssessTrackHealth({&quiet, 1}, errors).lost_at_s, jump->rise_start_s);
 }
 
 TEST(TrackHealthTest, NothingBeforeAFullWindowAndSlowErrorGrowthIsNoJump) {

@@ -104,9 +104,11 @@ struct CollapseEpisode {
 
 // The first rise of the position error by error_jump_m within error_window_s that holds.
 struct ErrorJump {
-  double rise_start_s = 0.0;    // the low point the rise started from
-  double time_s = 0.0;          // where the rise reached error_jump_m
-  double error_before_m = 0.0;  // error at rise_start_s
+  double rise_start_s = 0.0;    // the last time before time_s the error was within a tenth
+                                // of error_jump_m of the window's low
+  double time_s = 0.0;          // where the rise reached error_jump_m above the low
+  double error_before_m = 0.0;  // the window's low (the least error in error_window_s before
+                                // time_s), which the rise is measured from
   double error_after_m = 0.0;   // error at time_s
 };
 
