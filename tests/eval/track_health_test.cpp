@@ -156,7 +156,7 @@ TEST(TrackHealthTest, RiseStartsWhereTheErrorLeftItsLowNotAtTheLowestSample) {
   const std::optional<ErrorJump> jump = FindErrorJump(errors);
   ASSERT_TRUE(jump);
   EXPECT_DOUBLE_EQ(jump->error_before_m, 0.0);
-  EXPECT_NEAR(jump->time_s, 9.5, 0.3);  // 0.25 m above 0 at about 7 + 0.23 / 0.1 s
+  EXPECT_NEAR(jump->time_s, 9.3, 0.2);  // 0.25 m above 0 at about 7 + 0.23 / 0.1 s
   // Left the band up to 0.025 m at about 7 + (0.025 - 0.02) / 0.1 = 7.05 s.
   EXPECT_GE(jump->rise_start_s, 6.8);
   EXPECT_LE(jump->rise_start_s, 7.2);
