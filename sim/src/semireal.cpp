@@ -34,7 +34,12 @@ std::vector<Pose2> SyntheticOdometry(const std::vector<Pose2>& truth,
 SemiRealSummary WriteSemiRealLog(const std::filesystem::path& input,
                                  const std::filesystem::path& out_dir,
                                  const SemiRealOptions& options) {
-  auto reader = dpslam::OpenLog(input, dpslam::LogFormat::kCarmen);
+  // The output is restamped, so the input's stamps are not read (the corrected Freiburg campus
+  // log's go back to 3.7e-86 s at its line 10007).
+  dpslam::LogReadOptions read;
+  read.format = dpslam::LogFormat::kCarmen;
+  read.ignore_timestamps = true;
+  auto reader = dpslam::OpenLog(input, read);
   std::vector<dpslam::ParamRecord> params;
   std::vector<dpslam::LaserScan> scans;
   while (std::optional<dpslam::LogRecord> record = reader->Next()) {
@@ -62,7 +67,8 @@ SemiRealSummary WriteSemiRealLog(const std::filesystem::path& input,
   SemiRealSummary summary;
   for (std::size_t k = 0; k < scans.size(); ++k) {
     dpslam::LaserScan scan = scans[k];
-    const double t = static_cast<double>(k) * options.period_s;
+    // From period_s, not 0: an ipc stamp of exactly 0 reads as "not stamped" (log_io.hpp).
+    const double t = static_cast<double>(k + 1) * options.period_s;
     scan.stamp.ipc_timestamp_s = t;
     scan.stamp.logger_timestamp_s = t;
     scan.odom_T_robot = odometry[k];

@@ -107,13 +107,38 @@ TEST(SemiRealLog, AcesReadsBackWithItsScansTruthAndOdometry) {
     EXPECT_EQ(scan->size(), 180u);
     EXPECT_EQ(scan->mounting,
               dpslam::MountingSource::kParam);  // the input's PARAM robot_frontlaser_offset 0.0
-    EXPECT_DOUBLE_EQ(scan->stamp.ipc_timestamp_s, static_cast<double>(k));
+    EXPECT_DOUBLE_EQ(scan->stamp.ipc_timestamp_s, static_cast<double>(k + 1));
     EXPECT_NEAR(scan->odom_T_robot.x, odometry[k].pose.x, 1e-6);
     EXPECT_NEAR(scan->odom_T_robot.y, odometry[k].pose.y, 1e-6);
     ++k;
   }
   EXPECT_EQ(k, 440u);
   EXPECT_NEAR(odometry[0].pose.x, truth[0].pose.x, 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
+// The corrected Freiburg campus log's stamps go back (to 3.7e-86 s at its line 10007, which
+// `dpslam info` refuses without --ignore-timestamps); the semi-real log restamps, so it reads
+// the input in file order and its own stamps rise from the period.
+TEST(SemiRealLog, FreiburgCampusIsReadInFileOrderAndRestamped) {
+  const std::filesystem::path campus =
+      std::filesystem::path(DPSLAM_SHARED_DATA_DIR) / "carmen/freiburg-campus-corrected.log.gz";
+  if (!std::filesystem::exists(campus)) GTEST_SKIP() << "no " << campus;
+  const auto dir = std::filesystem::temp_directory_path() / "dpsim_semireal_campus_test";
+  SemiRealOptions options;
+  options.period_s = 0.5;
+  const SemiRealSummary summary = WriteSemiRealLog(campus, dir, options);
+  EXPECT_EQ(summary.scans, 2008u);
+  auto reader = dpslam::OpenLog(dir / "log.clf");  // stamps checked: they must be in order
+  std::size_t k = 0;
+  while (std::optional<dpslam::LaserScan> scan = dpslam::NextScan(*reader)) {
+    EXPECT_EQ(scan->size(), 360u);
+    EXPECT_DOUBLE_EQ(scan->stamp.ipc_timestamp_s, 0.5 * static_cast<double>(k + 1));
+    ++k;
+  }
+  EXPECT_EQ(k, 2008u);
+  EXPECT_EQ(reader->stats().zero_timestamps, 0u);
+  EXPECT_EQ(dpslam::ReadTum(dir / "truth.tum").size(), 2008u);
   std::filesystem::remove_all(dir);
 }
 

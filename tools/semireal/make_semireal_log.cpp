@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   app.add_option("--noise-rad", odometry.noise_rad, "Heading noise, radians after 1 rad or 1 m")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--period-s", options.period_s, "Scan k is stamped k x this")
+  app.add_option("--period-s", options.period_s, "The k-th scan (from 1) is stamped k x this")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   try {

@@ -37,7 +37,7 @@ std::vector<Pose2> SyntheticOdometry(const std::vector<Pose2>& truth,
 
 struct SemiRealOptions {
   SyntheticOdometryOptions odometry;
-  double period_s = 1.0;  // scan k is stamped k * period_s
+  double period_s = 1.0;  // scan k (from 0) is stamped (k + 1) * period_s
 };
 
 struct SemiRealSummary {
@@ -50,8 +50,8 @@ struct SemiRealSummary {
 // (the input's PARAM lines, then one FLASER or ROBOTLASER1 line per scan with the real ranges,
 // the synthetic odometry as robot pose and odometry * robot_T_laser as laser pose, restamped),
 // `truth.tum` (the corrected robot poses, the odometry triple of the input's scans),
-// `odometry.tum` and `truth.relations` (TruthRelations). Throws dpslam::InputError as the log
-// readers do.
+// `odometry.tum` and `truth.relations` (TruthRelations). The input's time stamps are ignored
+// (records in file order). Throws dpslam::InputError as the log readers do.
 SemiRealSummary WriteSemiRealLog(const std::filesystem::path& input,
                                  const std::filesystem::path& out_dir,
                                  const SemiRealOptions& options);
