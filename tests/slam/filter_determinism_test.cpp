@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "dpslam/filter/flat_filter.hpp"
+#include "dpslam/filter/hierarchical_filter.hpp"
 #include "testing/filter_equivalence.hpp"
 #include "testing/synthetic_scans.hpp"
 
@@ -55,6 +56,52 @@ TEST(FilterDeterminismTest, OneAndTwoThreadsGiveBitIdenticalResults) {
     ASSERT_EQ(one.trajectory[i], two.trajectory[i]) << "scan " << i;
   }
   EXPECT_EQ(one.entries, two.entries);
+}
+
+// The flat filter's poses over `scans` relabelled as `kind`, and the sigma it used.
+struct SigmaRun {
+  std::vector<Pose2> poses;
+  double sigma_m = 0.0;
+};
+SigmaRun RunAs(std::vector<LaserScan> scans, LaserMessageKind kind, const SlamOptions& options) {
+  for (LaserScan& scan : scans) scan.kind = kind;
+  FlatFilter filter(options);
+  for (const LaserScan& scan : scans) filter.ProcessScan(scan);
+  return {filter.EstimatedPoses(), filter.options().laser.sigma_m};
+}
+
+// LaserModelOptions::sigma_source: by default the first scan's log format chooses the sigma
+// (ResolveLaserSigma), and the engine scores with it: the run equals one given that sigma.
+TEST(FilterDeterminismTest, TheLaserSigmaComesFromTheFirstScansLogFormat) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = testing::kSanitizerBuild ? 8 : 20;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  SlamOptions defaults;
+  defaults.filter.particles = 10;
+  defaults.filter.samples = 100;
+  auto given = [&](double sigma_m) {
+    SlamOptions options = defaults;
+    options.laser.sigma_m = sigma_m;
+    options.laser.sigma_source = LaserSigmaSource::kGiven;
+    return options;
+  };
+  const double other_log_sigma = kOtherLogSigmaNoise_m + 1.0 / defaults.laser.cells_per_m;
+  const SigmaRun carmen = RunAs(log.scans, LaserMessageKind::kFlaser, defaults);
+  EXPECT_DOUBLE_EQ(carmen.sigma_m, other_log_sigma);
+  EXPECT_EQ(carmen.poses, RunAs(log.scans, LaserMessageKind::kFlaser, given(other_log_sigma)).poses);
+  EXPECT_NE(carmen.poses, RunAs(log.scans, LaserMessageKind::kFlaser, given(0.13)).poses);
+  const SigmaRun native = RunAs(log.scans, LaserMessageKind::kNative, defaults);
+  EXPECT_DOUBLE_EQ(native.sigma_m, 0.13);
+  EXPECT_EQ(native.poses, RunAs(log.scans, LaserMessageKind::kNative, given(0.13)).poses);
+  EXPECT_DOUBLE_EQ(RunAs(log.scans, LaserMessageKind::kFlaser, given(0.2)).sigma_m, 0.2);
+
+  SlamOptions hierarchical = defaults;
+  hierarchical.filter.mode = FilterMode::kHierarchical;
+  HierarchicalFilter filter(hierarchical);
+  LaserScan first = log.scans[0];
+  first.kind = LaserMessageKind::kRobotLaser1;
+  filter.ProcessScan(first);
+  EXPECT_DOUBLE_EQ(filter.options().laser.sigma_m, other_log_sigma);
 }
 
 TEST(FilterDeterminismTest, SyntheticRunTracksTheTruePath) {

@@ -304,6 +304,27 @@ TEST(PenetrationModelTest, PrepareBeamsThinsOverTheWholeFieldOfView) {
   }
 }
 
+TEST(PenetrationModelTest, ResolveLaserSigmaByLogFormatOrGiven) {
+  LaserModelOptions options;
+  const ResolvedLaserSigma native = ResolveLaserSigma(options, LaserMessageKind::kNative);
+  EXPECT_EQ(native.sigma_m, 0.13);  // the released code's LOW_VARIANCE, for the Duke robot
+  EXPECT_EQ(native.source, "duke (DP-SLAM native log)");
+  for (LaserMessageKind kind : {LaserMessageKind::kFlaser, LaserMessageKind::kRobotLaser1}) {
+    const ResolvedLaserSigma other = ResolveLaserSigma(options, kind);
+    EXPECT_DOUBLE_EQ(other.sigma_m, 0.02 + 1.0 / 35.0);  // the laser's noise plus a cell
+    EXPECT_EQ(other.source, "laser noise 0.02 m + 1 cell");
+  }
+  options.cells_per_m = 10.0;  // a coarser grid: a wider sigma
+  EXPECT_DOUBLE_EQ(ResolveLaserSigma(options, LaserMessageKind::kFlaser).sigma_m, 0.12);
+  options.sigma_source = LaserSigmaSource::kGiven;
+  options.sigma_m = 0.3;
+  for (LaserMessageKind kind :
+       {LaserMessageKind::kFlaser, LaserMessageKind::kRobotLaser1, LaserMessageKind::kNative}) {
+    EXPECT_EQ(ResolveLaserSigma(options, kind).sigma_m, 0.3);
+    EXPECT_EQ(ResolveLaserSigma(options, kind).source, "given");
+  }
+}
+
 TEST(PenetrationModelTest, SelectBeamsKnownCounts) {
   LaserModelOptions options;  // max_beams 180, beam_stride 1
   struct Case {

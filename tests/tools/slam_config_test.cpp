@@ -83,6 +83,24 @@ TEST(SlamConfigTest, MotionPriorAndLearning) {
   EXPECT_EQ(json["motion"]["learn"]["every"], 7);
 }
 
+TEST(SlamConfigTest, LaserSigmaGivenOrByLogFormat) {
+  EXPECT_EQ(ParseSlamConfigYaml("", "empty.yaml").laser.sigma_source,
+            LaserSigmaSource::kByLogFormat);
+  // A sigma without a source: given (the scenarios' fitted blocks).
+  const SlamOptions given = ParseSlamConfigYaml("laser: {sigma_m: 0.05}\n", "t.yaml");
+  EXPECT_EQ(given.laser.sigma_source, LaserSigmaSource::kGiven);
+  EXPECT_EQ(given.laser.sigma_m, 0.05);
+  EXPECT_EQ(SlamOptionsToJson(given)["laser"]["sigma_source"], "given");
+  EXPECT_EQ(ParseSlamConfigYaml("laser: {sigma_m: 0.05, sigma_source: given}\n", "t.yaml")
+                .laser.sigma_source,
+            LaserSigmaSource::kGiven);
+  EXPECT_EQ(ParseSlamConfigYaml("laser: {max_range_m: 7}\n", "t.yaml").laser.sigma_source,
+            LaserSigmaSource::kByLogFormat);
+  // A source that contradicts the sigma, or an unknown one, is located.
+  ExpectError("laser:\n  sigma_m: 0.05\n  sigma_source: auto\n", 3, "laser.sigma_source");
+  ExpectError("laser:\n  sigma_source: learned\n", 2, "laser.sigma_source");
+}
+
 TEST(SlamConfigTest, RejectsBadMotionLearning) {
   ExpectError("motion:\n  prior: duck\n", 2, "motion.prior");
   ExpectError("motion:\n  learn:\n    enabled: maybe\n", 3, "motion.learn.enabled");

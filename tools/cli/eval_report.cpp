@@ -332,6 +332,11 @@ report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOpti
            several ? "filter_" + levels[l].name + ".png" : "filter.png"});
     }
   }
+  if (options.filter_run && options.filter_run->laser_sigma_m) {
+    inputs.facts.emplace_back("laser sigma", fmt::format("{:.3f} m ({})",
+                                                         *options.filter_run->laser_sigma_m,
+                                                         options.filter_run->laser_sigma_source));
+  }
   if (options.filter_run && options.filter_run->motion) {
     const report::MotionModelRun& motion = *options.filter_run->motion;
     inputs.facts.emplace_back("motion model", report::MotionModelSummary(motion));

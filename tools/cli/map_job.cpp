@@ -272,6 +272,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["max_memory_bytes"] = options.max_memory_bytes;
   json["ignore_timestamps"] = options.log_read.ignore_timestamps;
   json["laser_mounting"] = MountingJson(scans, slam.laser);
+  const ResolvedLaserSigma sigma = ResolveLaserSigma(slam.laser, scans.front().kind);
+  json["laser_sigma"] = {{"sigma_m", sigma.sigma_m}, {"source", sigma.source}};
   json["max_scans"] = options.max_scans;
   json["wall_s"] = result.wall_s;
   json["cpu_s"] = result.cpu_s;

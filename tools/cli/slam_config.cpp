@@ -66,6 +66,11 @@ T ParseValue(const YAML::Node& node) {
       if (text == MotionPriorName(p)) return p;
     }
     throw std::invalid_argument("must be auto, duke, unbiased or given, not '" + text + "'");
+  } else if constexpr (std::is_same_v<T, LaserSigmaSource>) {
+    for (LaserSigmaSource s : {LaserSigmaSource::kByLogFormat, LaserSigmaSource::kGiven}) {
+      if (text == LaserSigmaSourceName(s)) return s;
+    }
+    throw std::invalid_argument("must be auto or given, not '" + text + "'");
   } else if constexpr (std::is_same_v<T, LearnMode>) {
     if (text == "auto") return LearnMode::kAuto;
     if (text == "true") return LearnMode::kOn;
@@ -94,6 +99,8 @@ nlohmann::json ValueToJson(const T& value) {
     return FilterModeName(value);
   } else if constexpr (std::is_same_v<T, MotionPrior>) {
     return MotionPriorName(value);
+  } else if constexpr (std::is_same_v<T, LaserSigmaSource>) {
+    return LaserSigmaSourceName(value);
   } else if constexpr (std::is_same_v<T, LearnMode>) {
     return LearnModeName(value);
   } else {
@@ -140,6 +147,7 @@ const std::vector<Field>& Fields() {
     return std::vector<Field>{
         MakeField("laser", "cells_per_m", laser, &L::cells_per_m),
         MakeField("laser", "sigma_m", laser, &L::sigma_m),
+        MakeField("laser", "sigma_source", laser, &L::sigma_source),
         MakeField("laser", "max_range_m", laser, &L::max_range_m),
         MakeField("laser", "prior_stop_distance_m", laser, &L::prior_stop_distance_m),
         MakeField("laser", "prior_distance_cells", laser, &L::prior_distance_cells),
@@ -227,6 +235,8 @@ void ParseSection(const std::string& section_name, int section_line, const YAML:
   }
   int prior_line = -1;  // where motion.prior was given, if it was
   bool numbers_given = false;
+  int sigma_source_line = -1;  // where laser.sigma_source was given, if it was
+  bool sigma_given = false;
   for (const auto& entry : node) {
     const auto key = entry.first.as<std::string>();
     const std::string name = section_name + "." + key;
@@ -250,6 +260,15 @@ void ParseSection(const std::string& section_name, int section_line, const YAML:
     }
     if (section_name == "motion" && key == "prior") prior_line = line;
     numbers_given = numbers_given || (section_name == "motion" && IsMotionNumber(key));
+    if (section_name == "laser" && key == "sigma_source") sigma_source_line = line;
+    sigma_given = sigma_given || (section_name == "laser" && key == "sigma_m");
+  }
+  // laser.sigma_m given without laser.sigma_source makes the source `given`.
+  if (sigma_given && sigma_source_line < 0) {
+    options.laser.sigma_source = LaserSigmaSource::kGiven;
+  } else if (sigma_given && options.laser.sigma_source != LaserSigmaSource::kGiven) {
+    throw InputError(source_name, sigma_source_line, "laser.sigma_source",
+                     "laser.sigma_m is given: sigma_source must be given (or left out)");
   }
   if (!numbers_given) return;
   if (prior_line < 0) {

@@ -86,6 +86,13 @@ std::string Counts(const std::map<std::string, std::size_t>& counts) {
   return text;
 }
 
+// The laser sigma a run with the default options uses on this log (ResolveLaserSigma).
+ResolvedLaserSigma DefaultLaserSigma(const LogSummary& s) {
+  return ResolveLaserSigma(LaserModelOptions{}, s.format == LogFormat::kNative
+                                                    ? LaserMessageKind::kNative
+                                                    : LaserMessageKind::kFlaser);
+}
+
 nlohmann::json ToJson(const LogSummary& s) {
   nlohmann::json beams = nlohmann::json::object();
   nlohmann::json used = nlohmann::json::array();
@@ -106,6 +113,8 @@ nlohmann::json ToJson(const LogSummary& s) {
       {"scans", s.stats.scans},
       {"scans_by_beam_count", beams},
       {"beams_used_by_default", used},
+      {"laser_sigma_by_default",
+       {{"sigma_m", DefaultLaserSigma(s).sigma_m}, {"source", DefaultLaserSigma(s).source}}},
       {"scans_with_odometry", s.scans_with_odometry},
       {"true_poses", s.true_poses},
       {"readings", s.stats.readings},
@@ -197,6 +206,9 @@ std::string FormatText(const LogSummary& s) {
       fmt::format_to(out, "beams used:      {} (default laser options)\n",
                      DescribeBeamSelection(SelectBeams(n, defaults), defaults));
     }
+    const ResolvedLaserSigma sigma = DefaultLaserSigma(s);
+    fmt::format_to(out, "laser sigma:     {:.3f} m ({}; default laser options)\n", sigma.sigma_m,
+                   sigma.source);
     fmt::format_to(out, "field of view:   {} deg (first to last beam)\n",
                    Range(s.min_fov_deg, s.max_fov_deg, "{:.2f}"));
     fmt::format_to(out, "max range:       {} m{}\n",

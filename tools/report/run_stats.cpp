@@ -141,6 +141,16 @@ FilterRun ParseRunJson(const std::string& text, const std::string& source) {
   if (json.contains("motion") && !json["motion"].is_null()) {
     run.motion = ParseMotion(json["motion"], f);
   }
+  if (json.contains("laser_sigma")) {
+    const Json& sigma = json["laser_sigma"];
+    if (!sigma.is_object()) f.Fail("laser_sigma", "is not an object");
+    const Json& value = f.Get(sigma, "sigma_m", "laser_sigma.");
+    if (!value.is_number()) f.Fail("laser_sigma.sigma_m", "is not a number");
+    const Json& why = f.Get(sigma, "source", "laser_sigma.");
+    if (!why.is_string()) f.Fail("laser_sigma.source", "is not a string");
+    run.laser_sigma_m = value.get<double>();
+    run.laser_sigma_source = why.get<std::string>();
+  }
   if (json.contains("levels")) {
     const Json& levels = json["levels"];
     if (!levels.is_array()) f.Fail("levels", "is not an array");

@@ -50,6 +50,9 @@ struct FilterRun {
   std::string mode = "flat";
   std::vector<dpeval::FilterLevel> levels;  // in level order; time_s still unset (0)
   std::optional<MotionModelRun> motion;     // absent in run.json files before issue 11
+  // The laser sigma the scan level used and why (run.json's laser_sigma; absent before it).
+  std::optional<double> laser_sigma_m;
+  std::string laser_sigma_source;
 };
 
 // One line for a person: the model's source, and when it learned, how many updates moved the

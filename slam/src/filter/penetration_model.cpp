@@ -18,6 +18,15 @@ BeamModel::BeamModel(const LaserModelOptions& options)
       cheap_after_cells(options.cheap_after_cells),
       score_at_cell_exit(options.score_at_cell_exit) {}
 
+ResolvedLaserSigma ResolveLaserSigma(const LaserModelOptions& options, LaserMessageKind kind) {
+  if (options.sigma_source == LaserSigmaSource::kGiven) return {options.sigma_m, "given"};
+  if (kind == LaserMessageKind::kNative) {
+    return {LaserModelOptions{}.sigma_m, "duke (DP-SLAM native log)"};
+  }
+  static_assert(kOtherLogSigmaNoise_m == 0.02, "the source below names the noise");
+  return {kOtherLogSigmaNoise_m + 1.0 / options.cells_per_m, "laser noise 0.02 m + 1 cell"};
+}
+
 BeamSelection SelectBeams(std::size_t scan_beams, const LaserModelOptions& options) {
   BeamSelection selection;
   selection.scan_beams = scan_beams;

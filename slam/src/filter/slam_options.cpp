@@ -53,6 +53,16 @@ void LaserModelOptions::Validate() const {
   RequireIn(laser_yaw_rad, "laser.laser_yaw_rad", -kTwoPi, kTwoPi);
 }
 
+const char* LaserSigmaSourceName(LaserSigmaSource source) {
+  switch (source) {
+    case LaserSigmaSource::kByLogFormat:
+      return "auto";
+    case LaserSigmaSource::kGiven:
+      return "given";
+  }
+  return "";
+}
+
 const char* MotionPriorName(MotionPrior prior) {
   switch (prior) {
     case MotionPrior::kByLogFormat:

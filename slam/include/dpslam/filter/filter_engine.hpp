@@ -26,6 +26,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -169,6 +170,12 @@ class FilterEngine {
   const Backend& backend() const { return backend_; }
   Backend& backend() { return backend_; }
   const BeamModel& model() const { return model_; }
+  // Replaces the beam model; only before Start (the flat filter resolves the laser's sigma from
+  // the first scan, ResolveLaserSigma). Throws std::logic_error once started.
+  void SetModel(const BeamModel& model) {
+    if (started()) throw std::logic_error("FilterEngine::SetModel after Start");
+    model_ = model;
+  }
 
  private:
   // Appends `factor` x draws_[j] proposals per particle j, in particle order; the k-th uses the

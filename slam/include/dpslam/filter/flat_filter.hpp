@@ -4,8 +4,10 @@
 // with the motion model from the odometry increment, culled in k interleaved passes (cheap window
 // score first, then the full penetration likelihood), resampled in linear time with the
 // P-distinct cap; the survivors add their scan to the map. The motion model is the
-// MotionLearner's (its start resolved at the first scan, learning online where enabled). A scan is processed after
-// gate_distance_m or gate_angle_rad of odometry motion; every scan fed gets a pose.
+// MotionLearner's (its start resolved at the first scan, learning online where enabled), the
+// laser's sigma ResolveLaserSigma's for the first scan (options() holds it from then on). A scan
+// is processed after gate_distance_m or gate_angle_rad of odometry motion; every scan fed gets a
+// pose.
 //
 // FlatFilter runs on the ancestry-tree map (the product; proposals are scored in parallel on all
 // cores, bit-identical for any thread count). The tests run BasicFlatFilter over per-particle
@@ -119,6 +121,8 @@ std::optional<IterationStats> BasicFlatFilter<Backend>::ProcessScan(const LaserS
   const StepObservation observation{
       {ObservedScan{PrepareBeams(scan, options_.laser), LaserMounting(scan, options_.laser), {}}}};
   if (!gate_.started()) {
+    options_.laser.sigma_m = ResolveLaserSigma(options_.laser, scan.kind).sigma_m;
+    engine_.SetModel(BeamModel(options_.laser));
     learner_.emplace(options_, scan.kind);
     engine_.Start(odometry, observation, stats);
   } else {

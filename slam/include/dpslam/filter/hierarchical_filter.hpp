@@ -197,7 +197,11 @@ std::optional<IterationStats> BasicHierarchicalFilter<Backend>::ProcessScan(
   unit.scan_ids = {processed_};
   const Pose2 from = gate_.last_processed_odometry();
   const bool first = !gate_.started();
-  if (first) learner_.emplace(options_, scan.kind);
+  if (first) {
+    // Every engine is made after this (NewEngine), so all use the resolved sigma.
+    options_.laser.sigma_m = ResolveLaserSigma(options_.laser, scan.kind).sigma_m;
+    learner_.emplace(options_, scan.kind);
+  }
   Receive(0, std::move(unit), first ? nullptr : &from, scan_index);
   gate_.MarkProcessed(scan);
   gate_.MarkSeen(scan);

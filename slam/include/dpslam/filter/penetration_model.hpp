@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "dpslam/pose.hpp"
@@ -77,6 +78,14 @@ struct BeamSelection {
 // degrees) give every second beam, 0 to 358, and 1081 every sixth, 0 to 1074. The unused end
 // is always less than two strides (the last beam is used when the count fits, e.g. 180 beams).
 BeamSelection SelectBeams(std::size_t scan_beams, const LaserModelOptions& options);
+
+// The laser sigma a run uses (LaserModelOptions::sigma_source), for a log whose first scan is
+// of `kind`, and why.
+struct ResolvedLaserSigma {
+  double sigma_m = 0.0;
+  std::string source;  // "given", "duke (DP-SLAM native log)" or "laser noise 0.02 m + 1 cell"
+};
+ResolvedLaserSigma ResolveLaserSigma(const LaserModelOptions& options, LaserMessageKind kind);
 
 // "all", "beam_stride" or "max_beams" (run.json and `dpslam info`).
 const char* BeamSelectionReasonName(BeamSelection::Reason reason);

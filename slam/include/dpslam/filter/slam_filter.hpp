@@ -1,6 +1,6 @@
 #pragma once
-// The filter a mapping job runs, chosen at run time by FilterOptions::mode: the hierarchical
-// filter (the default) or the flat filter alone. One interface for the tools and benchmarks;
+// The filter a mapping job runs, chosen at run time by FilterOptions::mode: the flat filter (the
+// default) or the hierarchical filter. One interface for the tools and benchmarks;
 // inside, each filter is a template over its map backend.
 
 #include <cstddef>

@@ -49,10 +49,30 @@ class OptionError : public std::invalid_argument {
 //   [2, 100000]; particles [1, 100000]; samples 0 or [particles, 1000000]; sigma_m (0, 10];
 //   cull_threshold (0, 1e6]; drift_sigma_xy_cells [0, 1e4]; drift_sigma_theta_rad [0, 2 pi].
 
+// Which laser sigma a run uses (ResolveLaserSigma, at the first scan).
+enum class LaserSigmaSource {
+  kByLogFormat,  // the released code's 0.13 m for DP-SLAM native logs (the Duke robot's SICK,
+                 // the value its authors chose), else kOtherLogSigmaNoise_m plus one cell
+                 // (sigma_m ignored)
+  kGiven,        // sigma_m
+};
+// "auto" or "given", as in the `laser: {sigma_source: ...}` option.
+const char* LaserSigmaSourceName(LaserSigmaSource source);
+
+// The laser sigma of a log that is not DP-SLAM native, less the cell: a scanning laser's range
+// noise (1-2 cm for the SICK and Hokuyo class). With the cell (quantisation) it is 0.049 m at
+// 35 cells per metre, where it was measured against the release's 0.13 m: BENCHMARKS.md, "The
+// laser sigma of a stranger's log" (semi-real ACES, three seeds: mean ATE 5.42 -> 1.6 m with the
+// learned motion model; loop_1lap without its slam: block 0.127 -> 0.07 m).
+inline constexpr double kOtherLogSigmaNoise_m = 0.02;
+
 // The laser penetration model and the grid (DESIGN.md section 5, "Map cells").
 struct LaserModelOptions {
   double cells_per_m = 35.0;           // grid resolution (MAP_SCALE)
-  double sigma_m = 0.13;               // std. deviation of a range reading (LOW_VARIANCE)
+  // Std. deviation of a range reading (LOW_VARIANCE in the release), used as given when
+  // sigma_source is kGiven; by default (kByLogFormat) the filter resolves it at the first scan.
+  double sigma_m = 0.13;
+  LaserSigmaSource sigma_source = LaserSigmaSource::kByLogFormat;
   double max_range_m = 7.95;           // readings at or beyond are "no return" (MAX_SENSE_RANGE)
   double prior_stop_distance_m = 8.0;  // unseen cells stop one trace per 8 m (L_PRIOR)
   double prior_distance_cells = 4.0;   // a lineage's first entry starts with 4 cells of distance
