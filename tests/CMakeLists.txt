@@ -117,10 +117,10 @@ dpslam_add_test(slam_config_test
 # Slow for their length.
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
     stress_encoder_spike stress_wheel_slip stress_bump)
-# stress_wedged loses track on purpose (the lost-track detector); stress_clutter misses its
-# goal with the filter's defaults so far (issue 11).
+# stress_wedged loses track on purpose (the lost-track detector); stress_clutter and the two
+# stranger scenarios miss their goals with the filter's defaults so far (issue 11).
 set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall warehouse
-    cluttered_lab image_rooms stress_wedged stress_clutter)
+    cluttered_lab image_rooms stress_wedged stress_clutter stranger_pivot stranger_offcentre)
 set(DPSLAM_SCENARIO_COST_loop_5laps 360)
 set(DPSLAM_SCENARIO_COST_stress_corrupted_scan 110)
 set(DPSLAM_SCENARIO_COST_stress_people 85)
