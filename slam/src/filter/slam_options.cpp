@@ -116,7 +116,11 @@ MotionModelOptions DukeMotionModel() {
   m.mean_c_d = -0.0107, m.mean_c_t = 0.0061;
   m.mean_d_d = 0.9577, m.mean_d_t = -0.1731;
   m.mean_t_d = -0.0003, m.mean_t_t = 0.9437;
-  return m;  // the deviations and floors are the defaults' (the same robot's)
+  // The deviations are the unbiased model's (the same robot's); the floors its own.
+  m.min_sigma_c_cells = 0.8;
+  m.min_sigma_d_cells = 0.8;
+  m.min_sigma_t_rad = 0.10;
+  return m;
 }
 
 void MotionModelOptions::Validate() const {

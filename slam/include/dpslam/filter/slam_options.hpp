@@ -149,8 +149,18 @@ struct MotionLearnOptions {
 // The motion model (DESIGN.md section 5): D along the mean heading, C across it, T the turn,
 // means linear in the odometry distance d (cells, signed) and turn t (rad); deviations linear in
 // |d| and |t| with floors. The numbers here are the unbiased model (identity means, the Duke
-// robot's deviations and floors); DukeMotionModel() has the Duke ATRV Jr's. Which numbers a run
-// uses is `prior`'s choice (by default the log format's), and `learn` adapts them online.
+// robot's deviations, a quarter of its floors); DukeMotionModel() has the Duke ATRV Jr's. Which
+// numbers a run uses is `prior`'s choice (by default the log format's), and `learn` adapts them
+// online.
+//
+// The unbiased floors: the Duke floors (0.8 cells, 2.3 cm, for a 5 cm step; 0.10 rad) are its
+// skid-steered robot's; in a corridor whose walls hardly fix the position along it, every step
+// adds about a floor of random walk there, and learning needs about 16 s to bring them to a
+// quarter (min_sigma_share). Starting at that quarter, measured on three simulated worlds (three
+// seeds each, a robot nobody fitted): mean ATE on loop_1lap without its slam: block 0.046 ->
+// 0.035 m, stranger_pivot 0.072 -> 0.027 m, stranger_offcentre 0.110 -> 0.081 m; on the
+// semi-real ACES log, whose steps are 0.73 m, 1.17 -> 1.61 m (BENCHMARKS.md, "The unbiased
+// model's floors").
 struct MotionModelOptions {
   MotionPrior prior = MotionPrior::kByLogFormat;
   double mean_c_d = 0.0, mean_c_t = 0.0;          // C mean = mean_c_d d + mean_c_t t  (cells)
@@ -159,9 +169,9 @@ struct MotionModelOptions {
   double sigma_c_d = 0.0630, sigma_c_t = 2.2992;  // C sigma = |sigma_c_d d| + |sigma_c_t t|
   double sigma_d_d = 0.1560, sigma_d_t = 1.9924;
   double sigma_t_d = 0.0008, sigma_t_t = 0.1405;
-  double min_sigma_c_cells = 0.8;
-  double min_sigma_d_cells = 0.8;
-  double min_sigma_t_rad = 0.10;
+  double min_sigma_c_cells = 0.2;
+  double min_sigma_d_cells = 0.2;
+  double min_sigma_t_rad = 0.025;
   double outlier_share = 0.0;
   double outlier_sigma_c_cells = 5.0;
   double outlier_sigma_d_cells = 5.0;
