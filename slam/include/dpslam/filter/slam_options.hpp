@@ -62,8 +62,9 @@ const char* LaserSigmaSourceName(LaserSigmaSource source);
 // The laser sigma of a log that is not DP-SLAM native, less the cell: a scanning laser's range
 // noise (1-2 cm for the SICK and Hokuyo class). With the cell (quantisation) it is 0.049 m at
 // 35 cells per metre, where it was measured against the release's 0.13 m: BENCHMARKS.md, "The
-// laser sigma of a stranger's log" (three seeds each, mean ATE with the learned motion model:
-// semi-real ACES 5.42 -> 1.17 m, loop_1lap without its slam: block 0.133 -> 0.046 m).
+// laser sigma of a stranger's log" (three seeds each, mean ATE with the learned motion model
+// and the Duke floors of the time: semi-real ACES 5.42 -> 1.17 m, loop_1lap without its slam:
+// block 0.133 -> 0.046 m).
 inline constexpr double kOtherLogSigmaNoise_m = 0.02;
 
 // The laser penetration model and the grid (DESIGN.md section 5, "Map cells").
