@@ -1,5 +1,6 @@
 #include "bench/bench_support.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -29,6 +30,7 @@ BenchInput LoadBenchInput(const std::string& source, std::size_t max_scans) {
                      ("dpslam_bench_" + scenario.name + "_" + std::to_string(::getpid()));
     dpsim::WriteSimulation(scenario, scenario.seed, dir);
     log = dir / "log.clf";
+    input.truth = ReadTum(dir / "truth.tum");
   }
   auto reader = OpenLog(log);
   while (input.scans.size() < max_scans) {
@@ -40,13 +42,28 @@ BenchInput LoadBenchInput(const std::string& source, std::size_t max_scans) {
   return input;
 }
 
-double PeakResidentMiB() {
+namespace {
+
+// A "Vm...:" line of /proc/self/status in MiB (0 if missing).
+double StatusMiB(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+    if (line.rfind(field, 0) == 0) return std::stod(line.substr(field.size())) / 1024.0;
   }
   return 0.0;
+}
+
+}  // namespace
+
+double PeakResidentMiB() { return StatusMiB("VmHWM:"); }
+double ResidentMiB() { return StatusMiB("VmRSS:"); }
+
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
 void ResetPeakResident() {

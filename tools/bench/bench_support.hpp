@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dpslam/filter/slam_options.hpp"
+#include "dpslam/io/trajectory_io.hpp"
 #include "dpslam/sensor_data.hpp"
 
 namespace dpslam::bench {
@@ -19,11 +20,18 @@ struct BenchInput {
   std::string name;
   std::vector<LaserScan> scans;
   SlamOptions options;  // the scenario's slam: block, or the defaults for loop5
+  // A scenario's ground truth (truth.tum), one pose per truth sample; empty for loop5.
+  std::vector<StampedPose> truth;
 };
 
 // `source` is "loop5" (../shared/data/dpslam/loop5.log, default options) or the path of a
 // scenario YAML (simulated with its seed, its slam: block as options).
 BenchInput LoadBenchInput(const std::string& source, std::size_t max_scans);
+
+// Resident memory of this process now (VmRSS), in MiB.
+double ResidentMiB();
+// CPU seconds of the whole process (every thread) so far.
+double ProcessCpuSeconds();
 
 // Peak resident memory of this process (VmHWM), in MiB, and a reset of that mark to the current
 // resident size (Linux /proc/self/clear_refs), so that each measurement gets its own peak.

@@ -14,8 +14,6 @@
 // process's peak resident memory during that row (reset before it). Over the rows with P >= 100 of
 // one thread count it prints the fit ms = a P^b.
 
-#include <sys/resource.h>
-
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -37,14 +35,6 @@ std::vector<std::size_t> ParseList(const std::string& text) {
   return values;
 }
 
-// CPU seconds of the whole process (every thread) so far.
-double ProcessCpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
 struct RowResult {
   std::size_t iterations = 0;
   double ms_per_iteration = 0.0;
@@ -60,7 +50,7 @@ template <class Filter>
 RowResult RunRow(const dpslam::bench::BenchInput& input, const dpslam::SlamOptions& options) {
   dpslam::bench::ResetPeakResident();
   RowResult row;
-  const double cpu_start = ProcessCpuSeconds();
+  const double cpu_start = dpslam::bench::ProcessCpuSeconds();
   {
     Filter filter(options);
     for (const auto& scan : input.scans) filter.ProcessScan(scan);
@@ -83,7 +73,7 @@ RowResult RunRow(const dpslam::bench::BenchInput& input, const dpslam::SlamOptio
     row.peak_mib = dpslam::bench::PeakResidentMiB();
   }
   row.cpu_ms_per_iteration =
-      1000.0 * (ProcessCpuSeconds() - cpu_start) / static_cast<double>(row.iterations);
+      1000.0 * (dpslam::bench::ProcessCpuSeconds() - cpu_start) / static_cast<double>(row.iterations);
   return row;
 }
 
