@@ -24,5 +24,7 @@ slam:
            sigma_d_t: 0, sigma_t_d: 0.0024378, sigma_t_t: 0.030007,
            min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002}
   filter: {mode: flat, particles: 30, samples: 300}
-expect: {ate_rmse_m: 0.05, loop_closure_error_max_m: 0.05, map_f1: 0.90,
-         map_ghost_share: 0.01, ate_ratio_to_odometry: 0.333}
+# expect: by the rule of scenarios/README.md from seed 25 (one seed, for time: 24 min of wall
+# on one thread), capped at the loop_5laps goals (ATE RMSE 0.05 m).
+expect: {ate_rmse_m: 0.05, loop_closure_error_max_m: 0.030, map_f1: 0.93,
+         map_ghost_share: 0.01, ate_ratio_to_odometry: 0.005}
