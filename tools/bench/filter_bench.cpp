@@ -8,11 +8,11 @@
 // simulated with its seed and mapped with its slam: block), --scans=N (first N scans fed),
 // --particles=P1,P2,... , --threads=T1,T2,... (0 = all cores), --backend=ancestry|reference
 // (reference: per-particle map copies, tests/testing/reference_filter.hpp, single-threaded),
-// --csv=FILE. Each row maps the scans from scratch; `ms/iter` is the mean wall time of the
-// processed scans after the first, `us/iter/P` that per particle in microseconds, `cpu ms/it` the
-// row's CPU time of all threads per iteration (steadier on a shared machine), `peak MiB` the
-// process's peak resident memory during that row (reset before it). Over the rows with P >= 100 of
-// one thread count it prints the fit ms = a P^b.
+// --csv=FILE (rewritten after every row). Each row maps the scans from scratch; `ms/iter` is
+// the mean wall time of the processed scans after the first, `us/iter/P` that per particle in
+// microseconds, `cpu ms/it` the row's CPU time of all threads per iteration (steadier on a
+// shared machine), `peak MiB` the process's peak resident memory during that row (reset before
+// it). Over the rows with P >= 100 of one thread count it prints the fit ms = a P^b.
 
 #include <cstdio>
 #include <sstream>
@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
                   Num(row.ms_per_iteration, 6), Num(row.cpu_ms_per_iteration, 6),
                   Num(row.peak_mib, 6), std::to_string(row.entries), std::to_string(row.nodes),
                   Num(row.cache_rows, 6), Num(row.after_cheap, 6)});
+      csv.Write(csv_path);  // after every row, so that a sweep stopped early keeps its rows
       if (p >= 100) {
         fit_p.push_back(static_cast<double>(p));
         fit_ms.push_back(row.ms_per_iteration);
@@ -133,6 +134,5 @@ int main(int argc, char** argv) {
     }
     if (backend == "reference") break;  // single-threaded: one pass over P is enough
   }
-  csv.Write(csv_path);
   return 0;
 }
