@@ -41,6 +41,27 @@ TEST(AncestryMapTest, CellSeenByEveryParticleAndCellSeenByNone) {
   EXPECT_EQ(map.CheckInvariants(leaves), "");
 }
 
+TEST(AncestryMapTest, MemoryCountsTheTilesEntriesAndBlocksItHolds) {
+  AncestryMap map(2, 4.0);
+  EXPECT_EQ(map.Memory().tiles, 0u);
+  EXPECT_EQ(map.Memory().live_entries, 0u);
+  EXPECT_EQ(map.Memory().entry_blocks, 0u);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 0, 0, 1.0, true);
+  map.Observe(0, 1, 0, 1.0, true);
+  const AncestryMap::MemoryUse one_tile = map.Memory();
+  EXPECT_EQ(one_tile.tiles, 64u * 64u * 16u);  // one tile of 16-byte cells
+  EXPECT_GT(one_tile.live_entries, 0u);
+  EXPECT_GE(one_tile.entry_blocks, one_tile.live_entries);
+  EXPECT_GT(one_tile.nodes, 0u);
+  EXPECT_GT(one_tile.cache_rows, 0u);  // the rows Observe built
+  map.Observe(0, 200, 0, 1.0, true);   // a cell of another tile
+  const AncestryMap::MemoryUse two_tiles = map.Memory();
+  EXPECT_EQ(two_tiles.tiles, 2 * one_tile.tiles);
+  EXPECT_EQ(two_tiles.live_entries, 3 * one_tile.live_entries / 2);  // three entries, not two
+}
+
 TEST(AncestryMapTest, ChildEntriesShadowTheParentsAndMergeReplacesThem) {
   AncestryMap map(2, 4.0);
   const NodeId root = map.CreateRoot();

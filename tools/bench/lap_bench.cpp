@@ -1,7 +1,9 @@
 // The constant-time claim lap by lap (issue 12; paper section 3.6: the cost of an iteration does
-// not grow with the time spent mapping): maps a lapped scenario with its slam: block and prints,
-// for every lap, the mean wall and CPU milliseconds per iteration, the grid's entries, the
-// ancestry nodes and the process's resident and peak memory at the lap's end, then the ratios
+// not grow with the time spent mapping): maps a lapped scenario with its slam: block (the flat
+// filter) and prints, for every lap, the mean wall and CPU milliseconds per iteration, the grid's
+// entries, the ancestry nodes, the process's resident and peak memory at the lap's end and where
+// the map's memory is (AncestryMap::Memory: the entry pool, of it the live entries, the tiles,
+// the nodes' lists, the cache rows), then the ratios
 // the issue's goals name (lap N against lap 2 in ms per iteration, the peak after lap N against
 // the peak after lap 5). E.g.
 //   build/release/bin/dpslam_lap_bench --input=scenarios/loop_25laps.yaml --csv=laps.csv
@@ -16,16 +18,19 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "bench/bench_support.hpp"
-#include "dpslam/filter/slam_filter.hpp"
+#include "dpslam/filter/flat_filter.hpp"
 #include "report/plots.hpp"
 
 namespace {
 
 using dpslam::bench::Num;
+
+double Mib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }
 
 constexpr double kLapFarM = 3.0;
 constexpr double kLapBackM = 1.0;
@@ -67,6 +72,7 @@ struct LapRow {
   std::size_t nodes = 0;
   double rss_mib = 0.0;
   double peak_mib = 0.0;
+  dpslam::AncestryMap::MemoryUse map;
   double ms_per_iteration() const { return iterations ? wall_ms / Count() : 0.0; }
   double cpu_ms_per_iteration() const { return iterations ? 1000.0 * cpu_s / Count() : 0.0; }
   double Count() const { return static_cast<double>(iterations); }
@@ -97,30 +103,39 @@ int main(int argc, char** argv) {
   }
   dpslam::SlamOptions options = input.options;
   options.filter.threads = threads;
-  std::printf("input %s, %zu scans, %zu laps, mode %s, P = %zu, S = %zu, threads %zu\n",
-              input.name.c_str(), input.scans.size(), ends.size(),
-              options.filter.mode == dpslam::FilterMode::kFlat ? "flat" : "hierarchical",
-              options.filter.particles, options.filter.Samples(), threads);
-  std::printf("%4s %8s %6s %9s %10s %12s %7s %8s %9s\n", "lap", "end s", "iters", "ms/iter",
-              "cpu ms/it", "entries", "nodes", "RSS MiB", "peak MiB");
+  if (options.filter.mode != dpslam::FilterMode::kFlat) {
+    std::fprintf(stderr, "%s: the lap benchmark runs the flat filter (filter: {mode: flat})\n",
+                 source.c_str());
+    return 2;
+  }
+  std::printf("input %s, %zu scans, %zu laps, flat, P = %zu, S = %zu, threads %zu\n",
+              input.name.c_str(), input.scans.size(), ends.size(), options.filter.particles,
+              options.filter.Samples(), threads);
+  std::printf("%4s %8s %6s %9s %10s %12s %7s %8s %9s | map MiB: %6s %6s %6s %6s %6s\n", "lap",
+              "end s", "iters", "ms/iter", "cpu ms/it", "entries", "nodes", "RSS MiB", "peak MiB",
+              "pool", "live", "tiles", "nodes", "rows");
 
-  const auto filter = dpslam::MakeSlamFilter(options);
+  auto filter = std::make_unique<dpslam::FlatFilter>(options);
   std::vector<LapRow> rows;
   LapRow row;
   row.lap = 1;
   double cpu_mark = dpslam::bench::ProcessCpuSeconds();
   auto close_lap = [&](std::size_t lap_index) {
-    const auto& stats = filter->Statistics(0);
+    const auto& stats = filter->Statistics();
     row.end_s = ends[lap_index];
     row.cpu_s = dpslam::bench::ProcessCpuSeconds() - cpu_mark;
     row.entries = stats.empty() ? 0 : stats.back().grid_entries;
     row.nodes = stats.empty() ? 0 : stats.back().ancestry_nodes;
     row.rss_mib = dpslam::bench::ResidentMiB();
+    row.map = filter->Map().Memory();
     // VmHWM is refreshed lazily by the kernel and can read below an earlier value: keep the most.
     row.peak_mib = std::max(dpslam::bench::PeakResidentMiB(), rows.empty() ? 0.0 : rows.back().peak_mib);
-    std::printf("%4zu %8.1f %6zu %9.2f %10.2f %12zu %7zu %8.1f %9.1f\n", row.lap, row.end_s,
-                row.iterations, row.ms_per_iteration(), row.cpu_ms_per_iteration(), row.entries,
-                row.nodes, row.rss_mib, row.peak_mib);
+    std::printf("%4zu %8.1f %6zu %9.2f %10.2f %12zu %7zu %8.1f %9.1f |          %6.1f %6.1f %6.1f "
+                "%6.1f %6.1f\n",
+                row.lap, row.end_s, row.iterations, row.ms_per_iteration(),
+                row.cpu_ms_per_iteration(), row.entries, row.nodes, row.rss_mib, row.peak_mib,
+                Mib(row.map.entry_blocks), Mib(row.map.live_entries), Mib(row.map.tiles),
+                Mib(row.map.nodes), Mib(row.map.cache_rows));
     std::fflush(stdout);
     rows.push_back(row);
     row = LapRow{};
@@ -137,7 +152,6 @@ int main(int argc, char** argv) {
       row.wall_ms += stats->ms;
     }
   }
-  filter->Finish();
   close_lap(lap);
 
   PrintRatio("ms per iteration", rows, rows.size(), 2, [](const LapRow& r) {
@@ -150,12 +164,15 @@ int main(int argc, char** argv) {
 
   dpslam::bench::CsvTable csv({"input", "lap", "end_s", "iterations", "ms_per_iteration",
                                "cpu_ms_per_iteration", "grid_entries", "ancestry_nodes",
-                               "rss_mib", "peak_mib"});
+                               "rss_mib", "peak_mib", "map_entry_pool_mib", "map_live_entries_mib",
+                               "map_tiles_mib", "map_nodes_mib", "map_cache_rows_mib"});
   for (const LapRow& r : rows) {
     csv.AddRow({input.name, std::to_string(r.lap), Num(r.end_s, 6), std::to_string(r.iterations),
                 Num(r.ms_per_iteration(), 6), Num(r.cpu_ms_per_iteration(), 6),
                 std::to_string(r.entries), std::to_string(r.nodes), Num(r.rss_mib, 6),
-                Num(r.peak_mib, 6)});
+                Num(r.peak_mib, 6), Num(Mib(r.map.entry_blocks), 6), Num(Mib(r.map.live_entries), 6),
+                Num(Mib(r.map.tiles), 6), Num(Mib(r.map.nodes), 6),
+                Num(Mib(r.map.cache_rows), 6)});
   }
   if (!csv_path.empty()) csv.Write(csv_path);
 
@@ -165,9 +182,13 @@ int main(int argc, char** argv) {
     TimeSeries cpu{"CPU ms per iteration", {}, {}, {255, 127, 14}};
     TimeSeries rss{"resident MiB at the lap's end", {}, {}, {44, 160, 44}};
     TimeSeries peak{"peak MiB so far", {}, {}, {214, 39, 40}};
+    TimeSeries pool{"the map's entry pool MiB", {}, {}, {140, 86, 75}};
     TimeSeries entries{"grid entries (millions)", {}, {}, {148, 103, 189}};
     for (const LapRow& r : rows) {
-      for (TimeSeries* series : {&wall, &cpu, &rss, &peak, &entries}) series->t_s.push_back(r.end_s);
+      for (TimeSeries* series : {&wall, &cpu, &rss, &peak, &pool, &entries}) {
+        series->t_s.push_back(r.end_s);
+      }
+      pool.values.push_back(Mib(r.map.entry_blocks));
       wall.values.push_back(r.ms_per_iteration());
       cpu.values.push_back(r.cpu_ms_per_iteration());
       rss.values.push_back(r.rss_mib);
@@ -176,14 +197,14 @@ int main(int argc, char** argv) {
     }
     const std::vector<dpslam::report::TimePanel> panels = {
         {"ms per iteration", {wall, cpu}},
-        {"MiB", {rss, peak}},
+        {"MiB", {rss, peak, pool}},
         {"grid entries (millions)", {entries}},
     };
     dpslam::report::WritePngFile(
         png_path, dpslam::report::DrawTimePanelsPng(
                       panels, {},
                       input.name + ": lap by lap (one point per lap, at its end), threads " +
-                          std::to_string(threads)));
+                          (threads == 0 ? std::string("all") : std::to_string(threads))));
   }
   return 0;
 }

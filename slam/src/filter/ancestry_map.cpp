@@ -409,6 +409,22 @@ void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cel
 
 // --- Inspection ----------------------------------------------------------------------------
 
+AncestryMap::MemoryUse AncestryMap::Memory() const {
+  MemoryUse use;
+  use.entry_blocks = entry_pool_.ReservedBytes();
+  use.live_entries = live_entries_ * sizeof(Entry);
+  for (const auto& tile : tiles_) use.tiles += tile ? sizeof(Tile) : 0;
+  use.nodes = nodes_.capacity() * sizeof(Node);
+  for (const Node& node : nodes_) {
+    use.nodes += node.refs.capacity() * sizeof(EntryRef) +
+                 node.children.capacity() * sizeof(NodeId) + node.poses.capacity() * sizeof(Pose2);
+  }
+  for (const auto& chunk : chunk_storage_) {
+    use.cache_rows += chunk ? chunk_ints_ * sizeof(std::int32_t) : 0;
+  }
+  return use;
+}
+
 std::optional<CellStats> AncestryMap::SlowView(NodeId node, int cx, int cy) const {
   const Cell* cell = FindCell(cx, cy);
   if (cell == nullptr) return std::nullopt;

@@ -114,6 +114,15 @@ class AncestryMap {
   void CellBounds(int& min_cx, int& min_cy, int& max_cx, int& max_cy) const;
   // Cache rows built in the current epoch (touched cells with entries).
   std::size_t CacheRows() const { return next_row_.load(std::memory_order_relaxed); }
+  // Where the map's memory is, in bytes (benchmarks: what grows with time or with P).
+  struct MemoryUse {
+    std::size_t entry_blocks = 0;  // the entry pool's chunks, used and free blocks alike
+    std::size_t live_entries = 0;  // of which the entries in cells
+    std::size_t tiles = 0;         // grid tiles (16 bytes a cell)
+    std::size_t nodes = 0;         // the nodes' entry lists, children and poses (capacity)
+    std::size_t cache_rows = 0;    // row chunks held
+  };
+  MemoryUse Memory() const;
 
  private:
   static constexpr int kTileShift = 6;
