@@ -72,8 +72,8 @@ RowResult RunRow(const dpslam::bench::BenchInput& input, const dpslam::SlamOptio
     row.nodes = filter.Map().NodeCount();
     row.peak_mib = dpslam::bench::PeakResidentMiB();
   }
-  row.cpu_ms_per_iteration =
-      1000.0 * (dpslam::bench::ProcessCpuSeconds() - cpu_start) / static_cast<double>(row.iterations);
+  const double cpu_s = dpslam::bench::ProcessCpuSeconds() - cpu_start;
+  row.cpu_ms_per_iteration = 1000.0 * cpu_s / static_cast<double>(row.iterations);
   return row;
 }
 

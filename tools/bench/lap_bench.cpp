@@ -3,9 +3,8 @@
 // filter) and prints, for every lap, the mean wall and CPU milliseconds per iteration, the grid's
 // entries, the ancestry nodes, the process's resident and peak memory at the lap's end and where
 // the map's memory is (AncestryMap::Memory: the entry pool, of it the live entries, the tiles,
-// the nodes' lists, the cache rows), then the ratios
-// the goals name (lap N against lap 2 in ms per iteration, the peak after lap N against
-// the peak after lap 5). E.g.
+// the nodes' lists, the cache rows), then the ratios the goals name (lap N against lap 2
+// in ms per iteration, the peak after lap N against the peak after lap 5). E.g.
 //   build/release/bin/dpslam_lap_bench --input=scenarios/loop_25laps.yaml --csv=laps.csv
 //       --png=laps.png
 // Flags: --input=SCENARIO.yaml (simulated with its seed; default scenarios/loop_5laps.yaml),
@@ -53,7 +52,9 @@ std::vector<double> LapEnds(const std::vector<dpslam::StampedPose>& truth) {
   // The rest after the last return is a lap of its own if it is at least half a lap long;
   // otherwise it belongs to the last lap.
   const double end = truth.back().timestamp_s;
-  const double mean_lap = ends.empty() ? 0.0 : ends.back() / static_cast<double>(ends.size());
+  const double mean_lap =
+      ends.empty() ? 0.0
+                   : (ends.back() - truth.front().timestamp_s) / static_cast<double>(ends.size());
   if (ends.empty() || end - ends.back() >= 0.5 * mean_lap) {
     ends.push_back(end);
   } else {
