@@ -28,6 +28,7 @@ add_library(dpslam_slam
   src/filter/parallel.cpp
   src/filter/penetration_model.cpp
   src/filter/resampler.cpp
+  src/filter/scan_matcher.cpp
   src/filter/slam_filter.cpp
   src/filter/slam_options.cpp
 )

@@ -64,6 +64,9 @@ nlohmann::json LevelJson(const SlamOptions& slam, const SlamFilter& filter, std:
                           {"cache_rows", s.cache_rows},
                           {"best_log_weight", s.best_log_weight},
                           {"ms", s.ms}});
+    if (scan_level && slam.motion.scan_match_share > 0.0) {
+      iterations.back()["scan_matched"] = s.scan_matched;
+    }
   }
   return {{"level", level},
           {"name", LevelName(slam, level)},

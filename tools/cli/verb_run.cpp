@@ -51,6 +51,9 @@ std::string FilterSummary(const SlamOptions& slam) {
         fmt::format("; motion outlier share {:g} ({:g} cells, {:g} rad)", slam.motion.outlier_share,
                     slam.motion.outlier_sigma_c_cells, slam.motion.outlier_sigma_t_rad);
   }
+  if (slam.motion.scan_match_share > 0.0) {
+    line += fmt::format("; scan-matched proposal share {:g}", slam.motion.scan_match_share);
+  }
   if (slam.filter.recovery_drop > 0.0) {
     line += fmt::format("; recovery when the best log weight drops {:g} below the median",
                         slam.filter.recovery_drop);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace dpslam {
@@ -73,6 +74,88 @@ MotionSample MotionBetween(const Pose2& from, const Pose2& to, double cells_per_
   motion.d_cells = (dx * std::cos(heading) + dy * std::sin(heading)) * cells_per_m;
   motion.c_cells = (-dx * std::sin(heading) + dy * std::cos(heading)) * cells_per_m;
   return motion;
+}
+
+namespace {
+
+double LogGaussian(double value, double mean, double sigma) {
+  constexpr double kLogSqrtTwoPi = 0.91893853320467274178;
+  sigma = std::max(sigma, 1e-12);
+  const double z = (value - mean) / sigma;
+  return -0.5 * z * z - std::log(sigma) - kLogSqrtTwoPi;
+}
+
+// log((1 - share) exp(a) + share exp(b)) without overflow.
+double LogMix(double share, double a, double b) {
+  if (share <= 0.0) return a;
+  if (share >= 1.0) return b;
+  const double top = std::max(a, b);
+  if (top == -std::numeric_limits<double>::infinity()) return top;
+  return top + std::log((1.0 - share) * std::exp(a - top) + share * std::exp(b - top));
+}
+
+}  // namespace
+
+double MotionLogDensity(const MotionDistribution& distribution, const MotionSample& motion) {
+  auto one = [&](double value, double mean, double sigma, double outlier_sigma) {
+    return LogMix(distribution.outlier_share, LogGaussian(value, mean, sigma),
+                  LogGaussian(value, mean, outlier_sigma));
+  };
+  const MotionSample& m = distribution.mean;
+  const MotionSample& s = distribution.sigma;
+  const MotionSample& o = distribution.outlier_sigma;
+  return one(motion.c_cells, m.c_cells, s.c_cells, o.c_cells) +
+         one(motion.d_cells, m.d_cells, s.d_cells, o.d_cells) +
+         one(motion.t_rad, m.t_rad, s.t_rad, o.t_rad);
+}
+
+double MotionLogDensity(const ScanMatchedMotion& component, const MotionSample& motion) {
+  const MotionSample& m = component.mean;
+  const MotionSample& s = component.sigma;
+  return LogGaussian(motion.c_cells, m.c_cells, s.c_cells) +
+         LogGaussian(motion.d_cells, m.d_cells, s.d_cells) +
+         LogGaussian(motion.t_rad, m.t_rad, s.t_rad);
+}
+
+Proposal MotionSampler::operator()(const Pose2& parent, Random& rng) const {
+  if (!scan_matched) return {ApplyMotion(parent, SampleMotion(distribution, rng), cells_per_m)};
+  MotionSample motion;
+  if (rng.Uniform01() < scan_matched->share) {
+    motion.c_cells = scan_matched->mean.c_cells + scan_matched->sigma.c_cells * rng.Gaussian();
+    motion.d_cells = scan_matched->mean.d_cells + scan_matched->sigma.d_cells * rng.Gaussian();
+    motion.t_rad = scan_matched->mean.t_rad + scan_matched->sigma.t_rad * rng.Gaussian();
+  } else {
+    motion = SampleMotion(distribution, rng);
+  }
+  const double model = MotionLogDensity(distribution, motion);
+  const double mixture =
+      LogMix(scan_matched->share, model, MotionLogDensity(*scan_matched, motion));
+  return {ApplyMotion(parent, motion, cells_per_m), model - mixture};
+}
+
+std::optional<ScanMatchedMotion> ScanMatchedComponent(
+    const MotionModelOptions& options, const MotionDistribution& model,
+    const std::optional<Pose2>& reference_T_current, double cells_per_m) {
+  if (options.scan_match_share <= 0.0 || !reference_T_current) return std::nullopt;
+  ScanMatchedMotion component;
+  component.share = options.scan_match_share;
+  component.mean = MotionBetween(Pose2{}, *reference_T_current, cells_per_m);
+  component.sigma = {options.scan_match_sigma_cells, options.scan_match_sigma_cells,
+                     options.scan_match_sigma_rad};
+  // Disagreement in deviations of the difference (the model's and the match's together); a
+  // zero deviation counts any difference as disagreement.
+  auto sigmas = [](double value, double mean, double model_sigma, double match_sigma) {
+    const double difference = std::fabs(value - mean);
+    const double sigma = std::hypot(model_sigma, match_sigma);
+    return sigma > 0.0 ? difference / sigma : (difference > 0.0 ? HUGE_VAL : 0.0);
+  };
+  const MotionSample& match = component.mean;
+  const double disagreement = std::max(
+      {sigmas(match.c_cells, model.mean.c_cells, model.sigma.c_cells, component.sigma.c_cells),
+       sigmas(match.d_cells, model.mean.d_cells, model.sigma.d_cells, component.sigma.d_cells),
+       sigmas(match.t_rad, model.mean.t_rad, model.sigma.t_rad, component.sigma.t_rad)});
+  if (disagreement <= options.scan_match_gate_sigmas) return std::nullopt;
+  return component;
 }
 
 MotionDistribution RecoveryDistribution(const MotionDistribution& distribution) {

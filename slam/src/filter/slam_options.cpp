@@ -139,6 +139,10 @@ void MotionModelOptions::Validate() const {
   RequireIn(outlier_sigma_c_cells, "motion.outlier_sigma_c_cells", 0.0, 1000.0);
   RequireIn(outlier_sigma_d_cells, "motion.outlier_sigma_d_cells", 0.0, 1000.0);
   RequireIn(outlier_sigma_t_rad, "motion.outlier_sigma_t_rad", 0.0, kTwoPi);
+  RequireIn(scan_match_share, "motion.scan_match_share", 0.0, 1.0);
+  RequireIn(scan_match_sigma_cells, "motion.scan_match_sigma_cells", 0.0, 1000.0);
+  RequireIn(scan_match_sigma_rad, "motion.scan_match_sigma_rad", 0.0, kTwoPi);
+  RequireIn(scan_match_gate_sigmas, "motion.scan_match_gate_sigmas", 0.0, 1000.0);
   learn.Validate();
 }
 

@@ -14,8 +14,10 @@
 //
 // What differs between the users is a parameter, nothing else:
 //  - the map backend (MapBackend below): AncestryMap (the product) or the tests' copies;
-//  - the proposal sampler: any callable Pose2(const Pose2& parent, Random& rng), the motion
-//    model at the scan level, the drift model above it; a second one for recovery;
+//  - the proposal sampler: any callable (const Pose2& parent, Random& rng) returning the
+//    proposal's Pose2, or a Proposal with its importance factor (which is added to the map
+//    likelihood's log weight), the motion model at the scan level, the drift model above it; a
+//    second one for recovery;
 //  - the observation (StepObservation: one scan, or a segment's scans with their poses) and
 //    its CullingPlan (interleaved beam subsets with the cheap prepass, or one pass per scan);
 //  - EngineOptions: sizes, culling threshold, seed and the level, which is part of every random
@@ -34,6 +36,7 @@
 #include "dpslam/filter/filter_steps.hpp"
 #include "dpslam/filter/parallel.hpp"
 #include "dpslam/filter/penetration_model.hpp"
+#include "dpslam/filter/proposal.hpp"
 #include "dpslam/filter/resampler.hpp"
 #include "dpslam/pose.hpp"
 #include "dpslam/random.hpp"
@@ -66,6 +69,9 @@ struct IterationStats {
   std::size_t ancestry_nodes = 0;
   std::size_t grid_entries = 0;
   std::size_t cache_rows = 0;  // cells whose cache row was built this step
+  // The scan level drew scan-matched proposals: the scan match disagreed with the odometry
+  // (MotionModelOptions::scan_match_share).
+  bool scan_matched = false;
   double best_log_weight = 0.0;
   double ms = 0.0;  // wall time of the step
 };
@@ -76,6 +82,8 @@ struct IterationDetail {
   std::vector<Pose2> proposal_poses;          // robot (pivot) poses at the step's end, metres
   std::vector<std::size_t> proposal_parents;  // particle index each proposal came from
   std::vector<double> log_weights;            // -infinity for culled proposals
+  // The sampler's log importance factor of each proposal (Proposal), included in log_weights.
+  std::vector<double> log_importance;
   std::vector<std::size_t> kept;              // resampled proposals (increasing)
   std::vector<std::size_t> draws;             // proposals each kept particle draws next step
   std::size_t after_cheap = 0;
@@ -246,7 +254,9 @@ std::size_t FilterEngine<Backend>::AppendProposals(const Sampler& sampler, std::
   for (std::size_t j = 0; j < particles_.size(); ++j) {
     for (std::size_t c = 0; c < factor * draws_[j]; ++c, ++k) {
       Random rng = Random::Stream(options_.seed, options_.level, iteration_, purpose, k);
-      detail_.proposal_poses.push_back(sampler(poses_[j], rng));
+      const Proposal proposal = AsProposal(sampler(poses_[j], rng));
+      detail_.proposal_poses.push_back(proposal.pose);
+      detail_.log_importance.push_back(proposal.log_importance);
       detail_.proposal_parents.push_back(j);
     }
   }
@@ -343,6 +353,11 @@ void FilterEngine<Backend>::Step(const StepObservation& observation, const Culli
   }
   detail_.after_cheap = culling.after_cheap;
   detail_.after_full = culling.after_full;
+  // The samplers' importance factors (0 for the motion model's own proposals; culled proposals
+  // stay at -infinity).
+  for (std::size_t i = 0; i < detail_.log_weights.size(); ++i) {
+    if (detail_.log_importance[i] != 0.0) detail_.log_weights[i] += detail_.log_importance[i];
+  }
 
   std::size_t best_proposal = 0;
   const std::vector<double> weights = RelativeWeights(detail_.log_weights, best_proposal);

@@ -34,6 +34,7 @@
 #include "dpslam/filter/motion_learner.hpp"
 #include "dpslam/filter/motion_model.hpp"
 #include "dpslam/filter/penetration_model.hpp"
+#include "dpslam/filter/scan_matcher.hpp"
 #include "dpslam/filter/slam_options.hpp"
 #include "dpslam/occupancy_image.hpp"
 #include "dpslam/pose.hpp"
@@ -147,6 +148,10 @@ class BasicHierarchicalFilter {
   // The scan level's motion model: one for the run, learning across segments (each segment's
   // best path settles into its window when the segment closes).
   std::optional<MotionLearner> learner_;
+  // The scan-matched proposals (motion.scan_match_share > 0): the tracker, and the motion it
+  // found for the scan being processed.
+  ScanMatchTracker scan_matches_;
+  std::optional<Pose2> scan_motion_;
   bool finished_ = false;
 };
 
@@ -197,6 +202,12 @@ std::optional<IterationStats> BasicHierarchicalFilter<Backend>::ProcessScan(
   unit.scan_ids = {processed_};
   const Pose2 from = gate_.last_processed_odometry();
   const bool first = !gate_.started();
+  scan_motion_.reset();
+  if (options_.motion.scan_match_share > 0.0) {
+    const ObservedScan& observed = unit.observation.scans[0];
+    scan_motion_ = scan_matches_.Track(observed.beams, observed.robot_T_laser, options_.laser,
+                                       first ? Pose2{} : Between(from, odometry));
+  }
   if (first) {
     // Every engine is made after this (NewEngine), so all use the resolved sigma.
     options_.laser.sigma_m = ResolveLaserSigma(options_.laser, scan.kind).sigma_m;
@@ -233,8 +244,10 @@ void BasicHierarchicalFilter<Backend>::Receive(std::size_t level_index, Segment 
                                             options_.filter.cheap_score_first);
       scan_plan_beams_ = beams;
     }
-    level.engine->Step(unit.observation, scan_plan_, MotionSampler{motion, cpm},
-                       MotionSampler{RecoveryDistribution(motion), cpm}, stats);
+    const auto scan_matched = ScanMatchedComponent(options_.motion, motion, scan_motion_, cpm);
+    level.engine->Step(unit.observation, scan_plan_, MotionSampler{motion, cpm, scan_matched},
+                       MotionSampler{RecoveryDistribution(motion), cpm, std::nullopt}, stats);
+    stats.scan_matched = scan_matched.has_value();
     learner_->AddStep(increment);
     if (learner_->Due()) learner_->Learn(level.engine->BestPath());
   } else {

@@ -5,6 +5,9 @@
 // component per variable for rare motion errors. Reverse motion (d < 0) and turns of
 // any size (t wrapped to [-pi, pi), no +-60 degree clipping) are handled.
 
+#include <optional>
+
+#include "dpslam/filter/proposal.hpp"
 #include "dpslam/pose.hpp"
 #include "dpslam/random.hpp"
 #include "dpslam/filter/slam_options.hpp"
@@ -53,15 +56,41 @@ Pose2 ApplyMotion(const Pose2& world_T_robot, const MotionSample& motion, double
 // radians), D along and C across the mean heading from.theta + T/2.
 MotionSample MotionBetween(const Pose2& from, const Pose2& to, double cells_per_m);
 
-// The scan level's proposal sampler (FilterEngine): one motion drawn from `distribution` and
-// applied to the parent's pose.
+// The scan-matched component of a step's proposals (MotionModelOptions::scan_match_share):
+// C, D, T Gaussian around the motion the scan match found.
+struct ScanMatchedMotion {
+  double share = 0.0;
+  MotionSample mean;
+  MotionSample sigma;
+};
+
+// The log density of `motion` under `distribution` (the outlier mixture included), C, D and T
+// independent; deviations of 0 are taken as 1e-12.
+double MotionLogDensity(const MotionDistribution& distribution, const MotionSample& motion);
+double MotionLogDensity(const ScanMatchedMotion& component, const MotionSample& motion);
+
+// The scan level's proposal sampler (FilterEngine): one motion applied to the parent's pose,
+// drawn from `distribution`, or, when `scan_matched` is set, first a uniform that picks the
+// scan-matched component when below its share (then C, D, T from it in this order). With the
+// component, each proposal carries the importance factor model / mixture at its motion
+// (Proposal), so that the mixture only changes where the proposals are, not what the filter
+// believes: a scan-matched proposal the model finds unlikely must be that much better a match
+// with the map.
 struct MotionSampler {
   MotionDistribution distribution;
   double cells_per_m = 35.0;
-  Pose2 operator()(const Pose2& parent, Random& rng) const {
-    return ApplyMotion(parent, SampleMotion(distribution, rng), cells_per_m);
-  }
+  std::optional<ScanMatchedMotion> scan_matched;
+  Proposal operator()(const Pose2& parent, Random& rng) const;
 };
+
+// The scan-matched component for a step whose scans matched at `reference_T_current` (the
+// robot's motion since the last processed scan) and whose model distribution is `model`, under
+// `options` (scan_match_*); nullopt when the share is 0, there is no match, or the match is
+// within scan_match_gate_sigmas of the model's mean in each of C, D and T (in deviations of the
+// difference, hypot of the model's and the match's).
+std::optional<ScanMatchedMotion> ScanMatchedComponent(
+    const MotionModelOptions& options, const MotionDistribution& model,
+    const std::optional<Pose2>& reference_T_current, double cells_per_m);
 
 // The recovery proposals' distribution (FilterOptions::recovery_drop): the same means, every
 // variable at its outlier deviation, no mixture.

@@ -37,7 +37,9 @@ class OptionError : public std::invalid_argument {
 //   max_beams and beam_stride [1, 100000]; laser_x_m, laser_y_m [-10, 10]; laser_yaw_rad
 //   [-2 pi, 2 pi].
 //   motion: means within +-1000; sigmas, min_sigma_*_cells and outlier_sigma_*_cells
-//   [0, 1000]; min_sigma_t_rad and outlier_sigma_t_rad [0, 2 pi]; outlier_share [0, 1].
+//   [0, 1000]; min_sigma_t_rad and outlier_sigma_t_rad [0, 2 pi]; outlier_share [0, 1];
+//   scan_match_share [0, 1]; scan_match_sigma_cells [0, 1000]; scan_match_sigma_rad [0, 2 pi];
+//   scan_match_gate_sigmas [0, 1000].
 //   motion.learn: every [1, 1e6]; window [3, 1e6]; prior_weight [0, 1e9]; inflate (0, 100];
 //   max_mean_change [0, 1000]; min_sigma_share (0, 1]; max_sigma_factor [1, 1000];
 //   min_turn_rad [0, 1e6]; min_travel_m [0, 1e6].
@@ -177,6 +179,19 @@ struct MotionModelOptions {
   double outlier_sigma_c_cells = 5.0;
   double outlier_sigma_d_cells = 5.0;
   double outlier_sigma_t_rad = 0.15;
+  // Scan-matched proposals (scan_matcher.hpp, issue 11 item 5): with a share > 0, on a step
+  // where the scan-to-scan match succeeded and disagrees with the odometry by more than
+  // scan_match_gate_sigmas deviations in C, D or T (the model's and the match's below taken
+  // together, as the deviation of their difference: the odometry lies, a wheel
+  // spinning against an obstacle, a bump, a spike), each proposal is drawn with that
+  // probability around the matched motion (C, D and T Gaussian with the deviations below)
+  // instead of from the model around the odometry. Where the two agree the step is the model's
+  // alone. The motion model the filter weighs proposals under is then this mixture, as with the
+  // outlier share. 0 turns them off.
+  double scan_match_share = 0.0;
+  double scan_match_sigma_cells = 0.5;   // C and D
+  double scan_match_sigma_rad = 0.01;    // T
+  double scan_match_gate_sigmas = 3.0;
   MotionLearnOptions learn;
 
   // Copies the means, deviations and floors of `numbers` (not prior, outliers or learn).

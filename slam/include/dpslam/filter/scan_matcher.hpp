@@ -1,0 +1,97 @@
+#pragma once
+// Scan-to-scan matching for the scan-matched proposals (MotionModelOptions::scan_match_share,
+// issue 11 item 5): the motion between the last processed scan and this one as the scans see
+// it, whatever the odometry says. The filter draws a share of its proposals around this motion
+// and the rest from the motion model around the odometry; the map likelihood then decides
+// between them, so a wedged robot whose wheels keep turning (the odometry runs on, the scans
+// stand still) keeps proposals near the truth, and a wrong match (a corrupted scan, a corridor
+// whose end the laser cannot see) only wastes its share of proposals.
+//
+// The match is a correlative search (Olson, "Real-time correlative scan matching", 2009) over
+// a window around the odometry's motion: the reference scan's surface (its returns, joined
+// where neighbours are close) is spread into a likelihood field (a Gaussian of the distance to
+// it, floored at 3 sigma), the current scan's returns are scored in it at every candidate pose
+// of a coarse grid, then of two finer grids around the best. Where the scans do not fix the
+// motion the odometry's stays: the match is fused with the odometry by the curvature of its
+// score (along a featureless corridor it keeps the odometry's travel).
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "dpslam/filter/penetration_model.hpp"
+#include "dpslam/pose.hpp"
+
+namespace dpslam {
+
+// The returns of a scan (no-return beams left out) in the robot frame, metres.
+std::vector<Point2> ReturnPoints(const std::vector<Beam>& beams, const Pose2& robot_T_laser,
+                                 double cells_per_m);
+
+// The reference scan's likelihood field: log-likelihood of a point, -d^2 / (2 sigma^2) for the
+// distance d to the reference surface, at least -4.5 (d >= 3 sigma, or outside the field). The
+// surface is the returns, in beam order, joined where two neighbours are at most kMaxGap_m plus
+// kMaxGapPerRange x range apart (a wall seen at a grazing angle 7 m away has its returns half
+// a metre apart).
+class LikelihoodField {
+ public:
+  static constexpr double kResolution_m = 0.02;
+  static constexpr double kSigma_m = 0.05;
+  static constexpr double kFloor = -4.5;
+  static constexpr double kMaxGap_m = 0.3;
+  // Returns farther than this from the robot are left out (of the field, and of the match):
+  // it bounds the field at 2000 x 2000 cells whatever the laser's range.
+  static constexpr double kMaxReach_m = 20.0;
+  static constexpr double kMaxGapPerRange = 0.1;  // ... plus this x the return's range
+
+  // `reference`: the returns in beam order (ReturnPoints).
+  explicit LikelihoodField(const std::vector<Point2>& reference);
+  double LogLikelihood(double x_m, double y_m) const;
+
+ private:
+  double origin_x_ = 0.0;
+  double origin_y_ = 0.0;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<float> cells_;  // row-major, width_ x height_
+};
+
+struct ScanMatch {
+  Pose2 reference_T_current;         // the current robot pose in the reference robot frame
+  double mean_log_likelihood = 0.0;  // per current return, at the match
+};
+
+// The search window and the prior around the odometry's motion `guess` (reference_T_current by
+// the odometry): the window grows with the guess's travel and turn, so large steps between
+// scans (published corrected logs keep one scan a metre) are searched as far as they reach.
+// Only the current returns nearer than the laser's max_range_m less the window's travel and
+// 0.5 m are scored: a return farther out may lie where the reference scan could not see (beyond
+// its range along a corridor), and scoring it would pull the match back toward no motion.
+// Returns nullopt when either scan has fewer than kMinReturns returns or the best match leaves
+// the returns on average farther than 2 sigma from the reference (mean log-likelihood < -2).
+std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
+                                    const std::vector<Point2>& current, const Pose2& guess,
+                                    double max_range_m);
+
+inline constexpr std::size_t kMinScanMatchReturns = 20;
+
+// The scan-level filter's memory for the scan-matched proposals: the last processed scan's
+// returns, and the match of each new scan against them.
+class ScanMatchTracker {
+ public:
+  // The motion from the last processed scan to `current` (robot frames) as the scans see it,
+  // given the odometry's `odometry_motion` between them; nullopt for the first scan and when
+  // the match fails. `current` becomes the reference for the next call.
+  // `max_range_m`: the laser's usable range (LaserModelOptions::max_range_m).
+  std::optional<ScanMatch> Track(const std::vector<Point2>& current, const Pose2& odometry_motion,
+                                 double max_range_m);
+  // The same for a scan's beams (ReturnPoints) with its mounting, returning the motion only.
+  std::optional<Pose2> Track(const std::vector<Beam>& beams, const Pose2& robot_T_laser,
+                             const LaserModelOptions& laser, const Pose2& odometry_motion);
+
+ private:
+  std::optional<LikelihoodField> reference_;
+  std::size_t reference_returns_ = 0;
+};
+
+}  // namespace dpslam
