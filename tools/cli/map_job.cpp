@@ -297,6 +297,13 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     levels.push_back(LevelJson(slam, *filter, level));
   }
   json["levels"] = std::move(levels);
+  if (slam.motion.scan_match_share > 0.0) {
+    // How often the scan-to-scan match disagreed with the odometry and its proposals were drawn.
+    const auto& scan_level = filter->Statistics(0);
+    json["scan_matched_steps"] =
+        std::count_if(scan_level.begin(), scan_level.end(),
+                      [](const IterationStats& s) { return s.scan_matched; });
+  }
   // Track health from the filter's statistics alone (dpeval/track_health.hpp).
   const std::vector<double> scan_times_s = ScanTimes(scans);
   for (std::size_t level = 0; level < filter->LevelCount(); ++level) {

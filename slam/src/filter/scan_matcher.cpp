@@ -207,6 +207,33 @@ Pose2 FuseWithOdometry(const LikelihoodField& field, const std::vector<Point2>& 
   return {guess.x + fused.x(), guess.y + fused.y(), WrapAngle(guess.theta + fused.z())};
 }
 
+// A match that moves the robot away from the odometry must be what much of the scan says, not
+// a few returns: a person walking toward the robot down a corridor is the only thing along it
+// that changes between two scans, and a match on the person alone would have the robot run to
+// meet them. The share of `current`'s returns that fit the reference clearly better at `match`
+// than at `guess` (by more than kSupportMargin in log-likelihood) must be at least
+// kMinSupportShare, unless the two poses are within 3 cm and a hundredth of a radian (then
+// there is nothing to support).
+constexpr double kSupportMargin = 0.5;
+constexpr double kMinSupportShare = 0.25;
+double SupportShare(const LikelihoodField& field, const std::vector<Point2>& current,
+                    const Pose2& match, const Pose2& guess) {
+  if (std::hypot(match.x - guess.x, match.y - guess.y) < 0.03 &&
+      std::fabs(AngleDifference(match.theta, guess.theta)) < 0.01) {
+    return 1.0;
+  }
+  std::size_t better = 0;
+  for (const Point2& p : current) {
+    const Point2 at_match = match * p;
+    const Point2 at_guess = guess * p;
+    if (field.LogLikelihood(at_match.x, at_match.y) >
+        field.LogLikelihood(at_guess.x, at_guess.y) + kSupportMargin) {
+      ++better;
+    }
+  }
+  return static_cast<double>(better) / static_cast<double>(current.size());
+}
+
 }  // namespace
 
 std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
@@ -242,8 +269,9 @@ std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
   const Candidate& best =
       finest.score >= fine.score ? finest : (fine.score >= coarse.score ? fine : coarse);
   if (best.mean_log_likelihood < -2.0) return std::nullopt;
-  return ScanMatch{FuseWithOdometry(reference, current, best.pose, guess),
-                   best.mean_log_likelihood};
+  const Pose2 fused = FuseWithOdometry(reference, current, best.pose, guess);
+  if (SupportShare(reference, current, fused, guess) < kMinSupportShare) return std::nullopt;
+  return ScanMatch{fused, best.mean_log_likelihood};
 }
 
 std::optional<ScanMatch> ScanMatchTracker::Track(const std::vector<Point2>& current,
