@@ -122,6 +122,33 @@ TEST(ScanMatcherTest, KeepsTheOdometrysTravelAlongAFeaturelessCorridor) {
   EXPECT_NEAR(start.y + match->reference_T_current.y, (start * motion).y, 0.015);
 }
 
+// A person walking toward the robot down that corridor: the only thing along it that changes
+// between the scans. Matched on the person alone the robot would run to meet them; the match
+// must not move the robot away from the odometry on the word of those few returns.
+TEST(ScanMatcherTest, DoesNotFollowAPersonWalkingDownAFeaturelessCorridor) {
+  const auto scene = [](const Pose2& robot, const Point2& person) {
+    const auto cast = [&](const Pose2& origin, double angle_rad) {
+      double r = CastCorridor(origin, angle_rad);
+      // The person: a circle of radius 0.2 m.
+      const double dx = person.x - origin.x, dy = person.y - origin.y;
+      const double along = dx * std::cos(angle_rad) + dy * std::sin(angle_rad);
+      const double miss2 = dx * dx + dy * dy - along * along;
+      if (along > 0.0 && miss2 < 0.04) r = std::min(r, along - std::sqrt(0.04 - miss2));
+      return r;
+    };
+    return ReturnPoints(ScanFrom(robot, cast), Pose2{}, kCellsPerM);
+  };
+  const Pose2 start{0.0, 0.0, 0.0};
+  const Pose2 motion{0.1, 0.0, 0.0};  // the odometry is right
+  const LikelihoodField reference(scene(start, {3.0, 0.0}));
+  // The person came 0.2 m closer than the robot's own motion explains.
+  const auto match = MatchScans(reference, scene(start * motion, {2.8, 0.0}), motion, kMaxRange_m);
+  if (match) {
+    EXPECT_NEAR(match->reference_T_current.x, motion.x, 0.03);
+    EXPECT_NEAR(match->reference_T_current.y, motion.y, 0.01);
+  }
+}
+
 TEST(ScanMatcherTest, RefusesScansWithTooFewReturns) {
   std::vector<Point2> few;
   for (std::size_t i = 0; i + 1 < kMinScanMatchReturns; ++i) few.push_back({1.0, 0.1 * i});
