@@ -21,13 +21,15 @@ commands:
   - {v: 0.0, w: -0.785, duration_s: 2}     # face east again
   - {v: 0.5, w: 0.0, duration_s: 7}        # on along the corridor
 # slam: the loop robot's motion fit (as stress_bump, scenarios/README.md), no outlier mixture,
-# no recovery.
+# no recovery, and no scan-matched proposals (motion.scan_match_share: 0; on by default, they
+# follow the scans through the wedge and the run would not lose track).
 slam:
   laser: {laser_x_m: 0.25, sigma_m: 0.05}
   motion: {mean_c_d: 7.7761e-08, mean_c_t: -0.0010467, mean_d_d: 1.0003,
            mean_d_t: -0.018836, mean_t_d: -0.00016265, mean_t_t: 0.98497,
            sigma_c_d: 6.2437e-05, sigma_c_t: 0.26734, sigma_d_d: 0.0064406,
            sigma_d_t: 0, sigma_t_d: 0.0024378, sigma_t_t: 0.030007,
-           min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002}
+           min_sigma_c_cells: 0.1, min_sigma_d_cells: 0.1, min_sigma_t_rad: 0.002,
+           scan_match_share: 0}
   filter: {mode: flat, particles: 30, samples: 300}
 expect: {ate_rmse_m: 0.05, map_f1: 0.90, map_ghost_share: 0.01, ate_ratio_to_odometry: 0.333}

@@ -228,6 +228,8 @@ SyntheticRun RunSynthetic(bool recovery) {
       dpslam::testing::WithOdometryJump(log.scans, jump_at, dpslam::Pose2{0.0, 0.2, 0.15});
   dpslam::SlamOptions options = dpslam::testing::EquivalenceOptions(10, 100, 3);
   options.motion = dpslam::testing::TightMotionModel();
+  // Recovery alone: the scan-matched proposals follow this jump too (scan_matcher_test.cpp).
+  options.motion.scan_match_share = 0.0;
   if (recovery) {
     options.filter.recovery_drop = 50.0;
     options.filter.recovery_window = 5;

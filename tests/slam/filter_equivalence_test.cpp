@@ -71,9 +71,29 @@ TEST(SyntheticEquivalenceModels, RecoveryAfterABumpMatchesTheReference) {
   options.filter.recovery_drop = 50.0;
   options.filter.recovery_window = 5;
   options.filter.recovery_factor = 2;
+  // Without the scan-matched proposals, which follow this jump before the match collapses.
+  options.motion.scan_match_share = 0.0;
   std::size_t recoveries = 0;
   RunEquivalence(testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15}), options, nullptr, &recoveries);
   EXPECT_GE(recoveries, 1u);
+}
+
+// The scan-matched proposals (MotionModelOptions::scan_match_share, on by default) follow the
+// same false jump in both filters alike: the mixture's draws and their importance factors.
+TEST(SyntheticEquivalenceModels, ScanMatchedProposalsAfterAJumpMatchTheReference) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = testing::kSanitizerBuild ? 18 : 30;
+  const auto log = testing::MakeSyntheticLog(log_options);
+  SlamOptions options = EquivalenceOptions(5, 50, 8);
+  options.motion = testing::TightMotionModel();
+  ASSERT_GT(options.motion.scan_match_share, 0.0);
+  RunEquivalence(testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15}), options);
+  FlatFilter filter(options);
+  std::size_t matched = 0;
+  for (const LaserScan& scan : testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15})) {
+    if (const auto stats = filter.ProcessScan(scan); stats && stats->scan_matched) ++matched;
+  }
+  EXPECT_GE(matched, 1u);
 }
 
 // A log that states its laser mounting (0.25 m, as the simulator writes) while the options keep

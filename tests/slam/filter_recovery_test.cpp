@@ -46,6 +46,8 @@ double FinalErrorAfterJump(bool recovery, std::size_t* recoveries) {
       testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15});
   SlamOptions options = testing::EquivalenceOptions(10, 100, 3);
   options.motion = testing::TightMotionModel();
+  // Recovery alone: the scan-matched proposals follow this jump too (scan_matcher_test.cpp).
+  options.motion.scan_match_share = 0.0;
   if (recovery) {
     options.filter.recovery_drop = 50.0;
     options.filter.recovery_window = 5;

@@ -180,6 +180,7 @@ TEST(ScanMatchTrackerTest, MatchesEachScanAgainstTheLastOne) {
 
 TEST(ScanMatchedProposalsTest, TheComponentExistsOnlyWithAShareAMatchAndADisagreement) {
   MotionModelOptions options;
+  options.scan_match_share = 0.0;
   // The odometry says 0.1 m ahead (3.5 cells): D deviation max(0.156 x 3.5, 0.2) = 0.546 cells.
   const MotionDistribution model = ComputeMotionDistribution(options, OdometryIncrement{3.5, 0.0});
   ASSERT_NEAR(model.sigma.d_cells, 0.546, 1e-9);

@@ -186,9 +186,14 @@ struct MotionModelOptions {
   // spinning against an obstacle, a bump, a spike), each proposal is drawn with that
   // probability around the matched motion (C, D and T Gaussian with the deviations below)
   // instead of from the model around the odometry. Where the two agree the step is the model's
-  // alone. The motion model the filter weighs proposals under is then this mixture, as with the
-  // outlier share. 0 turns them off.
-  double scan_match_share = 0.0;
+  // alone. Every proposal of such a step carries the importance factor model / mixture
+  // (proposal.hpp), so the filter still weighs by the motion model: a scan-matched proposal the
+  // model finds unlikely must match the map that much better. 0 turns them off (the released
+  // code). Default 0.2, measured without the scenarios' fitted blocks over three seeds each
+  // (BENCHMARKS.md, "Scan-matched proposals"): stress_bump and stress_encoder_spike go from lost
+  // to every bound met, stress_wheel_slip from lost to 0.03-0.17 m, loop_1lap and stress_people
+  // unchanged to the last digit.
+  double scan_match_share = 0.2;
   double scan_match_sigma_cells = 0.5;   // C and D
   double scan_match_sigma_rad = 0.01;    // T
   double scan_match_gate_sigmas = 3.0;
