@@ -74,6 +74,30 @@ TEST(HierarchicalFilterTest, EveryScanGetsExactlyOnePose) {
   EXPECT_LT(std::hypot(poses.back().x - truth.back().x, poses.back().y - truth.back().y), 0.15);
 }
 
+// The scan level draws the scan-matched proposals as the flat filter does (one helper each):
+// on a false odometry jump the hierarchy's scan level draws them, and the ancestry map still
+// matches the per-particle copies.
+TEST(HierarchicalFilterTest, TheScanLevelDrawsScanMatchedProposalsOnAFalseJump) {
+  testing::SyntheticLogOptions log;
+  log.scans = testing::kSanitizerBuild ? 18 : 24;
+  const auto made = testing::MakeSyntheticLog(log);
+  const auto scans = testing::WithOdometryJump(made.scans, 15, Pose2{0.0, 0.2, 0.15});
+  SlamOptions options = SmallHierarchy();
+  options.motion = testing::TightMotionModel();
+  ASSERT_GT(options.motion.scan_match_share, 0.0);
+  HierarchicalFilter filter(options);
+  BasicHierarchicalFilter<CopyMapBackend> reference(options);
+  Feed(filter, scans);
+  Feed(reference, scans);
+  std::size_t matched = 0;
+  for (const IterationStats& stats : filter.Statistics(0)) matched += stats.scan_matched;
+  EXPECT_GE(matched, 1u);
+  const std::vector<Pose2> poses = filter.EstimatedPoses();
+  const std::vector<Pose2> reference_poses = reference.EstimatedPoses();
+  ASSERT_EQ(poses.size(), reference_poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) EXPECT_EQ(poses[i], reference_poses[i]) << i;
+}
+
 TEST(HierarchicalFilterTest, WithoutDriftNoiseTheSegmentsReplayTheScanLevelPath) {
   SlamOptions options = SmallHierarchy();
   options.hierarchy.drift_sigma_xy_cells = 0.0;
