@@ -67,8 +67,12 @@ struct ScanMatch {
 // Only the current returns nearer than the laser's max_range_m less the window's travel and
 // 0.5 m are scored: a return farther out may lie where the reference scan could not see (beyond
 // its range along a corridor), and scoring it would pull the match back toward no motion.
-// Returns nullopt when either scan has fewer than kMinReturns returns or the best match leaves
-// the returns on average farther than 2 sigma from the reference (mean log-likelihood < -2).
+// The best pose of the search is fused with `guess` by the curvature of its score (where the
+// scans do not fix the motion the odometry's stays). Returns nullopt when fewer than
+// kMinScanMatchReturns returns are scored, when the best match leaves them on average farther
+// than 2 sigma from the reference (mean log-likelihood < -2), or when fewer than a quarter of
+// them fit clearly better at the match than at `guess` although the two differ (by 3 cm or
+// 0.01 rad): a move away from the odometry on the word of a few returns (a walking person).
 std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
                                     const std::vector<Point2>& current, const Pose2& guess,
                                     double max_range_m);
