@@ -274,23 +274,17 @@ std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
   return ScanMatch{fused, best.mean_log_likelihood};
 }
 
-std::optional<ScanMatch> ScanMatchTracker::Track(const std::vector<Point2>& current,
-                                                 const Pose2& odometry_motion, double max_range_m) {
-  std::optional<ScanMatch> match;
-  if (reference_ && reference_returns_ >= kMinScanMatchReturns) {
-    match = MatchScans(*reference_, current, odometry_motion, max_range_m);
-  }
-  reference_.emplace(current);
-  reference_returns_ = current.size();
-  return match;
-}
-
 std::optional<Pose2> ScanMatchTracker::Track(const std::vector<Beam>& beams,
                                              const Pose2& robot_T_laser,
                                              const LaserModelOptions& laser,
                                              const Pose2& odometry_motion) {
-  const std::optional<ScanMatch> match = Track(
-      ReturnPoints(beams, robot_T_laser, laser.cells_per_m), odometry_motion, laser.max_range_m);
+  std::vector<Point2> current = ReturnPoints(beams, robot_T_laser, laser.cells_per_m);
+  std::optional<ScanMatch> match;
+  if (reference_ && reference_returns_ >= kMinScanMatchReturns) {
+    match = MatchScans(*reference_, current, odometry_motion, laser.max_range_m);
+  }
+  reference_.emplace(current);
+  reference_returns_ = current.size();
   if (!match) return std::nullopt;
   return match->reference_T_current;
 }

@@ -39,10 +39,10 @@ class LikelihoodField {
   static constexpr double kSigma_m = 0.05;
   static constexpr double kFloor = -4.5;
   static constexpr double kMaxGap_m = 0.3;
+  static constexpr double kMaxGapPerRange = 0.1;  // ... plus this x the return's range
   // Returns farther than this from the robot are left out (of the field, and of the match):
   // it bounds the field at 2000 x 2000 cells whatever the laser's range.
   static constexpr double kMaxReach_m = 20.0;
-  static constexpr double kMaxGapPerRange = 0.1;  // ... plus this x the return's range
 
   // `reference`: the returns in beam order (ReturnPoints).
   explicit LikelihoodField(const std::vector<Point2>& reference);
@@ -66,7 +66,7 @@ struct ScanMatch {
 // scans (published corrected logs keep one scan a metre) are searched as far as they reach.
 // Only the current returns nearer than the laser's max_range_m less the window's travel and
 // 0.5 m are scored: a return farther out may lie where the reference scan could not see (beyond
-// its range along a corridor), and scoring it would pull the match back toward no motion.
+// its range along a corridor), and scoring it would favour less motion than there was.
 // The best pose of the search is fused with `guess` by the curvature of its score (where the
 // scans do not fix the motion the odometry's stays). Returns nullopt when fewer than
 // kMinScanMatchReturns returns are scored, when the best match leaves them on average farther
@@ -83,13 +83,10 @@ inline constexpr std::size_t kMinScanMatchReturns = 20;
 // returns, and the match of each new scan against them.
 class ScanMatchTracker {
  public:
-  // The motion from the last processed scan to `current` (robot frames) as the scans see it,
-  // given the odometry's `odometry_motion` between them; nullopt for the first scan and when
-  // the match fails. `current` becomes the reference for the next call.
-  // `max_range_m`: the laser's usable range (LaserModelOptions::max_range_m).
-  std::optional<ScanMatch> Track(const std::vector<Point2>& current, const Pose2& odometry_motion,
-                                 double max_range_m);
-  // The same for a scan's beams (ReturnPoints) with its mounting, returning the motion only.
+  // The motion from the last processed scan to this one (robot frames) as the scans see it:
+  // the scan's beams and mounting, and the odometry's `odometry_motion` between the two;
+  // nullopt for the first scan and when the match fails (MatchScans, with the laser's
+  // max_range_m). This scan becomes the reference for the next call.
   std::optional<Pose2> Track(const std::vector<Beam>& beams, const Pose2& robot_T_laser,
                              const LaserModelOptions& laser, const Pose2& odometry_motion);
 
