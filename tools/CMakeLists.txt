@@ -28,6 +28,7 @@ dpslam_set_warnings(dpslam_slam_config)
 add_library(dpslam_cli_support STATIC
   cli/command_line.cpp
   cli/output_folder.cpp
+  cli/process_usage.cpp
   cli/progress.cpp
 )
 target_include_directories(dpslam_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -88,7 +89,7 @@ if(DPSLAM_BUILD_BENCHMARKS)
   target_include_directories(dpslam_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(dpslam_bench_support PRIVATE
     DPSLAM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-  target_link_libraries(dpslam_bench_support PUBLIC dpslam::slam
+  target_link_libraries(dpslam_bench_support PUBLIC dpslam::slam dpslam_cli_support
                                              PRIVATE dpslam::sim dpslam_slam_config)
   dpslam_set_warnings(dpslam_bench_support)
   # ms per iteration and peak memory of the flat filter (or the reference filter) against P.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "dpslam/filter/filter_steps.hpp"
@@ -36,15 +37,15 @@ TEST(CollapseDetectorTest, ZeroDropNeverFires) {
   EXPECT_FALSE(detector.Collapsed(-1e9));
 }
 
-// Final position error of the library filter on the synthetic log with a false odometry jump
-// of 0.2 m sideways and 0.15 rad at scan 15.
-double FinalErrorAfterJump(bool recovery, std::size_t* recoveries) {
+// Final position error of the library filter (filter seed `seed`) on the synthetic log with a
+// false odometry jump of 0.2 m sideways and 0.15 rad at scan 15.
+double FinalErrorAfterJump(bool recovery, std::uint64_t seed, std::size_t* recoveries) {
   testing::SyntheticLogOptions log_options;
   log_options.scans = testing::kSanitizerBuild ? 30 : 45;
   const auto log = testing::MakeSyntheticLog(log_options);
   const std::vector<LaserScan> scans =
       testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15});
-  SlamOptions options = testing::EquivalenceOptions(10, 100, 3);
+  SlamOptions options = testing::EquivalenceOptions(10, 100, seed);
   options.motion = testing::TightMotionModel();
   // Recovery alone: the scan-matched proposals follow this jump too (scan_matcher_test.cpp).
   options.motion.scan_match_share = 0.0;
@@ -63,14 +64,24 @@ double FinalErrorAfterJump(bool recovery, std::size_t* recoveries) {
   return std::hypot(estimate.x - truth.x, estimate.y - truth.y);
 }
 
+// Over four filter seeds: how far one run ends from the truth depends on its draws (a seed's
+// error without recovery ranges over 0.10-0.21 m), so the claim is about the mean, and each seed
+// must end nearer with recovery than without.
 TEST(FilterRecoveryTest, FollowsAFalseOdometryJumpOnlyWithRecovery) {
-  std::size_t without_count = 0, with_count = 0;
-  const double without = FinalErrorAfterJump(false, &without_count);
-  const double with = FinalErrorAfterJump(true, &with_count);
-  EXPECT_EQ(without_count, 0u);
-  EXPECT_GE(with_count, 1u);
-  EXPECT_LT(with, 0.05) << "with recovery";
-  EXPECT_GT(without, 0.1) << "without recovery the jump stays in the estimate";
+  constexpr int kSeeds = 4;
+  double without_sum = 0.0, with_sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    std::size_t without_count = 0, with_count = 0;
+    const double without = FinalErrorAfterJump(false, seed, &without_count);
+    const double with = FinalErrorAfterJump(true, seed, &with_count);
+    EXPECT_EQ(without_count, 0u) << "seed " << seed;
+    EXPECT_GE(with_count, 1u) << "seed " << seed;
+    EXPECT_LT(with, without) << "seed " << seed;
+    without_sum += without;
+    with_sum += with;
+  }
+  EXPECT_LT(with_sum / kSeeds, 0.05) << "with recovery";
+  EXPECT_GT(without_sum / kSeeds, 0.1) << "without recovery the jump stays in the estimate";
 }
 
 }  // namespace

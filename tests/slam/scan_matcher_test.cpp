@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -151,7 +152,9 @@ TEST(ScanMatcherTest, DoesNotFollowAPersonWalkingDownAFeaturelessCorridor) {
 
 TEST(ScanMatcherTest, RefusesScansWithTooFewReturns) {
   std::vector<Point2> few;
-  for (std::size_t i = 0; i + 1 < kMinScanMatchReturns; ++i) few.push_back({1.0, 0.1 * i});
+  for (std::size_t i = 0; i + 1 < kMinScanMatchReturns; ++i) {
+    few.push_back({1.0, 0.1 * static_cast<double>(i)});
+  }
   const LikelihoodField reference(few);
   EXPECT_FALSE(MatchScans(reference, few, Pose2{}, kMaxRange_m).has_value());
   // A scan that matches nothing (the reference far away) is refused too.
@@ -279,16 +282,17 @@ TEST(SlamOptionsTest, ScanMatchOptionsAreValidated) {
   }
 }
 
-// How much the flat filter's position error grows over the false odometry jump of
-// FilterRecoveryTest's case (0.2 m sideways and 0.15 rad at scan 15 of the synthetic log):
-// error at scan 16 less the error at scan 14, recovery off.
-double ErrorGrowthOverAFalseJump(double scan_match_share, std::size_t* matched) {
+// How much the flat filter's position error (filter seed `seed`) grows over a false odometry
+// jump of 0.3 m sideways and 0.15 rad at scan 15 of the synthetic log: error at scan 16 less
+// the error at scan 14, recovery off.
+double ErrorGrowthOverAFalseJump(double scan_match_share, std::uint64_t seed,
+                                 std::size_t* matched) {
   testing::SyntheticLogOptions log_options;
   log_options.scans = 17;
   const auto log = testing::MakeSyntheticLog(log_options);
   const std::vector<LaserScan> scans =
-      testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15});
-  SlamOptions options = testing::EquivalenceOptions(10, 100, 3);
+      testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.3, 0.15});
+  SlamOptions options = testing::EquivalenceOptions(10, 100, seed);
   options.motion = testing::TightMotionModel();
   options.motion.scan_match_share = scan_match_share;
   FlatFilter filter(options);
@@ -301,14 +305,23 @@ double ErrorGrowthOverAFalseJump(double scan_match_share, std::size_t* matched) 
   return errors[16] - errors[14];
 }
 
+// Over four filter seeds (one seed's growth without the proposals ranges over 0.14-0.17 m):
+// the means, and each seed grows less with them than without.
 TEST(ScanMatchedProposalsTest, TheFilterFollowsTheScansThroughAFalseOdometryJump) {
-  std::size_t matched_off = 0, matched_on = 0;
-  const double without = ErrorGrowthOverAFalseJump(0.0, &matched_off);
-  const double with = ErrorGrowthOverAFalseJump(0.2, &matched_on);
-  EXPECT_EQ(matched_off, 0u);
-  EXPECT_GE(matched_on, 1u);  // at least the jump's step
-  EXPECT_LT(with, 0.03) << "with scan-matched proposals the estimate follows the scans";
-  EXPECT_GT(without, 0.08) << "without them the jump goes into the estimate";
+  constexpr int kSeeds = 4;
+  double without_sum = 0.0, with_sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    std::size_t matched_off = 0, matched_on = 0;
+    const double without = ErrorGrowthOverAFalseJump(0.0, seed, &matched_off);
+    const double with = ErrorGrowthOverAFalseJump(0.2, seed, &matched_on);
+    EXPECT_EQ(matched_off, 0u) << "seed " << seed;
+    EXPECT_GE(matched_on, 1u) << "seed " << seed;  // at least the jump's step
+    EXPECT_LT(with, without) << "seed " << seed;
+    without_sum += without;
+    with_sum += with;
+  }
+  EXPECT_LT(with_sum / kSeeds, 0.03) << "with scan-matched proposals the estimate follows the scans";
+  EXPECT_GT(without_sum / kSeeds, 0.08) << "without them the jump goes into the estimate";
 }
 
 }  // namespace

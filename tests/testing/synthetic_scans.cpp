@@ -88,10 +88,10 @@ SyntheticLog MakeSyntheticLog(const SyntheticLogOptions& options) {
       const Pose2 motion{c.forward_m, 0.0, c.turn_rad};
       truth = truth * motion;
       const double forward = c.forward_m * options.odometry_distance_factor;
-      const double turn = c.turn_rad * options.odometry_turn_factor;
+      const double odometry_turn = c.turn_rad * options.odometry_turn_factor;
       const Pose2 noisy{forward * (1.0 + options.odometry_noise * rng.Gaussian()),
                         0.01 * options.odometry_noise * rng.Gaussian(),
-                        turn * (1.0 + options.odometry_noise * rng.Gaussian()) +
+                        odometry_turn * (1.0 + options.odometry_noise * rng.Gaussian()) +
                             0.2 * options.odometry_noise * rng.Gaussian()};
       odometry = odometry * noisy;
     }

@@ -168,7 +168,9 @@ TEST(SlamConfigTest, InvalidConfigFixturesGiveTheirMessages) {
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
       EXPECT_EQ(e.file(), entry.path().string());
-      if (expected_line >= 0) EXPECT_EQ(e.line(), expected_line) << e.what();
+      if (expected_line >= 0) {
+        EXPECT_EQ(e.line(), expected_line) << e.what();
+      }
     }
   }
   EXPECT_GE(fixtures, 1u);

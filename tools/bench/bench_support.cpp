@@ -1,6 +1,5 @@
 #include "bench/bench_support.hpp"
 
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -58,13 +57,6 @@ double StatusMiB(const std::string& field) {
 
 double PeakResidentMiB() { return StatusMiB("VmHWM:"); }
 double ResidentMiB() { return StatusMiB("VmRSS:"); }
-
-double ProcessCpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
 
 void ResetPeakResident() {
   std::ofstream clear("/proc/self/clear_refs");

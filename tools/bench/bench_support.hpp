@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/process_usage.hpp"
 #include "dpslam/filter/slam_options.hpp"
 #include "dpslam/io/trajectory_io.hpp"
 #include "dpslam/sensor_data.hpp"
@@ -31,7 +32,7 @@ BenchInput LoadBenchInput(const std::string& source, std::size_t max_scans);
 // Resident memory of this process now (VmRSS), in MiB.
 double ResidentMiB();
 // CPU seconds of the whole process (every thread) so far.
-double ProcessCpuSeconds();
+using cli::ProcessCpuSeconds;
 
 // Peak resident memory of this process (VmHWM), in MiB, and a reset of that mark to the current
 // resident size (Linux /proc/self/clear_refs), so that each measurement gets its own peak.

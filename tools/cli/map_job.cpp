@@ -1,7 +1,5 @@
 #include "cli/map_job.hpp"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli/process_usage.hpp"
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
 #include "dpslam/error.hpp"
@@ -26,19 +25,6 @@
 
 namespace dpslam::cli {
 namespace {
-
-double CpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-long PeakMemoryKb() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss;  // kilobytes on Linux
-}
 
 // "low" for the scan level, "high" above it (and "high2", ... further up).
 std::string LevelName(const SlamOptions& slam, std::size_t level) {
@@ -241,7 +227,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
     throw InputError("options", 0, e.field(), e.message());
   }
   const auto wall_start = std::chrono::steady_clock::now();
-  const double cpu_start = CpuSeconds();
+  const double cpu_start = ProcessCpuSeconds();
 
   const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(slam);
   MapJobResult result;
@@ -264,7 +250,7 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   FillScanTimes(*filter, result);
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.cpu_s = CpuSeconds() - cpu_start;
+  result.cpu_s = ProcessCpuSeconds() - cpu_start;
 
   nlohmann::json json;
   json["version"] = DPSLAM_VERSION;

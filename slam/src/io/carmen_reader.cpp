@@ -85,12 +85,11 @@ struct StreamClock {
   std::optional<double> last_s;
 };
 
-class CarmenReader final : public LogReader {
+class CarmenReader final : public LineLogReader {
  public:
   CarmenReader(std::filesystem::path path, const LogReadOptions& options)
-      : path_(std::move(path)),
+      : LineLogReader(std::move(path), LogFormat::kCarmen),
         ignore_timestamps_(options.ignore_timestamps),
-        line_(path_),
         laser_pose_mounting_(ProbeLaserPoseMounting(path_)) {}
 
   std::optional<LogRecord> Next() override {
@@ -110,11 +109,6 @@ class CarmenReader final : public LogReader {
     }
     return std::nullopt;
   }
-
-  const LogReadStats& stats() const override { return stats_; }
-  LogFormat format() const override { return LogFormat::kCarmen; }
-  const std::filesystem::path& path() const override { return path_; }
-  int line_number() const override { return line_.line_number(); }
 
  private:
   // Checks a fixed-size message: `fields` names every field after the keyword.
@@ -379,11 +373,8 @@ class CarmenReader final : public LogReader {
     return scan;
   }
 
-  std::filesystem::path path_;
   bool ignore_timestamps_;
-  MessageLines line_;
   std::optional<Pose2> laser_pose_mounting_;
-  LogReadStats stats_;
   double front_laser_max_range_m_ = kDefaultFlaserMaxRange_m;
   // The mounting the PARAMs state (forward, side and angular offset) and whether any was read.
   Pose2 param_mounting_;

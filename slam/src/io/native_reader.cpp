@@ -13,9 +13,10 @@
 namespace dpslam::detail {
 namespace {
 
-class NativeReader final : public LogReader {
+class NativeReader final : public LineLogReader {
  public:
-  explicit NativeReader(std::filesystem::path path) : path_(std::move(path)), line_(path_) {}
+  explicit NativeReader(std::filesystem::path path)
+      : LineLogReader(std::move(path), LogFormat::kNative) {}
 
   std::optional<LogRecord> Next() override {
     while (line_.Next(stats_)) {
@@ -33,11 +34,6 @@ class NativeReader final : public LogReader {
     }
     return std::nullopt;
   }
-
-  const LogReadStats& stats() const override { return stats_; }
-  LogFormat format() const override { return LogFormat::kNative; }
-  const std::filesystem::path& path() const override { return path_; }
-  int line_number() const override { return line_.line_number(); }
 
  private:
   LogRecord ParseOdometry() {
@@ -77,9 +73,6 @@ class NativeReader final : public LogReader {
     return scan;
   }
 
-  std::filesystem::path path_;
-  MessageLines line_;
-  LogReadStats stats_;
   std::optional<Pose2> odometry_;
 };
 
