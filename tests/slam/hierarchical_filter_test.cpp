@@ -161,7 +161,9 @@ TEST_P(HierarchyEquivalence, AncestryMapMatchesMapCopiesAtEveryLevel) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Levels, HierarchyEquivalence, ::testing::Values(2u, 3u),
-                         [](const auto& level_info) { return std::to_string(level_info.param) + "levels"; });
+                         [](const auto& level_info) {
+                           return std::to_string(level_info.param) + "levels";
+                         });
 
 // A backend that records the order of map reads and writes within each step the test starts:
 // it fails when a read follows a write of the same step, i.e. when a scan of a segment would

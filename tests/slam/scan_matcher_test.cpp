@@ -320,7 +320,8 @@ TEST(ScanMatchedProposalsTest, TheFilterFollowsTheScansThroughAFalseOdometryJump
     without_sum += without;
     with_sum += with;
   }
-  EXPECT_LT(with_sum / kSeeds, 0.03) << "with scan-matched proposals the estimate follows the scans";
+  EXPECT_LT(with_sum / kSeeds, 0.03)
+      << "with scan-matched proposals the estimate follows the scans";
   EXPECT_GT(without_sum / kSeeds, 0.08) << "without them the jump goes into the estimate";
 }
 
