@@ -30,7 +30,7 @@
 #include "dpslam/filter/motion_model.hpp"
 #include "dpslam/filter/parallel.hpp"
 #include "dpslam/filter/penetration_model.hpp"
-#include "dpslam/filter/scan_matcher.hpp"
+#include "dpslam/filter/scan_level.hpp"
 #include "dpslam/filter/slam_options.hpp"
 #include "dpslam/occupancy_image.hpp"
 #include "dpslam/pose.hpp"
@@ -83,11 +83,9 @@ class BasicFlatFilter {
   FilterEngine<Backend> engine_;
   ScanGate gate_;
   ScanPoseBook book_;
-  CullingPlan plan_;  // for scans of plan_beams_ beams
-  std::size_t plan_beams_ = 0;
+  ScanLevelStep scan_level_;
   std::vector<IterationStats> stats_;
   std::optional<MotionLearner> learner_;  // from the first scan on
-  ScanMatchTracker scan_matches_;          // used when motion.scan_match_share > 0
   std::function<void(const std::string&)> logger_;
 };
 
@@ -122,36 +120,17 @@ std::optional<IterationStats> BasicFlatFilter<Backend>::ProcessScan(const LaserS
   stats.scan_index = scan_index;
   const StepObservation observation{
       {ObservedScan{PrepareBeams(scan, options_.laser), LaserMounting(scan, options_.laser), {}}}};
-  std::optional<Pose2> scan_motion;
-  if (options_.motion.scan_match_share > 0.0) {
-    const Pose2 odometry_motion =
-        gate_.started() ? Between(gate_.last_processed_odometry(), odometry) : Pose2{};
-    scan_motion = scan_matches_.Track(observation.scans[0].beams,
-                                      observation.scans[0].robot_T_laser, options_.laser,
-                                      odometry_motion);
-  }
+  scan_level_.Match(observation.scans[0], options_,
+                    gate_.started() ? Between(gate_.last_processed_odometry(), odometry)
+                                    : Pose2{});
   if (!gate_.started()) {
     options_.laser.sigma_m = ResolveLaserSigma(options_.laser, scan.kind).sigma_m;
     engine_.SetModel(BeamModel(options_.laser));
     learner_.emplace(options_, scan.kind);
     engine_.Start(odometry, observation, stats);
   } else {
-    const double cpm = options_.laser.cells_per_m;
-    const OdometryIncrement increment =
-        ComputeOdometryIncrement(gate_.last_processed_odometry(), odometry, cpm);
-    const MotionDistribution motion = ComputeMotionDistribution(learner_->model(), increment);
-    const std::size_t beams = observation.scans[0].beams.size();
-    if (plan_.passes.empty() || plan_beams_ != beams) {
-      plan_ = CullingPlan::Interleaved(beams, options_.filter.culling_passes,
-                                       options_.filter.cheap_score_first);
-      plan_beams_ = beams;
-    }
-    const auto scan_matched = ScanMatchedComponent(options_.motion, motion, scan_motion, cpm);
-    engine_.Step(observation, plan_, MotionSampler{motion, cpm, scan_matched},
-                 MotionSampler{RecoveryDistribution(motion), cpm, std::nullopt}, stats);
-    stats.scan_matched = scan_matched.has_value();
-    learner_->AddStep(increment);
-    if (learner_->Due()) learner_->Learn(engine_.BestPath());
+    scan_level_.Step(engine_, options_, *learner_, gate_.last_processed_odometry(), odometry,
+                     observation, stats);
   }
   gate_.MarkProcessed(scan);
   gate_.MarkSeen(scan);

@@ -34,7 +34,7 @@
 #include "dpslam/filter/motion_learner.hpp"
 #include "dpslam/filter/motion_model.hpp"
 #include "dpslam/filter/penetration_model.hpp"
-#include "dpslam/filter/scan_matcher.hpp"
+#include "dpslam/filter/scan_level.hpp"
 #include "dpslam/filter/slam_options.hpp"
 #include "dpslam/occupancy_image.hpp"
 #include "dpslam/pose.hpp"
@@ -143,15 +143,11 @@ class BasicHierarchicalFilter {
   std::vector<Level> levels_;
   std::size_t processed_ = 0;               // processed scans so far
   std::vector<std::size_t> scan_index_of_;  // processed number -> index among the scans fed
-  CullingPlan scan_plan_;
-  std::size_t scan_plan_beams_ = 0;
+  // The scan level's step (one for the run: the scan-to-scan match runs across segments).
+  ScanLevelStep scan_level_;
   // The scan level's motion model: one for the run, learning across segments (each segment's
   // best path settles into its window when the segment closes).
   std::optional<MotionLearner> learner_;
-  // The scan-matched proposals (motion.scan_match_share > 0): the tracker, and the motion it
-  // found for the scan being processed.
-  ScanMatchTracker scan_matches_;
-  std::optional<Pose2> scan_motion_;
   bool finished_ = false;
 };
 
@@ -202,12 +198,8 @@ std::optional<IterationStats> BasicHierarchicalFilter<Backend>::ProcessScan(
   unit.scan_ids = {processed_};
   const Pose2 from = gate_.last_processed_odometry();
   const bool first = !gate_.started();
-  scan_motion_.reset();
-  if (options_.motion.scan_match_share > 0.0) {
-    const ObservedScan& observed = unit.observation.scans[0];
-    scan_motion_ = scan_matches_.Track(observed.beams, observed.robot_T_laser, options_.laser,
-                                       first ? Pose2{} : Between(from, odometry));
-  }
+  scan_level_.Match(unit.observation.scans[0], options_,
+                    first ? Pose2{} : Between(from, odometry));
   if (first) {
     // Every engine is made after this (NewEngine), so all use the resolved sigma.
     options_.laser.sigma_m = ResolveLaserSigma(options_.laser, scan.kind).sigma_m;
@@ -234,22 +226,9 @@ void BasicHierarchicalFilter<Backend>::Receive(std::size_t level_index, Segment 
     level.engine = NewEngine(level_index, 0);
     level.engine->Start(unit.end_pose, unit.observation, stats);
   } else if (level_index == 0) {
-    // The scan level: the motion model over the odometry increment (FlatFilter's step).
-    const double cpm = options_.laser.cells_per_m;
-    const OdometryIncrement increment = ComputeOdometryIncrement(*odometry_from, unit.end_pose, cpm);
-    const MotionDistribution motion = ComputeMotionDistribution(learner_->model(), increment);
-    const std::size_t beams = unit.observation.scans[0].beams.size();
-    if (scan_plan_.passes.empty() || scan_plan_beams_ != beams) {
-      scan_plan_ = CullingPlan::Interleaved(beams, options_.filter.culling_passes,
-                                            options_.filter.cheap_score_first);
-      scan_plan_beams_ = beams;
-    }
-    const auto scan_matched = ScanMatchedComponent(options_.motion, motion, scan_motion_, cpm);
-    level.engine->Step(unit.observation, scan_plan_, MotionSampler{motion, cpm, scan_matched},
-                       MotionSampler{RecoveryDistribution(motion), cpm, std::nullopt}, stats);
-    stats.scan_matched = scan_matched.has_value();
-    learner_->AddStep(increment);
-    if (learner_->Due()) learner_->Learn(level.engine->BestPath());
+    // The scan level: FlatFilter's step.
+    scan_level_.Step(*level.engine, options_, *learner_, *odometry_from, unit.end_pose,
+                     unit.observation, stats);
   } else {
     // A level of the hierarchy: drift proposals, one culling pass per scan.
     std::vector<std::size_t> beams_per_scan;
