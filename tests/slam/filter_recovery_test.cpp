@@ -37,11 +37,13 @@ TEST(CollapseDetectorTest, ZeroDropNeverFires) {
   EXPECT_FALSE(detector.Collapsed(-1e9));
 }
 
-// Final position error of the library filter (filter seed `seed`) on the synthetic log with a
-// false odometry jump of 0.2 m sideways and 0.15 rad at scan 15.
+// Final position error of the library filter (filter seed `seed`) on the 45 scans of the
+// synthetic log with a false odometry jump of 0.2 m sideways and 0.15 rad at scan 15. The same
+// length under the sanitizers: without recovery the error keeps growing after the jump, and
+// the bounds below are for scan 45 (at 30 scans the mean without recovery is 0.09 m).
 double FinalErrorAfterJump(bool recovery, std::uint64_t seed, std::size_t* recoveries) {
   testing::SyntheticLogOptions log_options;
-  log_options.scans = testing::kSanitizerBuild ? 30 : 45;
+  log_options.scans = 45;
   const auto log = testing::MakeSyntheticLog(log_options);
   const std::vector<LaserScan> scans =
       testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15});
