@@ -66,9 +66,9 @@ double FinalErrorAfterJump(bool recovery, std::uint64_t seed, std::size_t* recov
   return std::hypot(estimate.x - truth.x, estimate.y - truth.y);
 }
 
-// Over four filter seeds: how far one run ends from the truth depends on its draws (a seed's
-// error without recovery ranges over 0.10-0.21 m), so the claim is about the mean, and each seed
-// must end nearer with recovery than without.
+// Over four filter seeds: how far one run ends from the truth depends on its draws (at seeds
+// 1-4 the error with recovery ranges over 0.025-0.074 m, without over 0.15-0.20 m), so the claim
+// is about the mean, and each seed must end nearer with recovery than without.
 TEST(FilterRecoveryTest, FollowsAFalseOdometryJumpOnlyWithRecovery) {
   constexpr int kSeeds = 4;
   double without_sum = 0.0, with_sum = 0.0;

@@ -305,8 +305,9 @@ double ErrorGrowthOverAFalseJump(double scan_match_share, std::uint64_t seed,
   return errors[16] - errors[14];
 }
 
-// Over four filter seeds (one seed's growth without the proposals ranges over 0.14-0.17 m):
-// the means, and each seed grows less with them than without.
+// Over four filter seeds (at seeds 1-4 the growth without the proposals ranges over
+// 0.09-0.22 m, with them over -0.009-0.025 m): the means, and each seed grows less with them
+// than without.
 TEST(ScanMatchedProposalsTest, TheFilterFollowsTheScansThroughAFalseOdometryJump) {
   constexpr int kSeeds = 4;
   double without_sum = 0.0, with_sum = 0.0;
