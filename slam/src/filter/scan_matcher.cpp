@@ -80,13 +80,6 @@ LikelihoodField::LikelihoodField(const std::vector<Point2>& all_reference) {
   }
 }
 
-double LikelihoodField::LogLikelihood(double x_m, double y_m) const {
-  const double fx = std::floor((x_m - origin_x_) / kResolution_m);
-  const double fy = std::floor((y_m - origin_y_) / kResolution_m);
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)) return kFloor;
-  return cells_[static_cast<std::size_t>(fy) * width_ + static_cast<std::size_t>(fx)];
-}
-
 namespace {
 
 struct Candidate {
@@ -110,28 +103,36 @@ struct SearchGrid {
 constexpr double kPriorWeight = 0.1;
 
 // The best pose of `grid` by mean log-likelihood minus the prior toward `guess`,
-// kPriorWeight 0.5 ((dx / prior_xy)^2 + (dy / prior_xy)^2 + (dtheta / prior_theta)^2).
+// kPriorWeight 0.5 ((dx / prior_xy)^2 + (dy / prior_xy)^2 + (dtheta / prior_theta)^2): the
+// first of the best in the order heading, y, x. The headings are searched on `executor`'s
+// threads, each for its own best, and the bests compared in heading order, so the result does
+// not depend on the thread count.
 Candidate Search(const LikelihoodField& field, const std::vector<Point2>& current,
-                 const SearchGrid& grid, const Pose2& guess, double prior_xy, double prior_theta) {
+                 const SearchGrid& grid, const Pose2& guess, double prior_xy, double prior_theta,
+                 const ParallelExecutor* executor) {
   const int nxy = static_cast<int>(std::round(grid.half_xy / grid.step_xy));
   const int nth = static_cast<int>(std::round(grid.half_theta / grid.step_theta));
   const double inv_points = 1.0 / static_cast<double>(current.size());
-  std::vector<Point2> rotated(current.size());
-  Candidate best;
-  for (int k = -nth; k <= nth; ++k) {
+  auto search_heading = [&](int k) {
     const double theta = grid.centre.theta + k * grid.step_theta;
     const double c = std::cos(theta);
     const double s = std::sin(theta);
+    std::vector<Point2> rotated(current.size());
     for (std::size_t i = 0; i < current.size(); ++i) {
       rotated[i] = {c * current[i].x - s * current[i].y, s * current[i].x + c * current[i].y};
     }
+    std::vector<std::ptrdiff_t> rows(current.size());  // each point's row at this y
     const double dtheta = AngleDifference(theta, guess.theta) / prior_theta;
+    Candidate best;
     for (int iy = -nxy; iy <= nxy; ++iy) {
       const double y = grid.centre.y + iy * grid.step_xy;
+      for (std::size_t i = 0; i < rotated.size(); ++i) rows[i] = field.RowStart(y + rotated[i].y);
       for (int ix = -nxy; ix <= nxy; ++ix) {
         const double x = grid.centre.x + ix * grid.step_xy;
         double sum = 0.0;
-        for (const Point2& p : rotated) sum += field.LogLikelihood(x + p.x, y + p.y);
+        for (std::size_t i = 0; i < rotated.size(); ++i) {
+          sum += rows[i] < 0 ? LikelihoodField::kFloor : field.AtRow(rows[i], x + rotated[i].x);
+        }
         const double mean = sum * inv_points;
         const double dx = (x - guess.x) / prior_xy;
         const double dy = (y - guess.y) / prior_xy;
@@ -139,6 +140,19 @@ Candidate Search(const LikelihoodField& field, const std::vector<Point2>& curren
         if (score > best.score) best = {{x, y, WrapAngle(theta)}, mean, score};
       }
     }
+    return best;
+  };
+  const auto headings = static_cast<std::size_t>(2 * nth + 1);
+  std::vector<Candidate> by_heading(headings);
+  auto body = [&](std::size_t h) { by_heading[h] = search_heading(static_cast<int>(h) - nth); };
+  if (executor != nullptr) {
+    executor->For(headings, body);
+  } else {
+    for (std::size_t h = 0; h < headings; ++h) body(h);
+  }
+  Candidate best;
+  for (const Candidate& candidate : by_heading) {
+    if (candidate.score > best.score) best = candidate;
   }
   return best;
 }
@@ -238,7 +252,7 @@ double SupportShare(const LikelihoodField& field, const std::vector<Point2>& cur
 
 std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
                                     const std::vector<Point2>& all_current, const Pose2& guess,
-                                    double max_range_m) {
+                                    double max_range_m, const ParallelExecutor* executor) {
   // Window: 0.15 m and 0.1 rad, plus half the odometry's travel and turn (capped), so that a
   // wheel that spun or slipped by half the step is still inside.
   const double travel = std::hypot(guess.x, guess.y);
@@ -257,15 +271,15 @@ std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
   constexpr double kCoarseTheta = 0.01;
   const Candidate coarse =
       Search(reference, current, {guess, half_xy, half_theta, kCoarseXy, kCoarseTheta}, guess,
-             half_xy, half_theta);
+             half_xy, half_theta, executor);
   const Candidate fine =
       Search(reference, current,
              {coarse.pose, kCoarseXy, kCoarseTheta, kCoarseXy / 5.0, kCoarseTheta / 5.0}, guess,
-             half_xy, half_theta);
+             half_xy, half_theta, executor);
   const Candidate finest = Search(
       reference, current,
       {fine.pose, kCoarseXy / 5.0, kCoarseTheta / 5.0, kCoarseXy / 25.0, kCoarseTheta / 25.0},
-      guess, half_xy, half_theta);
+      guess, half_xy, half_theta, executor);
   const Candidate& best =
       finest.score >= fine.score ? finest : (fine.score >= coarse.score ? fine : coarse);
   if (best.mean_log_likelihood < -2.0) return std::nullopt;
@@ -277,11 +291,12 @@ std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
 std::optional<Pose2> ScanMatchTracker::Track(const std::vector<Beam>& beams,
                                              const Pose2& robot_T_laser,
                                              const LaserModelOptions& laser,
-                                             const Pose2& odometry_motion) {
+                                             const Pose2& odometry_motion,
+                                             const ParallelExecutor* executor) {
   std::vector<Point2> current = ReturnPoints(beams, robot_T_laser, laser.cells_per_m);
   std::optional<ScanMatch> match;
   if (reference_ && reference_returns_ >= kMinScanMatchReturns) {
-    match = MatchScans(*reference_, current, odometry_motion, laser.max_range_m);
+    match = MatchScans(*reference_, current, odometry_motion, laser.max_range_m, executor);
   }
   reference_.emplace(current);
   reference_returns_ = current.size();

@@ -122,7 +122,8 @@ std::optional<IterationStats> BasicFlatFilter<Backend>::ProcessScan(const LaserS
       {ObservedScan{PrepareBeams(scan, options_.laser), LaserMounting(scan, options_.laser), {}}}};
   scan_level_.Match(observation.scans[0], options_,
                     gate_.started() ? Between(gate_.last_processed_odometry(), odometry)
-                                    : Pose2{});
+                                    : Pose2{},
+                    executor_);
   if (!gate_.started()) {
     options_.laser.sigma_m = ResolveLaserSigma(options_.laser, scan.kind).sigma_m;
     engine_.SetModel(BeamModel(options_.laser));

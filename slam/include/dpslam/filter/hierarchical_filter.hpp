@@ -199,7 +199,7 @@ std::optional<IterationStats> BasicHierarchicalFilter<Backend>::ProcessScan(
   const Pose2 from = gate_.last_processed_odometry();
   const bool first = !gate_.started();
   scan_level_.Match(unit.observation.scans[0], options_,
-                    first ? Pose2{} : Between(from, odometry));
+                    first ? Pose2{} : Between(from, odometry), executor_);
   if (first) {
     // Every engine is made after this (NewEngine), so all use the resolved sigma.
     options_.laser.sigma_m = ResolveLaserSigma(options_.laser, scan.kind).sigma_m;

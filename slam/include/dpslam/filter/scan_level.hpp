@@ -21,12 +21,14 @@ class ScanLevelStep {
  public:
   // Call for every processed scan, the first included, before Step: matches `scan` against
   // the last processed scan when motion.scan_match_share > 0. `odometry_motion` is the
-  // odometry's motion since the last processed scan (the identity for the first).
-  void Match(const ObservedScan& scan, const SlamOptions& options, const Pose2& odometry_motion) {
+  // odometry's motion since the last processed scan (the identity for the first). The match
+  // runs on `executor`'s threads (the same result whatever their number).
+  void Match(const ObservedScan& scan, const SlamOptions& options, const Pose2& odometry_motion,
+             const ParallelExecutor& executor) {
     scan_motion_.reset();
     if (options.motion.scan_match_share > 0.0) {
       scan_motion_ = tracker_.Track(scan.beams, scan.robot_T_laser, options.laser,
-                                    odometry_motion);
+                                    odometry_motion, &executor);
     }
   }
 

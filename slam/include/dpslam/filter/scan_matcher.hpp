@@ -15,10 +15,12 @@
 // motion the odometry's stays: the match is fused with the odometry by the curvature of its
 // score (along a featureless corridor it keeps the odometry's travel).
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <vector>
 
+#include "dpslam/filter/parallel.hpp"
 #include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/pose.hpp"
 
@@ -46,9 +48,38 @@ class LikelihoodField {
 
   // `reference`: the returns in beam order (ReturnPoints).
   explicit LikelihoodField(const std::vector<Point2>& reference);
-  double LogLikelihood(double x_m, double y_m) const;
+  double LogLikelihood(double x_m, double y_m) const {
+    const std::ptrdiff_t row = RowStart(y_m);
+    return row < 0 ? kFloor : AtRow(row, x_m);
+  }
+  // LogLikelihood split in two for points that share a y (the search's inner loop): the start
+  // of y's row in the field, -1 outside it; then the value at x in that row. The same cells,
+  // so the same values, as LogLikelihood.
+  std::ptrdiff_t RowStart(double y_m) const {
+    const double fy = FloorCells(y_m - origin_y_);
+    if (!(fy >= 0.0 && fy < height_)) return -1;
+    return static_cast<std::ptrdiff_t>(fy) * width_;
+  }
+  double AtRow(std::ptrdiff_t row_start, double x_m) const {
+    const double fx = FloorCells(x_m - origin_x_);
+    if (!(fx >= 0.0 && fx < width_)) return kFloor;
+    return cells_[static_cast<std::size_t>(row_start) + static_cast<std::size_t>(fx)];
+  }
 
  private:
+  // floor(offset_m / kResolution_m), exactly, without the division where it can: the product
+  // with the reciprocal is within a few units in the last place of the quotient (1e-12 cells
+  // for any field up to 2000 cells wide), so the two have the same floor unless the product
+  // lies within 1e-9 of a whole number, where the division decides. NaN stays NaN.
+  static double FloorCells(double offset_m) {
+    const double q = offset_m * kCellsPerM;
+    const double f = std::floor(q);
+    const double frac = q - f;
+    if (frac > 1e-9 && frac < 1.0 - 1e-9) return f;
+    return std::floor(offset_m / kResolution_m);
+  }
+  static constexpr double kCellsPerM = 1.0 / kResolution_m;
+
   double origin_x_ = 0.0;
   double origin_y_ = 0.0;
   int width_ = 0;
@@ -73,9 +104,11 @@ struct ScanMatch {
 // than 2 sigma from the reference (mean log-likelihood < -2), or when fewer than a quarter of
 // them fit clearly better at the match than at `guess` although the two differ (by 3 cm or
 // 0.01 rad): a move away from the odometry on the word of a few returns (a walking person).
+// The search runs on `executor`'s threads when one is given; the result is the same.
 std::optional<ScanMatch> MatchScans(const LikelihoodField& reference,
                                     const std::vector<Point2>& current, const Pose2& guess,
-                                    double max_range_m);
+                                    double max_range_m,
+                                    const ParallelExecutor* executor = nullptr);
 
 inline constexpr std::size_t kMinScanMatchReturns = 20;
 
@@ -86,9 +119,11 @@ class ScanMatchTracker {
   // The motion from the last processed scan to this one (robot frames) as the scans see it:
   // the scan's beams and mounting, and the odometry's `odometry_motion` between the two;
   // nullopt for the first scan and when the match fails (MatchScans, with the laser's
-  // max_range_m). This scan becomes the reference for the next call.
+  // max_range_m, searching on `executor` if given). This scan becomes the reference for the
+  // next call.
   std::optional<Pose2> Track(const std::vector<Beam>& beams, const Pose2& robot_T_laser,
-                             const LaserModelOptions& laser, const Pose2& odometry_motion);
+                             const LaserModelOptions& laser, const Pose2& odometry_motion,
+                             const ParallelExecutor* executor = nullptr);
 
  private:
   std::optional<LikelihoodField> reference_;
