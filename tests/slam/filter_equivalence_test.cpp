@@ -60,12 +60,19 @@ TEST(SyntheticEquivalenceModels, ExitScoringAndOutlierMixtureMatchTheReference) 
   EXPECT_GT(max_kept, 1u);
 }
 
+// The synthetic log of `scans` scans whose odometry jumps at scan 15 by 0.2 m sideways and
+// 0.15 rad, a false jump the scans do not make (the two tests below).
+std::vector<LaserScan> LogWithFalseJump(std::size_t scans) {
+  testing::SyntheticLogOptions log_options;
+  log_options.scans = scans;
+  return testing::WithOdometryJump(testing::MakeSyntheticLog(log_options).scans, 15,
+                                   Pose2{0.0, 0.2, 0.15});
+}
+
 // Recovery (FilterOptions::recovery_drop) goes through the same shared steps in both filters:
 // the collapse is seen at the same iteration and the wide proposals are scored alike.
 TEST(SyntheticEquivalenceModels, RecoveryAfterABumpMatchesTheReference) {
-  testing::SyntheticLogOptions log_options;
-  log_options.scans = testing::kSanitizerBuild ? 20 : 40;
-  const auto log = testing::MakeSyntheticLog(log_options);
+  const auto scans = LogWithFalseJump(testing::kSanitizerBuild ? 20 : 40);
   SlamOptions options = EquivalenceOptions(5, 50, 7);
   options.motion = testing::TightMotionModel();
   options.filter.recovery_drop = 50.0;
@@ -74,23 +81,21 @@ TEST(SyntheticEquivalenceModels, RecoveryAfterABumpMatchesTheReference) {
   // Without the scan-matched proposals, which follow this jump before the match collapses.
   options.motion.scan_match_share = 0.0;
   std::size_t recoveries = 0;
-  RunEquivalence(testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15}), options, nullptr, &recoveries);
+  RunEquivalence(scans, options, nullptr, &recoveries);
   EXPECT_GE(recoveries, 1u);
 }
 
 // The scan-matched proposals (MotionModelOptions::scan_match_share, on by default) follow the
 // same false jump in both filters alike: the mixture's draws and their importance factors.
 TEST(SyntheticEquivalenceModels, ScanMatchedProposalsAfterAJumpMatchTheReference) {
-  testing::SyntheticLogOptions log_options;
-  log_options.scans = testing::kSanitizerBuild ? 18 : 30;
-  const auto log = testing::MakeSyntheticLog(log_options);
+  const auto scans = LogWithFalseJump(testing::kSanitizerBuild ? 18 : 30);
   SlamOptions options = EquivalenceOptions(5, 50, 8);
   options.motion = testing::TightMotionModel();
   ASSERT_GT(options.motion.scan_match_share, 0.0);
-  RunEquivalence(testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15}), options);
+  RunEquivalence(scans, options);
   FlatFilter filter(options);
   std::size_t matched = 0;
-  for (const LaserScan& scan : testing::WithOdometryJump(log.scans, 15, Pose2{0.0, 0.2, 0.15})) {
+  for (const LaserScan& scan : scans) {
     if (const auto stats = filter.ProcessScan(scan); stats && stats->scan_matched) ++matched;
   }
   EXPECT_GE(matched, 1u);
