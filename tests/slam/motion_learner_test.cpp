@@ -121,6 +121,24 @@ TEST(MotionLearnerTest, NoDeviationFallsBelowItsFloor) {
   EXPECT_NEAR(learner.model().sigma_d_d, 0.25 * start.sigma_d_d, 1e-6);
 }
 
+// min_rate_share limits the deviations that grow with the travel and the turn, min_sigma_share
+// the floors: on the noise-free robot each goes as tight as its own limit lets it.
+TEST(MotionLearnerTest, RateDeviationsAndFloorsHaveTheirOwnLimits) {
+  const BiasedRobot robot = MakeBiasedRobot(600, 1.0, 1.0, 0.0, 5);
+  SlamOptions options = LearningOptions();
+  options.motion.learn.min_rate_share = 0.05;
+  MotionLearner learner(options, LaserMessageKind::kFlaser);
+  const MotionModelOptions start = learner.model();
+  FeedAsFlatFilter(learner, robot);
+  const MotionModelOptions& m = learner.model();
+  EXPECT_NEAR(m.sigma_d_d, 0.05 * start.sigma_d_d, 1e-6);
+  EXPECT_LT(m.sigma_d_d, 0.25 * start.sigma_d_d);
+  EXPECT_GE(m.sigma_t_t, 0.05 * start.sigma_t_t);
+  EXPECT_NEAR(m.min_sigma_t_rad, 0.25 * start.min_sigma_t_rad, 1e-6);
+  EXPECT_NEAR(m.min_sigma_d_cells, 0.25 * start.min_sigma_d_cells, 1e-6);
+  EXPECT_NEAR(m.min_sigma_c_cells, 0.25 * start.min_sigma_c_cells, 1e-6);
+}
+
 TEST(MotionLearnerTest, MeansStayWithinTheirBounds) {
   const BiasedRobot robot = MakeBiasedRobot(600, 1.6, 0.5, 0.02, 9);
   MotionLearner learner(LearningOptions(), LaserMessageKind::kFlaser);

@@ -70,13 +70,14 @@ TEST(SlamConfigTest, MotionPriorAndLearning) {
             MotionPrior::kByLogFormat);
   const SlamOptions learn = ParseSlamConfigYaml(
       "motion:\n  prior: unbiased\n  learn: {enabled: false, every: 7, window: 50, "
-      "min_sigma_share: 0.5}\n",
+      "min_sigma_share: 0.5, min_rate_share: 0.1}\n",
       "t.yaml");
   EXPECT_EQ(learn.motion.prior, MotionPrior::kUnbiased);
   EXPECT_EQ(learn.motion.learn.enabled, LearnMode::kOff);
   EXPECT_EQ(learn.motion.learn.every, 7u);
   EXPECT_EQ(learn.motion.learn.window, 50u);
   EXPECT_EQ(learn.motion.learn.min_sigma_share, 0.5);
+  EXPECT_EQ(learn.motion.learn.min_rate_share, 0.1);
   const auto json = SlamOptionsToJson(learn);
   EXPECT_EQ(json["motion"]["prior"], "unbiased");
   EXPECT_EQ(json["motion"]["learn"]["enabled"], "false");
@@ -112,6 +113,7 @@ TEST(SlamConfigTest, RejectsBadMotionLearning) {
   ExpectError("motion:\n  learn: {every: 0}\n", 2, "motion.learn.every");
   ExpectError("motion:\n  learn:\n    window: 50\n    min_sigma_share: 1.5\n", 4,
               "motion.learn.min_sigma_share");
+  ExpectError("motion:\n  learn:\n    min_rate_share: -0.1\n", 3, "motion.learn.min_rate_share");
   ExpectError("motion:\n  learn:\n    inflate: .inf\n", 3, "motion.learn.inflate");
   ExpectError("motion:\n  learn:\n    every: 2.5\n", 3, "motion.learn.every");
   try {

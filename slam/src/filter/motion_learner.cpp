@@ -189,7 +189,9 @@ void MotionLearner::Learn(const std::vector<Pose2>& best_path) {
     double MotionModelOptions::*sigma = MotionModelDeviations()[k];
     const double blended = (w * (model_.*sigma) + n * (deviations.*sigma)) / (w + n);
     const double start = start_.model.*sigma;
-    const double floor = learn_.min_sigma_share * start;
+    const double share = kDeviationRegressors[k] == Regressor::kNone ? learn_.min_sigma_share
+                                                                       : learn_.min_rate_share;
+    const double floor = share * start;
     const double ceiling = start > 0.0 ? learn_.max_sigma_factor * start : blended;
     next.*sigma = std::clamp(blended, floor, std::max(floor, ceiling));
   }

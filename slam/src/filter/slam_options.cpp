@@ -96,6 +96,7 @@ void MotionLearnOptions::Validate() const {
   RequireIn(inflate, "motion.learn.inflate", 0.0, 100.0, true);
   RequireIn(max_mean_change, "motion.learn.max_mean_change", 0.0, 1000.0);
   RequireIn(min_sigma_share, "motion.learn.min_sigma_share", 0.0, 1.0, true);
+  RequireIn(min_rate_share, "motion.learn.min_rate_share", 0.0, 1.0, true);
   RequireIn(max_sigma_factor, "motion.learn.max_sigma_factor", 1.0, 1000.0);
   RequireIn(min_turn_rad, "motion.learn.min_turn_rad", 0.0, 1e6);
   RequireIn(min_travel_m, "motion.learn.min_travel_m", 0.0, 1e6);

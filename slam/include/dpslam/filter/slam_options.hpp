@@ -136,6 +136,10 @@ struct MotionLearnOptions {
   // and turn to turn, in metres per radian for turn to distance, radians per metre the other way.
   double max_mean_change = 0.2;
   double min_sigma_share = 0.25;  // every deviation and floor >= this x the starting model's
+  // ... except the deviations that grow with the travel and the turn (sigma_*_d, sigma_*_t):
+  // >= this x the starting model's. On long steps those terms are what the data fix; on short
+  // steps the floors are (BENCHMARKS.md, "Large steps on semi-real ACES").
+  double min_rate_share = 0.25;
   double max_sigma_factor = 4.0;  // ... and <= this x the starting model's (where it is > 0)
   // Excitation: the terms in the odometry turn (mean_*_t, sigma_*_t) are fitted only when the
   // window's running sum of odometry turns spans at least min_turn_rad, the terms in the
