@@ -16,8 +16,9 @@
 // pulls a term toward 0, so a window without turns leaves the turn terms where they were. Then
 // every mean is bounded to within learn.max_mean_change of the starting model's (per metre of
 // travel or per radian of turn, whichever the term maps), and every deviation is kept between
-// learn.min_sigma_share and learn.max_sigma_factor times the starting model's, so that the model
-// can neither collapse nor run away. The outlier mixture is not learned.
+// learn.min_sigma_share (the floors; learn.min_rate_share the deviations that grow with travel
+// and turn) and learn.max_sigma_factor times the starting model's, so that the model can
+// neither collapse nor run away. The outlier mixture is not learned.
 //
 // Which model a run starts from (MotionModelOptions::prior): the Duke ATRV Jr's for DP-SLAM
 // native logs (the robot those logs come from) and unbiased for every other log, unless the

@@ -41,7 +41,8 @@ class OptionError : public std::invalid_argument {
 //   scan_match_share [0, 1]; scan_match_sigma_cells [0, 1000]; scan_match_sigma_rad [0, 2 pi];
 //   scan_match_gate_sigmas [0, 1000].
 //   motion.learn: every [1, 1e6]; window [3, 1e6]; prior_weight [0, 1e9]; inflate (0, 100];
-//   max_mean_change [0, 1000]; min_sigma_share (0, 1]; max_sigma_factor [1, 1000];
+//   max_mean_change [0, 1000]; min_sigma_share (0, 1]; min_rate_share (0, 1];
+//   max_sigma_factor [1, 1000];
 //   min_turn_rad [0, 1e6]; min_travel_m [0, 1e6].
 //   filter: particles [1, 100000]; samples 0 or [particles, 1000000]; culling_passes [1, 1000];
 //   cull_threshold (0, 1e6]; threads [0, 1024]; gate_distance_m [0, 100]; gate_angle_rad
@@ -135,8 +136,8 @@ struct MotionLearnOptions {
   // Each mean stays within this of the starting model's: as a ratio for distance to distance
   // and turn to turn, in metres per radian for turn to distance, radians per metre the other way.
   double max_mean_change = 0.2;
-  double min_sigma_share = 0.25;  // every deviation and floor >= this x the starting model's
-  // ... except the deviations that grow with the travel and the turn (sigma_*_d, sigma_*_t):
+  double min_sigma_share = 0.25;  // every floor (min_sigma_*) >= this x the starting model's
+  // ... and every deviation that grows with the travel and the turn (sigma_*_d, sigma_*_t)
   // >= this x the starting model's. On long steps those terms are what the data fix; on short
   // steps the floors are (BENCHMARKS.md, "Large steps on semi-real ACES").
   double min_rate_share = 0.25;
