@@ -200,13 +200,24 @@ TEST(AncestryMapTest, ParticleViewAcrossTilesHolesAndRowChunksAgreesWithTheTree)
   for (int cx = 0; cx < 200; cx += 5) map.Observe(2, cx, 450, 1.0, false);  // particle 2 only
   map.BeginEpoch(leaves);
 
+  std::size_t seen_without_hits = 0;
   auto expect_same = [&](std::size_t p, const AncestryMap::ParticleView& view, int cx, int cy) {
     const CellStats* seen = view(cx, cy);
     const auto slow = map.SlowView(leaves[p], cx, cy);
     ASSERT_EQ(seen != nullptr, slow.has_value()) << "p " << p << " cell " << cx << "," << cy;
+    // The likelihood's lookup: the entry where it has hits, kSeenWithoutHits where it has none.
+    const CellStats* stop = map.StopViewOf(p)(cx, cy);
     if (seen != nullptr) {
       EXPECT_EQ(*seen, *slow) << "p " << p << " cell " << cx << "," << cy;
       EXPECT_EQ(map.View(p, cx, cy), seen);
+      if (slow->hits > 0.0) {
+        EXPECT_EQ(stop, seen) << "p " << p << " cell " << cx << "," << cy;
+      } else {
+        EXPECT_EQ(stop, &AncestryMap::kSeenWithoutHits) << "p " << p << " cell " << cx << "," << cy;
+        ++seen_without_hits;
+      }
+    } else {
+      EXPECT_EQ(stop, nullptr) << "p " << p << " cell " << cx << "," << cy;
     }
   };
   for (std::size_t p = 0; p < leaves.size(); ++p) {
@@ -223,6 +234,40 @@ TEST(AncestryMapTest, ParticleViewAcrossTilesHolesAndRowChunksAgreesWithTheTree)
     }
   }
   EXPECT_GT(map.CacheRows(), 21845u);  // the rows did span two chunks
+  EXPECT_GT(seen_without_hits, 1000u);    // both kinds of seen cell were checked
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+}
+
+// The row marks a particle's entry without hits; Observe keeps the mark true within the epoch:
+// a hit added to the particle's own entry, or to a new entry copied from an ancestor's free one,
+// clears it, and a miss leaves it.
+TEST(AncestryMapTest, TheStopViewsMarkOfACellSeenWithoutHitsFollowsObserve) {
+  AncestryMap map(2, 4.0);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 1, 1, 1.0, false);
+  map.Observe(0, 2, 1, 1.0, false);
+  std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root)};
+  map.BeginEpoch(leaves);
+  for (std::size_t p = 0; p < 2; ++p) {
+    EXPECT_EQ(map.StopViewOf(p)(1, 1), &AncestryMap::kSeenWithoutHits);
+    EXPECT_EQ(map.StopViewOf(p)(2, 1), &AncestryMap::kSeenWithoutHits);
+  }
+  map.Observe(0, 1, 1, 0.5, false);  // particle 0's own entry, still no hit
+  EXPECT_EQ(map.StopViewOf(0)(1, 1), &AncestryMap::kSeenWithoutHits);
+  map.Observe(0, 1, 1, 0.5, true);  // the same entry gets a hit
+  ASSERT_NE(map.StopViewOf(0)(1, 1), &AncestryMap::kSeenWithoutHits);
+  EXPECT_EQ(*map.StopViewOf(0)(1, 1), (CellStats{6.0, 1.0}));
+  map.Observe(1, 2, 1, 1.0, true);  // a new entry for particle 1, from the root's free one
+  ASSERT_NE(map.StopViewOf(1)(2, 1), nullptr);
+  EXPECT_EQ(*map.StopViewOf(1)(2, 1), (CellStats{6.0, 1.0}));
+  // The other particle still sees the root's entries, without hits.
+  EXPECT_EQ(map.StopViewOf(1)(1, 1), &AncestryMap::kSeenWithoutHits);
+  EXPECT_EQ(map.StopViewOf(0)(2, 1), &AncestryMap::kSeenWithoutHits);
+  map.BeginEpoch(leaves);  // rebuilt rows say the same
+  EXPECT_EQ(*map.StopViewOf(0)(1, 1), (CellStats{6.0, 1.0}));
+  EXPECT_EQ(*map.StopViewOf(1)(2, 1), (CellStats{6.0, 1.0}));
+  EXPECT_EQ(map.StopViewOf(1)(1, 1), &AncestryMap::kSeenWithoutHits);
   EXPECT_EQ(map.CheckInvariants(leaves), "");
 }
 

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
       return map.View(p, cx, cy);
     };
   });
-  auto view_of = [&](std::size_t p) { return map.ViewOf(p); };
+  auto view_of = [&](std::size_t p) { return map.StopViewOf(p); };
 
   // Floor: the best particle's map in one dense array.
   DenseGrid grid;

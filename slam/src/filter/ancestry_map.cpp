@@ -372,7 +372,7 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
     for (NodeId n : top_down_) scratch[n] = kUnset;
     const Entry* entries = Entries(cell);
     for (std::uint32_t j = 0; j < cell.size; ++j) {
-      scratch[entries[j].node] = static_cast<std::int32_t>(j);
+      scratch[entries[j].node] = RowValue(static_cast<std::int32_t>(j), entries[j].stats);
     }
     for (NodeId n : top_down_) {
       if (scratch[n] == kUnset) {
@@ -390,11 +390,12 @@ void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cel
   const Cell* existing = FindCell(cx, cy);  // the common case: no growth check
   Cell& cell = existing != nullptr ? *const_cast<Cell*>(existing) : CellAt(cx, cy);
   std::int32_t* row = const_cast<std::int32_t*>(Row(cell));
-  const std::int32_t index = row[particle];
+  const std::int32_t index = EntryIndex(row[particle]);
   const NodeId node = leaves_[particle];
   Entry* entries = Entries(cell);
   if (index >= 0 && entries[index].node == node) {
     AddObservation(entries[index].stats, chord_cells, hit);
+    row[particle] = RowValue(index, entries[index].stats);
     return;
   }
   CellStats stats =
@@ -403,7 +404,7 @@ void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cel
   const std::int32_t new_index =
       PushEntry(cell, Entry{stats, node, static_cast<std::int32_t>(nodes_[node].refs.size())});
   nodes_[node].refs.push_back(EntryRef{cx, cy, new_index});
-  row[particle] = new_index;
+  row[particle] = RowValue(new_index, stats);
   ++live_entries_;
 }
 

@@ -93,8 +93,18 @@ class AncestryMap {
   // View's answers for one particle, cell after cell along a ray: keeps the tile of the last
   // cell (a ray crosses runs of cells of one 64x64 tile), which takes two dependent loads off
   // each cell's lookup. One per thread and trace; valid until the next structure change.
-  class ParticleView;
+  template <bool kExactStats>
+  class ParticleLookup;
+  using ParticleView = ParticleLookup<true>;
   ParticleView ViewOf(std::size_t particle) const;
+  // The lookup the likelihood uses: like ViewOf, except that a cell the particle sees with no
+  // hits reads as kSeenWithoutHits, whose stop probability is the same (0), without loading the
+  // entry (the cache row marks such cells). Most cells a beam crosses are seen free, and the
+  // entry is the last and least cached load of a lookup (BENCHMARKS.md, "A row marks the cells
+  // seen without hits").
+  using ParticleStopView = ParticleLookup<false>;
+  ParticleStopView StopViewOf(std::size_t particle) const;
+  static constexpr CellStats kSeenWithoutHits{1.0, 0.0};
   // Adds one trace (chord in cells, hit or not) to particle p's own entry for the cell, creating
   // it from the visible statistics (or the prior) if the particle's node has none.
   void Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit);
@@ -160,6 +170,16 @@ class AncestryMap {
   };
 
   static constexpr std::uint32_t kBuilding = 0xFFFFFFFFu;  // row part of a tag being built
+  // A row's value for a particle: -1 when no ancestor has an entry in the cell, else the index
+  // of the entry it sees, with kNoHitsBit set when that entry has no hits (a cell holds far
+  // fewer than 2^30 entries: at most one per live node).
+  static constexpr std::int32_t kNoHitsBit = std::int32_t{1} << 30;
+  static constexpr std::int32_t RowValue(std::int32_t index, const CellStats& stats) {
+    return stats.hits <= 0.0 ? (index | kNoHitsBit) : index;
+  }
+  static constexpr std::int32_t EntryIndex(std::int32_t row_value) {
+    return row_value < 0 ? row_value : (row_value & ~kNoHitsBit);
+  }
   // A row's slot: its chunk in the high 16 bits, its place in the chunk in the low 16, so that
   // finding a row (Row, once per cell a beam crosses) takes shifts and no division.
   static constexpr int kSlotShift = 16;
@@ -266,9 +286,10 @@ inline const std::int32_t* AncestryMap::Row(const Cell& cell) const {
   return BuildRow(cell, tag);
 }
 
-class AncestryMap::ParticleView {
+template <bool kExactStats>
+class AncestryMap::ParticleLookup {
  public:
-  ParticleView(const AncestryMap& map, std::size_t particle) : map_(map), particle_(particle) {}
+  ParticleLookup(const AncestryMap& map, std::size_t particle) : map_(map), particle_(particle) {}
   const CellStats* operator()(int cx, int cy) const {
     const int tx = cx >> kTileShift;
     const int ty = cy >> kTileShift;
@@ -280,8 +301,10 @@ class AncestryMap::ParticleView {
     if (tile_ == nullptr) return nullptr;
     const Cell& cell = tile_->cells[CellInTile(cx, cy)];
     if (cell.size == 0) return nullptr;
-    const std::int32_t index = map_.Row(cell)[particle_];
-    return index < 0 ? nullptr : &map_.Entries(cell)[index].stats;
+    const std::int32_t value = map_.Row(cell)[particle_];
+    if (value < 0) return nullptr;
+    if (!kExactStats && (value & kNoHitsBit) != 0) return &kSeenWithoutHits;
+    return &map_.Entries(cell)[value & ~kNoHitsBit].stats;
   }
 
  private:
@@ -295,6 +318,10 @@ class AncestryMap::ParticleView {
 
 inline AncestryMap::ParticleView AncestryMap::ViewOf(std::size_t particle) const {
   return ParticleView(*this, particle);
+}
+
+inline AncestryMap::ParticleStopView AncestryMap::StopViewOf(std::size_t particle) const {
+  return ParticleStopView(*this, particle);
 }
 
 inline const CellStats* AncestryMap::View(std::size_t particle, int cx, int cy) const {

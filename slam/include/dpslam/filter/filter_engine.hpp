@@ -130,12 +130,13 @@ concept MapBackend = requires(B b, const B cb, typename B::NodeId h,
   { cb.CacheRows() } -> std::convertible_to<std::size_t>;
 };
 
-// A lookup (cx, cy) -> const CellStats* of what current particle p sees: the backend's own
-// ViewOf(p) when it has one (a faster path with the same answers), else View.
+// A lookup (cx, cy) -> const CellStats* of what current particle p sees, for the likelihood:
+// the backend's own StopViewOf(p) when it has one (a faster path whose answers have the same
+// StopProbability as View's), else View.
 template <class Backend>
-auto ViewOf(const Backend& backend, std::size_t particle) {
-  if constexpr (requires { backend.ViewOf(particle); }) {
-    return backend.ViewOf(particle);
+auto StopViewOf(const Backend& backend, std::size_t particle) {
+  if constexpr (requires { backend.StopViewOf(particle); }) {
+    return backend.StopViewOf(particle);
   } else {
     return [&backend, particle](int cx, int cy) { return backend.View(particle, cx, cy); };
   }
@@ -299,7 +300,7 @@ CullingStats FilterEngine<Backend>::ScoreProposals(std::size_t first, std::size_
     const Beam& beam = observation.scans[ref.scan].beams[ref.beam];
     if (cheap && beam.no_return) return 1.0;  // CheapBeamScore's value for no-return beams
     const std::size_t particle = detail_.proposal_parents[i];
-    const auto lookup = ViewOf(backend, particle);
+    const auto lookup = StopViewOf(backend, particle);
     const Pose2& laser = lasers_[i * num_scans + ref.scan];
     double c, s;
     if (keep_directions) {
