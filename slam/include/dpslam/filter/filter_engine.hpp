@@ -220,6 +220,7 @@ class FilterEngine {
   std::vector<Pose2> lasers_;  // laser poses in cells
   std::vector<Direction> directions_;
   std::vector<std::size_t> beam_offsets_;
+  std::vector<Pose2> update_lasers_;  // AddToMap: particle -> laser pose at the scan
 };
 
 // The robot's pose at `scan` for a step that ends at `end`: exactly `end` for the scan level.
@@ -414,11 +415,22 @@ void FilterEngine<Backend>::UpdateTree(const ResampleResult& resampled) {
 // DESIGN.md section 5, "Map update of one beam", for every particle, scan and beam in order.
 template <MapBackend Backend>
 void FilterEngine<Backend>::AddToMap(const StepObservation& observation) {
+  // Beam by beam across the particles: one beam's traces of consecutive particles (mostly of one
+  // parent, a little apart) cross nearly the same cells one after another, so each cell's entries
+  // and cache row are still in the processor's cache for the next particle (BENCHMARKS.md, "The
+  // map update beam by beam"). A particle only writes its own lineage's entries and reads its
+  // ancestors', which no other particle writes, and each particle's traces keep their order
+  // (scan by scan, beam by beam), so every entry sums the same chords in the same order as
+  // particle by particle.
   const double cpm = model_.cells_per_m;
-  for (std::size_t p = 0; p < particles_.size(); ++p) {
-    for (const ObservedScan& scan : observation.scans) {
-      const Pose2 laser = LaserPose(RobotPoseAtScan(poses_[p], scan), scan.robot_T_laser);
-      for (const Beam& beam : scan.beams) {
+  for (const ObservedScan& scan : observation.scans) {
+    update_lasers_.clear();
+    for (std::size_t p = 0; p < particles_.size(); ++p) {
+      update_lasers_.push_back(LaserPose(RobotPoseAtScan(poses_[p], scan), scan.robot_T_laser));
+    }
+    for (const Beam& beam : scan.beams) {
+      for (std::size_t p = 0; p < particles_.size(); ++p) {
+        const Pose2& laser = update_lasers_[p];
         const double angle = laser.theta + beam.angle_rad;
         TraceBeamUpdate(model_, laser.x * cpm, laser.y * cpm, std::cos(angle), std::sin(angle),
                         beam, [&](int cx, int cy, double chord, bool hit) {
