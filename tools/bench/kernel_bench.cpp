@@ -8,8 +8,8 @@
 //  - floor: FullBeamLikelihood over a dense grid holding the best particle's map;
 //  - beam likelihood: FullBeamLikelihood through AncestryMap::View with every cache row built;
 //  - cache row build: the same after BeginEpoch (every row built anew), minus the above, per row;
-//  - map update: TraceBeamUpdate + AncestryMap::Observe for P new leaves (every visit creates
-//    its entry, rows built on the way);
+//  - map update: TraceBeamUpdate + AncestryMap::Observe for P new leaves, beam by beam across
+//    the particles as the engine runs it (every visit creates its entry, rows built on the way);
 //  - ancestry maintenance: half the new leaves deleted with their lineages, the rest merged
 //    (DeleteLineage + MergeOnlyChildren), in entries handled per second.
 // Times are the thread's CPU time; repeatable kernels report the minimum over `repeats` runs.
@@ -183,13 +183,17 @@ int main(int argc, char** argv) {
   map.BeginEpoch(children);
   double update_visits = 0.0;
   double start = ThreadSeconds();
-  for (std::size_t i = 0; i < set.x.size(); ++i) {
-    const std::size_t p = set.particle[i];
-    dpslam::TraceBeamUpdate(model, set.x[i], set.y[i], set.c[i], set.s[i], *set.beam[i],
-                            [&](int cx, int cy, double chord, bool hit) {
-                              map.Observe(p, cx, cy, chord, hit);
-                              update_visits += 1.0;
-                            });
+  // Beam by beam across the particles, as FilterEngine::AddToMap does (the set is particle by
+  // particle: element p * beams + b).
+  for (std::size_t b = 0; b < beams.size(); ++b) {
+    for (std::size_t p = 0; p < p_count; ++p) {
+      const std::size_t i = p * beams.size() + b;
+      dpslam::TraceBeamUpdate(model, set.x[i], set.y[i], set.c[i], set.s[i], *set.beam[i],
+                              [&](int cx, int cy, double chord, bool hit) {
+                                map.Observe(p, cx, cy, chord, hit);
+                                update_visits += 1.0;
+                              });
+    }
   }
   const double update_s = Seconds(start);
 
