@@ -95,7 +95,7 @@ if(DPSLAM_BUILD_BENCHMARKS)
   # ms per iteration and peak memory of the flat filter (or the reference filter) against P.
   add_executable(dpslam_filter_bench bench/filter_bench.cpp)
   target_include_directories(dpslam_filter_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(dpslam_filter_bench PRIVATE dpslam_bench_support)
+  target_link_libraries(dpslam_filter_bench PRIVATE dpslam_bench_support dpslam_report)
   dpslam_set_warnings(dpslam_filter_bench)
   # The kernels in cell visits per second beside the floor (a plain grid walk).
   add_executable(dpslam_kernel_bench bench/kernel_bench.cpp)

@@ -8,12 +8,14 @@
 // simulated with its seed and mapped with its slam: block), --scans=N (first N scans fed),
 // --particles=P1,P2,... , --threads=T1,T2,... (0 = all cores), --backend=ancestry|reference
 // (reference: per-particle map copies, tests/testing/reference_filter.hpp, single-threaded),
-// --csv=FILE (rewritten after every row). Each row maps the scans from scratch; `ms/iter` is
+// --csv=FILE (rewritten after every row), --png=FILE (ms per iteration against P on log-log
+// axes, one curve per thread count with its fit, drawn after the last row). Each row maps the scans from scratch; `ms/iter` is
 // the mean wall time of the processed scans after the first, `us/iter/P` that per particle in
 // microseconds, `cpu ms/it` the row's CPU time of all threads per iteration (steadier on a
 // shared machine), `peak MiB` the process's peak resident memory during that row (reset before
 // it). Over the rows with P >= 100 of one thread count it prints the fit ms = a P^b.
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -21,6 +23,7 @@
 
 #include "bench/bench_support.hpp"
 #include "dpslam/filter/flat_filter.hpp"
+#include "report/plots.hpp"
 #include "testing/reference_filter.hpp"
 
 namespace {
@@ -87,6 +90,7 @@ int main(int argc, char** argv) {
   const auto threads = ParseList(FlagValue(argc, argv, "threads", "0,1"));
   const std::string backend = FlagValue(argc, argv, "backend", "ancestry");
   const std::string csv_path = FlagValue(argc, argv, "csv", "");
+  const std::string png_path = FlagValue(argc, argv, "png", "");
   if (backend != "ancestry" && backend != "reference") {
     std::fprintf(stderr, "--backend must be ancestry or reference\n");
     return 2;
@@ -102,8 +106,17 @@ int main(int argc, char** argv) {
                                "ms_per_iteration", "cpu_ms_per_iteration", "peak_mib",
                                "grid_entries", "ancestry_nodes", "cache_rows_mean",
                                "after_cheap_mean"});
+  // The plot's curves: per thread count its rows and, dashed, its fit.
+  using dpslam::report::XySeries;
+  std::vector<XySeries> curves;
+  XySeries linear{"linear in P (through the first fitted row)", {}, {}, {150, 150, 150}, true};
+  const std::vector<dpslam::report::Rgb> colours = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
+                                                    {214, 39, 40}};
   for (const std::size_t t : threads) {
     std::vector<double> fit_p, fit_ms;
+    const dpslam::report::Rgb colour = colours[curves.size() / 2 % colours.size()];
+    XySeries measured{backend + ", threads " + (t == 0 ? std::string("all") : std::to_string(t)),
+                      {}, {}, colour};
     for (const std::size_t p : particles) {
       dpslam::SlamOptions options = input.options;
       options.filter.particles = p;
@@ -123,16 +136,46 @@ int main(int argc, char** argv) {
                   Num(row.peak_mib, 6), std::to_string(row.entries), std::to_string(row.nodes),
                   Num(row.cache_rows, 6), Num(row.after_cheap, 6)});
       csv.Write(csv_path);  // after every row, so that a sweep stopped early keeps its rows
+      measured.x.push_back(static_cast<double>(p));
+      measured.y.push_back(row.ms_per_iteration);
       if (p >= 100) {
         fit_p.push_back(static_cast<double>(p));
         fit_ms.push_back(row.ms_per_iteration);
       }
     }
+    curves.push_back(measured);
+    XySeries fitted{"", {}, {}, colour, true};
     if (fit_p.size() >= 2) {
       const auto fit = dpslam::bench::FitPowerLaw(fit_p, fit_ms);
       std::printf("threads %zu, P >= 100: ms per iteration = %.4g P^%.3f\n", t, fit.a, fit.b);
+      char label[96];
+      std::snprintf(label, sizeof label, "fit over P >= 100: %.3g P^%.2f", fit.a, fit.b);
+      fitted.label = label;
+      // Over every row's P, so that the fit shows beside the rows it leaves out.
+      for (const double p : {measured.x.front(), measured.x.back()}) {
+        fitted.x.push_back(p);
+        fitted.y.push_back(fit.a * std::pow(p, fit.b));
+      }
+      if (linear.x.empty()) {  // the goal's shape: cost in proportion to P
+        linear.x = {measured.x.front(), measured.x.back()};
+        const double at = fit_ms.front() / fit_p.front();
+        linear.y = {at * linear.x[0], at * linear.x[1]};
+      }
     }
+    curves.push_back(fitted);
     if (backend == "reference") break;  // single-threaded: one pass over P is enough
+  }
+  if (!png_path.empty()) {
+    std::vector<XySeries> drawn;
+    if (!linear.x.empty()) drawn.push_back(linear);
+    for (const XySeries& curve : curves) {
+      if (!curve.x.empty()) drawn.push_back(curve);
+    }
+    dpslam::report::WritePngFile(
+        png_path, dpslam::report::DrawLogLogPng(
+                      drawn, "kept particles P (S = 10 P)", "ms per iteration",
+                      input.name + ": ms per iteration against P, " +
+                          std::to_string(input.scans.size()) + " scans"));
   }
   return 0;
 }

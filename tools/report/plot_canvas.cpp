@@ -64,7 +64,10 @@ cv::Point2d Axes::ToPixel(double x, double y) const {
   } else {
     fy = (y - y0) / (y1 - y0);
   }
-  return {area.x + (x - x0) / (x1 - x0) * area.width, area.y + area.height - fy * area.height};
+  const double fx = log_x ? (std::log10(std::max(x, x0)) - std::log10(x0)) /
+                                (std::log10(x1) - std::log10(x0))
+                          : (x - x0) / (x1 - x0);
+  return {area.x + fx * area.width, area.y + area.height - fy * area.height};
 }
 
 cv::Point Axes::Fixed(double x, double y) const {
@@ -74,15 +77,28 @@ cv::Point Axes::Fixed(double x, double y) const {
 
 void DrawGrid(cv::Mat& image, const Axes& axes, const std::string& x_title,
               const std::string& y_title, bool x_labels) {
-  const double x_step = NiceStep(axes.x1 - axes.x0, std::max(2, axes.area.width / 90));
-  for (double x = std::ceil(axes.x0 / x_step) * x_step; x <= axes.x1 + 1e-9 * x_step;
-       x += x_step) {
+  auto x_tick = [&](double x, const std::string& label) {
     const int u = static_cast<int>(std::lround(axes.ToPixel(x, axes.y0).x));
     cv::line(image, {u, axes.area.y}, {u, axes.area.y + axes.area.height}, kGrid, 1);
-    if (!x_labels) continue;
-    const std::string label = TickLabel(x, x_step);
+    if (!x_labels) return;
     const cv::Size s = TextSize(label);
     Text(image, label, {u - s.width / 2, axes.area.y + axes.area.height + s.height + 6});
+  };
+  if (axes.log_x) {
+    // 1, 2 and 5 times each power of ten.
+    for (double decade = std::pow(10.0, std::floor(std::log10(axes.x0)));
+         decade <= axes.x1 * 1.0001; decade *= 10.0) {
+      for (const double m : {1.0, 2.0, 5.0}) {
+        const double x = m * decade;
+        if (x >= axes.x0 * 0.9999 && x <= axes.x1 * 1.0001) x_tick(x, fmt::format("{:g}", x));
+      }
+    }
+  } else {
+    const double x_step = NiceStep(axes.x1 - axes.x0, std::max(2, axes.area.width / 90));
+    for (double x = std::ceil(axes.x0 / x_step) * x_step; x <= axes.x1 + 1e-9 * x_step;
+         x += x_step) {
+      x_tick(x, TickLabel(x, x_step));
+    }
   }
   DrawYGrid(image, axes, y_title);
   if (x_labels && !x_title.empty()) {

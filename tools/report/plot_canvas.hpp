@@ -35,11 +35,13 @@ std::string TickLabel(double value, double step);
 
 std::vector<std::uint8_t> EncodePng(const cv::Mat& image);
 
-// A linear (or, with log_y, base-10 logarithmic in y) map from data to the pixels of an area.
+// A linear (or, with log_y / log_x, base-10 logarithmic in y / x) map from data to the pixels
+// of an area.
 struct Axes {
   cv::Rect area;
-  double x0 = 0.0, x1 = 1.0, y0 = 0.0, y1 = 1.0;  // with log_y: y0, y1 are the values, > 0
+  double x0 = 0.0, x1 = 1.0, y0 = 0.0, y1 = 1.0;  // on a log axis the values, > 0
   bool log_y = false;
+  bool log_x = false;
   cv::Point2d ToPixel(double x, double y) const;
   // The pixel as cv::Point in 1/16 pixel units (shift = 4) for smooth anti-aliased lines.
   cv::Point Fixed(double x, double y) const;

@@ -217,6 +217,70 @@ std::vector<std::uint8_t> DrawTimePanelsPng(const std::vector<TimePanel>& panels
   return EncodePng(image);
 }
 
+std::vector<std::uint8_t> DrawLogLogPng(const std::vector<XySeries>& series,
+                                        const std::string& x_title, const std::string& y_title,
+                                        const std::string& title, PlotSize size) {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  std::vector<LegendEntry> legend;
+  for (const XySeries& s : series) {
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!(s.x[i] > 0.0) || !(s.y[i] > 0.0) || !std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+        continue;
+      }
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+      y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+    }
+    legend.push_back({s.label, Bgr(s.colour),
+                      s.dashed ? LegendEntry::Mark::kDashed : LegendEntry::Mark::kMarker,
+                      Marker::kCircle});
+  }
+  if (!std::isfinite(x0)) x0 = 1.0, x1 = 10.0, y0 = 1.0, y1 = 10.0;
+  // Whole decades on y, a margin of a fifth of a decade on x.
+  y0 = std::pow(10.0, std::floor(std::log10(y0) + 1e-9));
+  y1 = std::pow(10.0, std::ceil(std::log10(y1) - 1e-9));
+  if (y1 <= y0) y1 = 10.0 * y0;
+  x0 /= std::pow(10.0, 0.2);
+  x1 *= std::pow(10.0, 0.2);
+
+  const int left = 80, right = 16, top = 34, bottom = 46;
+  const int legend_h = LegendStripHeight(legend, size.width_px - left - right);
+  cv::Mat image(size.height_px, size.width_px, CV_8UC3, kWhite);
+  DrawLegendStrip(image, legend, {left, top, size.width_px - left - right, legend_h});
+  const int plot_top = top + legend_h + 6;
+  Axes axes{cv::Rect(left, plot_top, size.width_px - left - right,
+                     size.height_px - plot_top - bottom),
+            x0, x1, y0, y1, true, true};
+  DrawGrid(image, axes, x_title, y_title, true);
+  for (const XySeries& s : series) {
+    std::vector<cv::Point> points;
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (s.x[i] > 0.0 && s.y[i] > 0.0) points.push_back(axes.Fixed(s.x[i], s.y[i]));
+    }
+    if (points.size() >= 2 && s.dashed) {
+      // Dashes of about 8 pixels along each segment (points are in 1/16 pixels).
+      for (std::size_t i = 1; i < points.size(); ++i) {
+        const cv::Point2d a = points[i - 1], b = points[i];
+        const double length = cv::norm(b - a) / 16.0;
+        const int dashes = std::max(1, static_cast<int>(length / 8.0));
+        for (int d = 0; d < dashes; d += 2) {
+          const cv::Point2d from = a + (b - a) * (static_cast<double>(d) / dashes);
+          const cv::Point2d to = a + (b - a) * (static_cast<double>(d + 1) / dashes);
+          cv::line(image, cv::Point(from), cv::Point(to), Bgr(s.colour), 1, cv::LINE_AA, 4);
+        }
+      }
+    } else if (points.size() >= 2) {
+      cv::polylines(image, points, false, Bgr(s.colour), 2, cv::LINE_AA, 4);
+    }
+    if (!s.dashed) {
+      for (const cv::Point& p : points) {
+        DrawMarker(image, {p.x / 16, p.y / 16}, Marker::kCircle, Bgr(s.colour), 4, 2);
+      }
+    }
+  }
+  Title(image, title);
+  return EncodePng(image);
+}
+
 std::vector<std::uint8_t> DrawMapOverTruthPng(const OccupancyImage& estimate,
                                               const OccupancyImage& truth,
                                               const Pose2& truth_T_estimate,

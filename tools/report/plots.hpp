@@ -94,6 +94,22 @@ std::vector<std::uint8_t> DrawTimePanelsPng(const std::vector<TimePanel>& panels
                                             const TimeMarks& marks, const std::string& title,
                                             PlotSize size = {});
 
+// One curve of DrawLogLogPng: points (x, y), every value > 0, joined by a line (dashed: a
+// fitted or reference line, without markers).
+struct XySeries {
+  std::string label;
+  std::vector<double> x;
+  std::vector<double> y;
+  Rgb colour;
+  bool dashed = false;
+};
+
+// Curves on base-10 logarithmic axes in both x and y (a cost against a size: a power law is a
+// straight line), with a legend strip under the title. Returns PNG bytes.
+std::vector<std::uint8_t> DrawLogLogPng(const std::vector<XySeries>& series,
+                                        const std::string& x_title, const std::string& y_title,
+                                        const std::string& title, PlotSize size = {});
+
 // The estimated map over the ground-truth raster in the truth frame, after moving the estimate
 // by `truth_T_estimate`: cells known free to the estimate in light grey, true walls in blue,
 // estimated walls in red, cells that are both in black; paths (world metres, truth frame) and
