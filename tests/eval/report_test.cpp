@@ -209,6 +209,21 @@ TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
   EXPECT_EQ(content.str(), html);
 }
 
+// The benchmark's log-log plot: a picture for measured rows with their fit, for no rows, and for
+// rows that a log axis cannot show (zero, negative, NaN: left out, not a crash).
+TEST(ReportTest, LogLogPlotDrawsRowsAndSkipsWhatALogAxisCannotShow) {
+  const XySeries rows{"threads all", {50, 100, 200, 500}, {20.0, 41.0, 85.0, 230.0}, {31, 119, 180}};
+  const XySeries fit{"fit", {50, 500}, {19.0, 225.0}, {31, 119, 180}, true};
+  const std::vector<std::uint8_t> png = DrawLogLogPng({rows, fit}, "P", "ms", "cost against P");
+  EXPECT_TRUE(IsPng(png));
+  EXPECT_TRUE(IsPng(DrawLogLogPng({}, "P", "ms", "no rows")));
+  const XySeries odd{"odd", {0.0, -3.0, 10.0, std::nan("")}, {1.0, 2.0, 0.0, 5.0}, {0, 0, 0}};
+  EXPECT_TRUE(IsPng(DrawLogLogPng({odd}, "P", "ms", "nothing drawable")));
+  EXPECT_TRUE(IsPng(DrawLogLogPng({odd, rows}, "P", "ms", "some drawable")));
+  // The fit changes the picture.
+  EXPECT_NE(DrawLogLogPng({rows}, "P", "ms", "cost against P"), png);
+}
+
 TEST(MetricCatalogTest, EveryGroupHasItsMetricsAndUnknownKeysGoLast) {
   EXPECT_EQ(DescribeMetric("ate_rmse_m").group, "trajectory");
   EXPECT_EQ(DescribeMetric("ate_rmse_m").unit, "m");

@@ -220,13 +220,15 @@ std::vector<std::uint8_t> DrawTimePanelsPng(const std::vector<TimePanel>& panels
 std::vector<std::uint8_t> DrawLogLogPng(const std::vector<XySeries>& series,
                                         const std::string& x_title, const std::string& y_title,
                                         const std::string& title, PlotSize size) {
+  // What a log axis can show.
+  auto drawable = [](double x, double y) {
+    return x > 0.0 && y > 0.0 && std::isfinite(x) && std::isfinite(y);
+  };
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   std::vector<LegendEntry> legend;
   for (const XySeries& s : series) {
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      if (!(s.x[i] > 0.0) || !(s.y[i] > 0.0) || !std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
-        continue;
-      }
+      if (!drawable(s.x[i], s.y[i])) continue;
       x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
       y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
     }
@@ -254,7 +256,7 @@ std::vector<std::uint8_t> DrawLogLogPng(const std::vector<XySeries>& series,
   for (const XySeries& s : series) {
     std::vector<cv::Point> points;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      if (s.x[i] > 0.0 && s.y[i] > 0.0) points.push_back(axes.Fixed(s.x[i], s.y[i]));
+      if (drawable(s.x[i], s.y[i])) points.push_back(axes.Fixed(s.x[i], s.y[i]));
     }
     if (points.size() >= 2 && s.dashed) {
       // Dashes of about 8 pixels along each segment (points are in 1/16 pixels).
