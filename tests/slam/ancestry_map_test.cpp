@@ -271,6 +271,119 @@ TEST(AncestryMapTest, TheStopViewsMarkOfACellSeenWithoutHitsFollowsObserve) {
   EXPECT_EQ(map.CheckInvariants(leaves), "");
 }
 
+// A map whose tile columns are dealt to partitions (UsePartitions) against one without: the
+// same random trees, traces observed per partition on two threads (each partition's calls in
+// the single map's order, as FilterEngine::AddToMapInPartitions does), lineages deleted and
+// merged by partition in parallel. Every cell's view, the counts and the invariants must agree
+// after every iteration.
+TEST(AncestryMapTest, APartitionedMapSeesWhatTheSingleOneSees) {
+  std::mt19937 prng(7);
+  const ParallelExecutor executor(2);
+  for (const std::size_t partitions : {std::size_t{2}, std::size_t{4}}) {
+    const std::size_t max_particles = 8;
+    AncestryMap single(max_particles, 4.0);
+    AncestryMap parted(max_particles, 4.0);
+    parted.UsePartitions(partitions, &executor);
+    ASSERT_EQ(parted.Partitions(), partitions);
+    std::vector<NodeId> leaves = {single.CreateRoot()};
+    std::vector<NodeId> parted_leaves = {parted.CreateRoot()};
+    std::uniform_int_distribution<int> cell(-300, 300);  // tile columns -5 to 4: every partition
+    for (int iteration = 0; iteration < 25; ++iteration) {
+      struct Trace {
+        std::size_t p;
+        int cx, cy;
+        double chord;
+        bool hit;
+      };
+      std::vector<Trace> traces;
+      for (std::size_t p = 0; p < leaves.size(); ++p) {
+        for (int k = 0; k < 200; ++k) {
+          traces.push_back({p, cell(prng) / 2, cell(prng) / 40,
+                            0.25 * static_cast<double>(1 + prng() % 4), prng() % 5 == 0});
+        }
+      }
+      single.BeginEpoch(leaves);
+      parted.BeginEpoch(parted_leaves);
+      for (const Trace& t : traces) single.Observe(t.p, t.cx, t.cy, t.chord, t.hit);
+      for (const Trace& t : traces) {
+        parted.ReserveTrace(t.cx + 0.5, t.cy + 0.5, t.cx + 0.5, t.cy + 0.5);
+      }
+      executor.For(
+          partitions,
+          [&](std::size_t k) {
+            for (const Trace& t : traces) {
+              if (parted.PartitionOf(t.cx) == k) {
+                parted.ObserveInPartition(k, t.p, t.cx, t.cy, t.chord, t.hit);
+              }
+            }
+          },
+          1);
+      ASSERT_EQ(parted.CheckInvariants(parted_leaves), "") << "iteration " << iteration;
+      ASSERT_EQ(parted.EntryCount(), single.EntryCount());
+      for (std::size_t p = 0; p < leaves.size(); ++p) {
+        for (int cx = -150; cx <= 150; ++cx) {
+          for (int cy = -8; cy <= 8; ++cy) {
+            const CellStats* a = single.View(p, cx, cy);
+            const CellStats* b = parted.View(p, cx, cy);
+            ASSERT_EQ(a == nullptr, b == nullptr) << cx << "," << cy;
+            if (a != nullptr) {
+              ASSERT_EQ(*a, *b) << cx << "," << cy;
+            }
+          }
+        }
+      }
+      // Resampling: 0..2 children each, at least one survivor, at most max_particles.
+      std::vector<std::size_t> kids(leaves.size());
+      for (auto& k : kids) k = prng() % 3;
+      if (std::accumulate(kids.begin(), kids.end(), std::size_t{0}) == 0) kids[0] = 1;
+      while (std::accumulate(kids.begin(), kids.end(), std::size_t{0}) > max_particles) {
+        for (auto& k : kids) k = k > 0 ? k - 1 : 0;
+        if (std::accumulate(kids.begin(), kids.end(), std::size_t{0}) == 0) kids[0] = 1;
+      }
+      for (std::size_t q = 0; q < leaves.size(); ++q) {
+        if (kids[q] == 0) {
+          single.DeleteLineage(leaves[q]);
+          parted.DeleteLineage(parted_leaves[q]);
+        }
+      }
+      single.MergeOnlyChildren(leaves);
+      parted.MergeOnlyChildren(parted_leaves);
+      std::vector<NodeId> next, parted_next;
+      for (std::size_t q = 0; q < leaves.size(); ++q) {
+        for (std::size_t c = 0; c < kids[q]; ++c) {
+          next.push_back(kids[q] == 1 ? leaves[q] : single.AddChild(leaves[q]));
+          parted_next.push_back(kids[q] == 1 ? parted_leaves[q]
+                                             : parted.AddChild(parted_leaves[q]));
+        }
+      }
+      leaves = std::move(next);
+      parted_leaves = std::move(parted_next);
+      ASSERT_EQ(parted.CheckInvariants(parted_leaves), "") << "iteration " << iteration;
+      ASSERT_EQ(parted.EntryCount(), single.EntryCount());
+      ASSERT_EQ(parted.NodeCount(), single.NodeCount());
+    }
+    EXPECT_GT(single.EntryCount(), 1000u);
+  }
+}
+
+// UsePartitions rounds down to a power of two and refuses a map that holds entries.
+TEST(AncestryMapTest, UsePartitionsTakesAPowerOfTwoAndOnlyOnAnEmptyMap) {
+  const ParallelExecutor executor(2);
+  AncestryMap map(2, 4.0);
+  map.UsePartitions(3, &executor);
+  EXPECT_EQ(map.Partitions(), 2u);
+  map.UsePartitions(100, &executor);
+  EXPECT_EQ(map.Partitions(), AncestryMap::kMaxPartitions);
+  map.UsePartitions(0, &executor);
+  EXPECT_EQ(map.Partitions(), 1u);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 1, 1, 1.0, true);
+  EXPECT_THROW(map.UsePartitions(2, &executor), std::logic_error);
+  // A cell whose tile was never reserved is refused, not allocated from a worker thread.
+  EXPECT_THROW(map.ObserveInPartition(0, 0, 5000, 5000, 1.0, true), std::logic_error);
+}
+
 TEST(AncestryMapTest, GrowthPastTheMemoryBudgetIsRefusedNotAttempted) {
   // 64 MiB: a few hundred tiles near the origin fit; a cell 10^6 cells away would stretch the
   // grid's extent to 10^12 cells (8 bytes each for the map images) and is refused before any

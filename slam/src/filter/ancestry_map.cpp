@@ -3,6 +3,7 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -43,6 +44,35 @@ AncestryMap::~AncestryMap() {
 void AncestryMap::Charge(double bytes, const char* what) const {
   account_->Charge(bytes, what);
   charged_bytes_.fetch_add(static_cast<std::int64_t>(bytes), std::memory_order_relaxed);
+}
+
+void AncestryMap::UsePartitions(std::size_t partitions, const ParallelExecutor* executor) {
+  if (EntryCount() != 0) {
+    throw std::logic_error("AncestryMap::UsePartitions: the map already holds entries");
+  }
+  partitions_ = 1;
+  while (partitions_ * 2 <= std::min(partitions, kMaxPartitions)) partitions_ *= 2;
+  executor_ = partitions_ > 1 ? executor : nullptr;
+}
+
+void AncestryMap::ForEachPartition(const std::function<void(std::size_t)>& body) {
+  if (executor_ == nullptr) {
+    for (std::size_t k = 0; k < partitions_; ++k) body(k);
+  } else {
+    executor_->For(partitions_, body, 1);
+  }
+}
+
+std::size_t AncestryMap::EntryCount() const {
+  std::size_t total = 0;
+  for (const EntryCounter& counter : live_entries_) total += counter.entries;
+  return total;
+}
+
+std::size_t AncestryMap::EntriesOf(NodeId node) const {
+  std::size_t total = 0;
+  for (const EntryRefs& refs : nodes_[node].refs) total += refs.list.size();
+  return total;
 }
 
 // --- Grid ----------------------------------------------------------------------------------
@@ -89,18 +119,28 @@ void AncestryMap::CellBounds(int& min_cx, int& min_cy, int& max_cx, int& max_cy)
   max_cy = (tile_y0_ + tiles_h_) * kTileSize;
 }
 
+std::uint32_t AncestryMap::AllocateBlock(std::size_t partition, int size_class) {
+  const std::uint32_t local = pools_[partition].Allocate(size_class);
+  if (local > kLocalBlockMask) {
+    throw std::length_error("AncestryMap: more than 2^30 entries of one size in a partition");
+  }
+  return static_cast<std::uint32_t>(partition << kPartitionShift) | local;
+}
+
 void AncestryMap::MoveBlock(Cell& cell, int from, int to, std::uint32_t count) {
-  const std::uint32_t block = entry_pool_.Allocate(to);
-  const Entry* old = entry_pool_.Data(from, cell.block);
-  std::copy(old, old + count, entry_pool_.Data(to, block));
-  entry_pool_.Free(from, cell.block);
+  const std::size_t partition = PartitionOfBlock(cell.block);
+  BlockPool<Entry>& pool = pools_[partition];
+  const std::uint32_t block = AllocateBlock(partition, to);
+  const Entry* old = pool.Data(from, cell.block & kLocalBlockMask);
+  std::copy(old, old + count, pool.Data(to, block & kLocalBlockMask));
+  pool.Free(from, cell.block & kLocalBlockMask);
   cell.block = block;
 }
 
-std::int32_t AncestryMap::PushEntry(Cell& cell, const Entry& entry) {
+std::int32_t AncestryMap::PushEntry(Cell& cell, std::size_t partition, const Entry& entry) {
   const std::uint32_t size = cell.size;
   if (size == 0) {
-    cell.block = entry_pool_.Allocate(0);
+    cell.block = AllocateBlock(partition, 0);
   } else if (BlockClass(size + 1) != BlockClass(size)) {
     MoveBlock(cell, BlockClass(size), BlockClass(size + 1), size);
   }
@@ -112,7 +152,7 @@ std::int32_t AncestryMap::PushEntry(Cell& cell, const Entry& entry) {
 void AncestryMap::PopEntry(Cell& cell) {
   const std::uint32_t size = cell.size - 1;
   if (size == 0) {
-    entry_pool_.Free(0, cell.block);
+    pools_[PartitionOfBlock(cell.block)].Free(0, cell.block & kLocalBlockMask);
   } else if (BlockClass(size) != BlockClass(size + 1)) {
     MoveBlock(cell, BlockClass(size + 1), BlockClass(size), size);
   }
@@ -133,7 +173,7 @@ AncestryMap::NodeId AncestryMap::NewNode(NodeId parent) {
   Node& node = nodes_[id];
   node.parent = parent;
   node.children.clear();
-  node.refs.clear();
+  for (EntryRefs& refs : node.refs) refs.list.clear();
   node.poses.clear();
   node.alive = true;
   ++live_nodes_;
@@ -146,8 +186,10 @@ void AncestryMap::FreeNode(NodeId id) {
   node.alive = false;
   node.parent = kNoNode;
   node.children.clear();
-  node.refs.clear();
-  node.refs.shrink_to_fit();
+  for (EntryRefs& refs : node.refs) {
+    refs.list.clear();
+    refs.list.shrink_to_fit();
+  }
   node.poses.clear();
   node.poses.shrink_to_fit();
   free_nodes_.push_back(id);
@@ -180,46 +222,49 @@ std::vector<Pose2> AncestryMap::Path(NodeId node) const {
 // Removes entry `index` of `cell` and its reference in the owner node's list (both by moving
 // the last element into the hole and fixing the moved element's back-pointer): O(1).
 void AncestryMap::RemoveEntry(Cell& cell, std::int32_t index) {
+  const std::size_t k = PartitionOfBlock(cell.block);
   Entry* entries = Entries(cell);
   const Entry removed = entries[index];
-  Node& owner = nodes_[removed.node];
-  const auto last_ref = static_cast<std::int32_t>(owner.refs.size()) - 1;
+  std::vector<EntryRef>& owner_refs = nodes_[removed.node].refs[k].list;
+  const auto last_ref = static_cast<std::int32_t>(owner_refs.size()) - 1;
   if (removed.slot != last_ref) {
-    const EntryRef moved = owner.refs[last_ref];
-    owner.refs[removed.slot] = moved;
+    const EntryRef moved = owner_refs[last_ref];
+    owner_refs[removed.slot] = moved;
     Cell& moved_cell = ExistingCell(moved.cx, moved.cy);
     Entries(moved_cell)[moved.index].slot = removed.slot;  // may be `cell` itself: no pointer kept
   }
-  owner.refs.pop_back();
+  owner_refs.pop_back();
   const auto last = static_cast<std::int32_t>(cell.size) - 1;
   entries = Entries(cell);
   if (index != last) {
     entries[index] = entries[last];
     const Entry& moved = entries[index];
-    nodes_[moved.node].refs[moved.slot].index = index;
+    nodes_[moved.node].refs[k].list[moved.slot].index = index;
   }
   PopEntry(cell);
-  --live_entries_;
+  --live_entries_[k].entries;
 }
 
 // Removes every entry of node `id` from its cell (moving the cell's last entry into the hole
 // and fixing that entry's back-pointer) and empties the node's list; the node's own list needs
 // no swaps since all of it goes: one cell access per entry.
 void AncestryMap::DropAllEntries(NodeId id) {
-  std::vector<EntryRef>& refs = nodes_[id].refs;
-  for (const EntryRef& ref : refs) {
-    Cell& cell = ExistingCell(ref.cx, ref.cy);
-    Entry* entries = Entries(cell);
-    const auto last = static_cast<std::int32_t>(cell.size) - 1;
-    if (ref.index != last) {
-      entries[ref.index] = entries[last];
-      const Entry& moved = entries[ref.index];  // another node's (one entry per node)
-      nodes_[moved.node].refs[moved.slot].index = ref.index;
+  ForEachPartition([this, id](std::size_t k) {
+    std::vector<EntryRef>& refs = nodes_[id].refs[k].list;
+    for (const EntryRef& ref : refs) {
+      Cell& cell = ExistingCell(ref.cx, ref.cy);
+      Entry* entries = Entries(cell);
+      const auto last = static_cast<std::int32_t>(cell.size) - 1;
+      if (ref.index != last) {
+        entries[ref.index] = entries[last];
+        const Entry& moved = entries[ref.index];  // another node's (one entry per node)
+        nodes_[moved.node].refs[k].list[moved.slot].index = ref.index;
+      }
+      PopEntry(cell);
     }
-    PopEntry(cell);
-  }
-  live_entries_ -= refs.size();
-  refs.clear();
+    live_entries_[k].entries -= refs.size();
+    refs.clear();
+  });
 }
 
 // Paper section 3.5, first case: a node without surviving descendants is removed with its
@@ -247,28 +292,32 @@ void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
     const auto parent_id = static_cast<NodeId>(id);
     while (nodes_[parent_id].alive && nodes_[parent_id].children.size() == 1) {
       const NodeId child_id = nodes_[parent_id].children.front();
-      while (!nodes_[child_id].refs.empty()) {
-        const EntryRef ref = nodes_[child_id].refs.back();
-        Cell& cell = ExistingCell(ref.cx, ref.cy);
-        Entry* entries = Entries(cell);
-        std::int32_t parent_entry = -1;
-        for (std::uint32_t j = 0; j < cell.size; ++j) {
-          if (entries[j].node == parent_id) {
-            parent_entry = static_cast<std::int32_t>(j);
-            break;
+      ForEachPartition([this, parent_id, child_id](std::size_t k) {
+        std::vector<EntryRef>& child_refs = nodes_[child_id].refs[k].list;
+        std::vector<EntryRef>& parent_refs = nodes_[parent_id].refs[k].list;
+        while (!child_refs.empty()) {
+          const EntryRef ref = child_refs.back();
+          Cell& cell = ExistingCell(ref.cx, ref.cy);
+          Entry* entries = Entries(cell);
+          std::int32_t parent_entry = -1;
+          for (std::uint32_t j = 0; j < cell.size; ++j) {
+            if (entries[j].node == parent_id) {
+              parent_entry = static_cast<std::int32_t>(j);
+              break;
+            }
+          }
+          if (parent_entry >= 0) {
+            entries[parent_entry].stats = entries[ref.index].stats;
+            RemoveEntry(cell, ref.index);
+          } else {
+            Entry& entry = entries[ref.index];
+            entry.node = parent_id;
+            entry.slot = static_cast<std::int32_t>(parent_refs.size());
+            parent_refs.push_back(ref);
+            child_refs.pop_back();
           }
         }
-        if (parent_entry >= 0) {
-          entries[parent_entry].stats = entries[ref.index].stats;
-          RemoveEntry(cell, ref.index);
-        } else {
-          Entry& entry = entries[ref.index];
-          entry.node = parent_id;
-          entry.slot = static_cast<std::int32_t>(nodes_[parent_id].refs.size());
-          nodes_[parent_id].refs.push_back(ref);
-          nodes_[child_id].refs.pop_back();
-        }
-      }
+      });
       Node& child = nodes_[child_id];
       Node& parent = nodes_[parent_id];
       parent.poses.insert(parent.poses.end(), child.poses.begin(), child.poses.end());
@@ -389,6 +438,32 @@ std::int32_t* AncestryMap::BuildRow(const Cell& cell, std::uint64_t tag) const {
 void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit) {
   const Cell* existing = FindCell(cx, cy);  // the common case: no growth check
   Cell& cell = existing != nullptr ? *const_cast<Cell*>(existing) : CellAt(cx, cy);
+  ObserveCell(cell, PartitionOf(cx), particle, cx, cy, chord_cells, hit);
+}
+
+void AncestryMap::ObserveInPartition(std::size_t partition, std::size_t particle, int cx, int cy,
+                                     double chord_cells, bool hit) {
+  const Cell* existing = FindCell(cx, cy);
+  if (existing == nullptr) {
+    throw std::logic_error("AncestryMap::ObserveInPartition: the cell's tile is not reserved");
+  }
+  ObserveCell(*const_cast<Cell*>(existing), partition, particle, cx, cy, chord_cells, hit);
+}
+
+void AncestryMap::ReserveTrace(double x0, double y0, double x1, double y1) {
+  const int cx0 = static_cast<int>(std::floor(std::min(x0, x1))) - 1;
+  const int cx1 = static_cast<int>(std::floor(std::max(x0, x1))) + 1;
+  const int cy0 = static_cast<int>(std::floor(std::min(y0, y1))) - 1;
+  const int cy1 = static_cast<int>(std::floor(std::max(y0, y1))) + 1;
+  for (int ty = cy0 >> kTileShift; ty <= cy1 >> kTileShift; ++ty) {
+    for (int tx = cx0 >> kTileShift; tx <= cx1 >> kTileShift; ++tx) {
+      if (FindTile(tx, ty) == nullptr) CellAt(tx * kTileSize, ty * kTileSize);
+    }
+  }
+}
+
+void AncestryMap::ObserveCell(Cell& cell, std::size_t partition, std::size_t particle, int cx,
+                              int cy, double chord_cells, bool hit) {
   std::int32_t* row = const_cast<std::int32_t*>(Row(cell));
   const std::int32_t index = EntryIndex(row[particle]);
   const NodeId node = leaves_[particle];
@@ -401,24 +476,25 @@ void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cel
   CellStats stats =
       StartingStats(index >= 0 ? &entries[index].stats : nullptr, prior_distance_cells_);
   AddObservation(stats, chord_cells, hit);
+  std::vector<EntryRef>& refs = nodes_[node].refs[partition].list;
   const std::int32_t new_index =
-      PushEntry(cell, Entry{stats, node, static_cast<std::int32_t>(nodes_[node].refs.size())});
-  nodes_[node].refs.push_back(EntryRef{cx, cy, new_index});
+      PushEntry(cell, partition, Entry{stats, node, static_cast<std::int32_t>(refs.size())});
+  refs.push_back(EntryRef{cx, cy, new_index});
   row[particle] = RowValue(new_index, stats);
-  ++live_entries_;
+  ++live_entries_[partition].entries;
 }
 
 // --- Inspection ----------------------------------------------------------------------------
 
 AncestryMap::MemoryUse AncestryMap::Memory() const {
   MemoryUse use;
-  use.entry_blocks = entry_pool_.ReservedBytes();
-  use.live_entries = live_entries_ * sizeof(Entry);
+  for (const BlockPool<Entry>& pool : pools_) use.entry_blocks += pool.ReservedBytes();
+  use.live_entries = EntryCount() * sizeof(Entry);
   for (const auto& tile : tiles_) use.tiles += tile ? sizeof(Tile) : 0;
   use.nodes = nodes_.capacity() * sizeof(Node);
   for (const Node& node : nodes_) {
-    use.nodes += node.refs.capacity() * sizeof(EntryRef) +
-                 node.children.capacity() * sizeof(NodeId) + node.poses.capacity() * sizeof(Pose2);
+    for (const EntryRefs& refs : node.refs) use.nodes += refs.list.capacity() * sizeof(EntryRef);
+    use.nodes += node.children.capacity() * sizeof(NodeId) + node.poses.capacity() * sizeof(Pose2);
   }
   for (const auto& chunk : chunk_storage_) {
     use.cache_rows += chunk ? chunk_ints_ * sizeof(std::int32_t) : 0;
@@ -471,22 +547,29 @@ std::string AncestryMap::CheckInvariants(const std::vector<NodeId>& leaves) cons
         return "node " + std::to_string(id) + " has a child that does not name it";
       }
     }
-    for (std::size_t s = 0; s < node.refs.size(); ++s) {
-      const EntryRef& ref = node.refs[s];
-      const Cell* cell = FindCell(ref.cx, ref.cy);
-      if (cell == nullptr || ref.index < 0 || static_cast<std::uint32_t>(ref.index) >= cell->size) {
-        return "node " + std::to_string(id) + " lists a missing entry";
+    for (std::size_t k = 0; k < kMaxPartitions; ++k) {
+      const std::vector<EntryRef>& refs = node.refs[k].list;
+      for (std::size_t s = 0; s < refs.size(); ++s) {
+        const EntryRef& ref = refs[s];
+        const Cell* cell = FindCell(ref.cx, ref.cy);
+        if (cell == nullptr || ref.index < 0 ||
+            static_cast<std::uint32_t>(ref.index) >= cell->size) {
+          return "node " + std::to_string(id) + " lists a missing entry";
+        }
+        if (PartitionOf(ref.cx) != k || PartitionOfBlock(cell->block) != k) {
+          return "node " + std::to_string(id) + " lists an entry in another partition's list";
+        }
+        const Entry& e = Entries(*cell)[ref.index];
+        if (e.node != static_cast<NodeId>(id) || e.slot != static_cast<std::int32_t>(s)) {
+          return "node " + std::to_string(id) + "'s entry list does not match the cell";
+        }
       }
-      const Entry& e = Entries(*cell)[ref.index];
-      if (e.node != static_cast<NodeId>(id) || e.slot != static_cast<std::int32_t>(s)) {
-        return "node " + std::to_string(id) + "'s entry list does not match the cell";
-      }
+      refs_total += refs.size();
     }
-    refs_total += node.refs.size();
   }
   if (live != live_nodes_) return "live node count is off";
   if (live > 0 && roots != 1) return "the tree does not have exactly one root";
-  if (refs_total != live_entries_) return "entry lists do not add up to the entry count";
+  if (refs_total != EntryCount()) return "entry lists do not add up to the entry count";
   std::size_t entries_total = 0;
   for (const auto& tile : tiles_) {
     if (!tile) continue;
@@ -496,9 +579,10 @@ std::string AncestryMap::CheckInvariants(const std::vector<NodeId>& leaves) cons
       for (std::uint32_t j = 0; j < cell.size; ++j) {
         const Entry& e = entries[j];
         if (!IsAlive(e.node)) return "an entry's node is dead";
-        const Node& owner = nodes_[e.node];
-        if (e.slot < 0 || static_cast<std::size_t>(e.slot) >= owner.refs.size() ||
-            owner.refs[e.slot].index != static_cast<std::int32_t>(j)) {
+        const std::vector<EntryRef>& owner_refs =
+            nodes_[e.node].refs[PartitionOfBlock(cell.block)].list;
+        if (e.slot < 0 || static_cast<std::size_t>(e.slot) >= owner_refs.size() ||
+            owner_refs[e.slot].index != static_cast<std::int32_t>(j)) {
           return "an entry's back-pointer is wrong";
         }
         for (std::uint32_t k = j + 1; k < cell.size; ++k) {
@@ -507,7 +591,7 @@ std::string AncestryMap::CheckInvariants(const std::vector<NodeId>& leaves) cons
       }
     }
   }
-  if (entries_total != live_entries_) return "cells do not add up to the entry count";
+  if (entries_total != EntryCount()) return "cells do not add up to the entry count";
   return error.str();
 }
 

@@ -15,11 +15,18 @@
 //
 // Reads (View) never change the grid's structure: a cell outside the allocated tiles is
 // "unseen". Structure changes (Observe, DeleteLineage, MergeOnlyChildren, AddChild,
-// BeginEpoch) are single-threaded. Cell coordinates are integer grid indices.
+// BeginEpoch) are single-threaded, except that with UsePartitions the grid's tile columns are
+// dealt to partitions, each with its own block pool and its own part of every node's entry
+// list, and ObserveInPartition, DeleteLineage and MergeOnlyChildren work on the partitions in
+// parallel (the map update and the tree maintenance; BENCHMARKS.md, "The map update in
+// parallel"). A cell's entries are the same, in the same order, whatever the partition count.
+// Cell coordinates are integer grid indices.
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -28,6 +35,7 @@
 #include <vector>
 
 #include "dpslam/filter/block_pool.hpp"
+#include "dpslam/filter/parallel.hpp"
 #include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/memory_budget.hpp"
 #include "dpslam/pose.hpp"
@@ -52,9 +60,22 @@ class AncestryMap {
   AncestryMap(std::size_t max_particles, double prior_distance_cells,
               std::shared_ptr<MemoryAccount> account);
   static constexpr double kBytesPerExtentCell = 8.0;
+  // At most this many partitions (a power of two).
+  static constexpr std::size_t kMaxPartitions = 4;
   ~AncestryMap();
   AncestryMap(const AncestryMap&) = delete;
   AncestryMap& operator=(const AncestryMap&) = delete;
+
+  // Deals the grid's tile columns to the largest power of two of partitions that is at most
+  // `partitions` and kMaxPartitions; with more than one, `executor` (which must outlive the
+  // map) runs the partitions' parts of DeleteLineage and MergeOnlyChildren. Only while the map
+  // holds no entry (std::logic_error otherwise).
+  void UsePartitions(std::size_t partitions, const ParallelExecutor* executor);
+  std::size_t Partitions() const { return partitions_; }
+  // The partition of the cells of column cx.
+  std::size_t PartitionOf(int cx) const {
+    return static_cast<std::size_t>(cx >> kTileShift) & (partitions_ - 1);
+  }
 
   // --- Tree -----------------------------------------------------------------------------------
   // Creates the root (the tree must be empty).
@@ -76,9 +97,9 @@ class AncestryMap {
     return node >= 0 && static_cast<std::size_t>(node) < nodes_.size() && nodes_[node].alive;
   }
   std::size_t NodeCount() const { return live_nodes_; }
-  std::size_t EntryCount() const { return live_entries_; }
+  std::size_t EntryCount() const;
   // Entries `node` wrote (its list of observed cells).
-  std::size_t EntriesOf(NodeId node) const { return nodes_[node].refs.size(); }
+  std::size_t EntriesOf(NodeId node) const;
   // The path of the lineage ending at `node`, root first: one pose per iteration.
   std::vector<Pose2> Path(NodeId node) const;
 
@@ -108,6 +129,15 @@ class AncestryMap {
   // Adds one trace (chord in cells, hit or not) to particle p's own entry for the cell, creating
   // it from the visible statistics (or the prior) if the particle's node has none.
   void Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit);
+  // Allocates the tiles of every cell within one cell of the box spanned by (x0, y0) and
+  // (x1, y1) (cell coordinates, a trace's ends), so that ObserveInPartition finds its cells.
+  // Single-threaded; MemoryBudgetError past the budget.
+  void ReserveTrace(double x0, double y0, double x1, double y1);
+  // Observe for a cell of partition `partition` (PartitionOf(cx)) whose tile exists
+  // (ReserveTrace; std::logic_error otherwise). Calls for different partitions may run
+  // concurrently; calls for one partition must come in the order Observe would take them.
+  void ObserveInPartition(std::size_t partition, std::size_t particle, int cx, int cy,
+                          double chord_cells, bool hit);
 
   // --- Inspection (tests, output) -------------------------------------------------------------
   // The statistics `node`'s lineage sees in a cell, found by walking up the tree (no cache).
@@ -141,14 +171,15 @@ class AncestryMap {
   struct Entry {
     CellStats stats;
     NodeId node = kNoNode;
-    std::int32_t slot = 0;  // index in nodes_[node].refs
+    std::int32_t slot = 0;  // index in nodes_[node].refs[the cell's partition]
   };
-  // 16 bytes: the cache tag and the cell's block of entries in entry_pool_, whose size class
-  // is always BlockClass(size): the smallest that holds the entries.
+  // 16 bytes: the cache tag and the cell's block of entries in its partition's pool, whose size
+  // class is always BlockClass(size): the smallest that holds the entries. The block index
+  // carries the partition in its top bits (kPartitionShift).
   struct Cell {
     // (epoch << 32) | row slot (kSlotShift); the slot is kBuilding while the row is built.
     mutable std::atomic<std::uint64_t> cache_tag{0};
-    std::uint32_t block = 0;  // block index in entry_pool_ (meaningless when size is 0)
+    std::uint32_t block = 0;  // partition and block index (meaningless when size is 0)
     std::uint32_t size = 0;   // entries in the cell
   };
   static_assert(sizeof(Cell) == 16);
@@ -161,13 +192,21 @@ class AncestryMap {
     int cy = 0;
     std::int32_t index = 0;  // index in the cell's entries
   };
+  // One partition's part of a node's entry list, on its own cache line: partitions append to
+  // the same node's lists at the same time.
+  struct alignas(64) EntryRefs {
+    std::vector<EntryRef> list;
+  };
   struct Node {
     NodeId parent = kNoNode;
     std::vector<NodeId> children;
-    std::vector<EntryRef> refs;
+    std::array<EntryRefs, kMaxPartitions> refs;  // by partition
     std::vector<Pose2> poses;
     bool alive = false;
   };
+  static constexpr int kPartitionShift = 30;
+  static constexpr std::uint32_t kLocalBlockMask = (1u << kPartitionShift) - 1;
+  static std::size_t PartitionOfBlock(std::uint32_t block) { return block >> kPartitionShift; }
 
   static constexpr std::uint32_t kBuilding = 0xFFFFFFFFu;  // row part of a tag being built
   // A row's value for a particle: -1 when no ancestor has an entry in the cell, else the index
@@ -196,14 +235,20 @@ class AncestryMap {
   Cell& ExistingCell(int cx, int cy) { return *const_cast<Cell*>(FindCell(cx, cy)); }
   // The cell's entries, [0, cell.size); nullptr when it has none. Valid until the cell changes.
   Entry* Entries(const Cell& cell) {
-    return cell.size == 0 ? nullptr : entry_pool_.Data(BlockClass(cell.size), cell.block);
+    return cell.size == 0 ? nullptr
+                          : pools_[PartitionOfBlock(cell.block)].Data(
+                                BlockClass(cell.size), cell.block & kLocalBlockMask);
   }
   const Entry* Entries(const Cell& cell) const {
-    return cell.size == 0 ? nullptr : entry_pool_.Data(BlockClass(cell.size), cell.block);
+    return cell.size == 0 ? nullptr
+                          : pools_[PartitionOfBlock(cell.block)].Data(
+                                BlockClass(cell.size), cell.block & kLocalBlockMask);
   }
-  // Appends an entry (moving the entries to a block twice as large when the block is full);
-  // returns its index in the cell.
-  std::int32_t PushEntry(Cell& cell, const Entry& entry);
+  // A new block of `size_class` in `partition`'s pool, as a cell's block index.
+  std::uint32_t AllocateBlock(std::size_t partition, int size_class);
+  // Appends an entry to a cell of `partition` (moving the entries to a block twice as large
+  // when the block is full); returns its index in the cell.
+  std::int32_t PushEntry(Cell& cell, std::size_t partition, const Entry& entry);
   // Removes the cell's last entry (moving the rest to a block half as large when they fit).
   void PopEntry(Cell& cell);
   // Moves the cell's first `count` entries from its block of class `from` to a new block of
@@ -221,6 +266,11 @@ class AncestryMap {
   void RemoveEntry(Cell& cell, std::int32_t index);
   void ReleaseUnusedRowChunks();
   void DropAllEntries(NodeId node);
+  // Observe's body for an existing cell of `partition`.
+  void ObserveCell(Cell& cell, std::size_t partition, std::size_t particle, int cx, int cy,
+                   double chord_cells, bool hit);
+  // Runs body(k) for every partition k, in parallel when there are several.
+  void ForEachPartition(const std::function<void(std::size_t)>& body);
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
 
@@ -232,7 +282,9 @@ class AncestryMap {
   double prior_distance_cells_;
   std::shared_ptr<MemoryAccount> account_;
   mutable std::atomic<std::int64_t> charged_bytes_{0};  // this map's share of account_
-  BlockPool<Entry> entry_pool_;
+  std::size_t partitions_ = 1;
+  const ParallelExecutor* executor_ = nullptr;
+  std::array<BlockPool<Entry>, kMaxPartitions> pools_;  // by partition
 
   // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.
   std::vector<std::unique_ptr<Tile>> tiles_;
@@ -241,7 +293,11 @@ class AncestryMap {
   std::vector<Node> nodes_;
   std::vector<NodeId> free_nodes_;
   std::size_t live_nodes_ = 0;
-  std::size_t live_entries_ = 0;
+  // Entries in cells, by partition (each on its own cache line).
+  struct alignas(64) EntryCounter {
+    std::size_t entries = 0;
+  };
+  std::array<EntryCounter, kMaxPartitions> live_entries_;
 
   // Epoch state.
   std::uint32_t epoch_ = 0;
@@ -338,20 +394,22 @@ void AncestryMap::ForEachCellOfLineage(NodeId node, F&& f) const {
     depth_of[chain[i]] = static_cast<std::int32_t>(chain.size() - i);
   }
   for (NodeId n : chain) {
-    for (const EntryRef& ref : nodes_[n].refs) {
-      const Cell* cell = FindCell(ref.cx, ref.cy);
-      // Report the cell once: from the deepest ancestor having an entry there.
-      const Entry* best = nullptr;
-      std::int32_t best_depth = -1;
-      const Entry* entries = Entries(*cell);
-      for (std::uint32_t j = 0; j < cell->size; ++j) {
-        const Entry& e = entries[j];
-        if (depth_of[e.node] > best_depth) {
-          best_depth = depth_of[e.node];
-          best = &e;
+    for (std::size_t k = 0; k < partitions_; ++k) {
+      for (const EntryRef& ref : nodes_[n].refs[k].list) {
+        const Cell* cell = FindCell(ref.cx, ref.cy);
+        // Report the cell once: from the deepest ancestor having an entry there.
+        const Entry* best = nullptr;
+        std::int32_t best_depth = -1;
+        const Entry* entries = Entries(*cell);
+        for (std::uint32_t j = 0; j < cell->size; ++j) {
+          const Entry& e = entries[j];
+          if (depth_of[e.node] > best_depth) {
+            best_depth = depth_of[e.node];
+            best = &e;
+          }
         }
+        if (best != nullptr && best->node == n) f(ref.cx, ref.cy, best->stats);
       }
-      if (best != nullptr && best->node == n) f(ref.cx, ref.cy, best->stats);
     }
   }
 }

@@ -156,7 +156,11 @@ class FilterEngine {
         executor_(executor),
         backend_(std::forward<BackendArgs>(backend_args)...),
         collapse_(options.recovery_drop, options.recovery_window),
-        iteration_(options.first_iteration) {}
+        iteration_(options.first_iteration) {
+    if constexpr (requires { backend_.UsePartitions(std::size_t{1}, &executor_); }) {
+      backend_.UsePartitions(executor_.Concurrency(), &executor_);
+    }
+  }
 
   // Starts with one particle at `pose` whose map is `observation` (its scans at their poses
   // relative to `pose`); `stats` receives the counters.
@@ -197,6 +201,7 @@ class FilterEngine {
                               std::vector<double>& log_weights);
   void UpdateTree(const ResampleResult& resampled);
   void AddToMap(const StepObservation& observation);
+  void AddToMapInPartitions(const StepObservation& observation);
   void FillCounters(IterationStats& stats) const;
 
   struct Direction {
@@ -221,6 +226,13 @@ class FilterEngine {
   std::vector<Direction> directions_;
   std::vector<std::size_t> beam_offsets_;
   std::vector<Pose2> update_lasers_;  // AddToMap: particle -> laser pose at the scan
+  // AddToMapInPartitions: every trace of the step, in AddToMap's order (cells, directions).
+  struct Trace {
+    double x = 0.0, y = 0.0, c = 0.0, s = 0.0;
+    const Beam* beam = nullptr;
+    std::size_t particle = 0;
+  };
+  std::vector<Trace> update_traces_;
 };
 
 // The robot's pose at `scan` for a step that ends at `end`: exactly `end` for the scan level.
@@ -422,6 +434,12 @@ void FilterEngine<Backend>::AddToMap(const StepObservation& observation) {
   // ancestors', which no other particle writes, and each particle's traces keep their order
   // (scan by scan, beam by beam), so every entry sums the same chords in the same order as
   // particle by particle.
+  if constexpr (requires { backend_.ObserveInPartition(0, 0, 0, 0, 1.0, true); }) {
+    if (backend_.Partitions() > 1) {
+      AddToMapInPartitions(observation);
+      return;
+    }
+  }
   const double cpm = model_.cells_per_m;
   for (const ObservedScan& scan : observation.scans) {
     update_lasers_.clear();
@@ -439,6 +457,46 @@ void FilterEngine<Backend>::AddToMap(const StepObservation& observation) {
       }
     }
   }
+}
+
+// AddToMap on a map whose grid is dealt to partitions (AncestryMap::UsePartitions): the traces'
+// tiles are allocated first, then every partition walks all the traces, in AddToMap's order,
+// and observes the cells it owns, the partitions in parallel. A cell belongs to one partition,
+// so it gets the same observations in the same order as from AddToMap.
+template <MapBackend Backend>
+void FilterEngine<Backend>::AddToMapInPartitions(const StepObservation& observation) {
+  const double cpm = model_.cells_per_m;
+  update_traces_.clear();
+  for (const ObservedScan& scan : observation.scans) {
+    update_lasers_.clear();
+    for (std::size_t p = 0; p < particles_.size(); ++p) {
+      update_lasers_.push_back(LaserPose(RobotPoseAtScan(poses_[p], scan), scan.robot_T_laser));
+    }
+    for (const Beam& beam : scan.beams) {
+      const double length = std::min(beam.range_cells, model_.max_range_cells);
+      for (std::size_t p = 0; p < particles_.size(); ++p) {
+        const Pose2& laser = update_lasers_[p];
+        const double angle = laser.theta + beam.angle_rad;
+        const Trace trace{laser.x * cpm, laser.y * cpm, std::cos(angle), std::sin(angle), &beam, p};
+        backend_.ReserveTrace(trace.x, trace.y, trace.x + trace.c * length,
+                              trace.y + trace.s * length);
+        update_traces_.push_back(trace);
+      }
+    }
+  }
+  executor_.For(
+      backend_.Partitions(),
+      [&](std::size_t k) {
+        for (const Trace& t : update_traces_) {
+          TraceBeamUpdate(model_, t.x, t.y, t.c, t.s, *t.beam,
+                          [&](int cx, int cy, double chord, bool hit) {
+                            if (backend_.PartitionOf(cx) == k) {
+                              backend_.ObserveInPartition(k, t.particle, cx, cy, chord, hit);
+                            }
+                          });
+        }
+      },
+      1);
 }
 
 template <MapBackend Backend>

@@ -16,8 +16,12 @@ class ParallelExecutor {
   ParallelExecutor(const ParallelExecutor&) = delete;
   ParallelExecutor& operator=(const ParallelExecutor&) = delete;
 
-  // Runs body(i) for every i in [0, n), in any order and possibly concurrently.
-  void For(std::size_t n, const std::function<void(std::size_t)>& body) const;
+  // Runs body(i) for every i in [0, n), in any order and possibly concurrently; a thread takes
+  // at least `grain` consecutive i at a time (1: every i may go to its own thread).
+  void For(std::size_t n, const std::function<void(std::size_t)>& body,
+           std::size_t grain = 4) const;
+  // How many threads For may use.
+  std::size_t Concurrency() const;
 
  private:
   struct Arena;
