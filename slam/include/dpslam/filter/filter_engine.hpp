@@ -429,11 +429,11 @@ template <MapBackend Backend>
 void FilterEngine<Backend>::AddToMap(const StepObservation& observation) {
   // Beam by beam across the particles: one beam's traces of consecutive particles (mostly of one
   // parent, a little apart) cross nearly the same cells one after another, so each cell's entries
-  // and cache row are still in the processor's cache for the next particle (BENCHMARKS.md, "The
-  // map update beam by beam"). A particle only writes its own lineage's entries and reads its
-  // ancestors', which no other particle writes, and each particle's traces keep their order
-  // (scan by scan, beam by beam), so every entry sums the same chords in the same order as
-  // particle by particle.
+  // and cache row are still in the processor's cache for the next particle (BENCHMARKS.md, "A
+  // row marks the cells seen without hits; the map update beam by beam"). A particle only writes
+  // its own lineage's entries and reads its ancestors', which no other particle writes, and each
+  // particle's traces keep their order (scan by scan, beam by beam), so every entry sums the
+  // same chords in the same order as particle by particle.
   if constexpr (requires { backend_.ObserveInPartition(0, 0, 0, 0, 1.0, true); }) {
     if (backend_.Partitions() > 1) {
       AddToMapInPartitions(observation);
