@@ -305,19 +305,27 @@ TEST(AncestryMapTest, APartitionedMapSeesWhatTheSingleOneSees) {
       single.BeginEpoch(leaves);
       parted.BeginEpoch(parted_leaves);
       for (const Trace& t : traces) single.Observe(t.p, t.cx, t.cy, t.chord, t.hit);
-      for (const Trace& t : traces) {
-        parted.ReserveTrace(t.cx + 0.5, t.cy + 0.5, t.cx + 0.5, t.cy + 0.5);
-      }
+      // Cells of tiles that do not exist yet are refused and replayed afterwards, in order.
+      std::vector<std::vector<Trace>> refused(partitions);
       executor.For(
           partitions,
           [&](std::size_t k) {
             for (const Trace& t : traces) {
-              if (parted.PartitionOf(t.cx) == k) {
-                parted.ObserveInPartition(k, t.p, t.cx, t.cy, t.chord, t.hit);
+              if (parted.PartitionOf(t.cx) == k &&
+                  !parted.ObserveInPartition(k, t.p, t.cx, t.cy, t.chord, t.hit)) {
+                refused[k].push_back(t);
               }
             }
           },
           1);
+      std::size_t replayed = 0;
+      for (const std::vector<Trace>& list : refused) {
+        for (const Trace& t : list) parted.Observe(t.p, t.cx, t.cy, t.chord, t.hit);
+        replayed += list.size();
+      }
+      if (iteration == 0) {
+        EXPECT_EQ(replayed, traces.size());  // no tile at first
+      }
       ASSERT_EQ(parted.CheckInvariants(parted_leaves), "") << "iteration " << iteration;
       ASSERT_EQ(parted.EntryCount(), single.EntryCount());
       for (std::size_t p = 0; p < leaves.size(); ++p) {
@@ -380,8 +388,14 @@ TEST(AncestryMapTest, UsePartitionsTakesAPowerOfTwoAndOnlyOnAnEmptyMap) {
   map.BeginEpoch({root});
   map.Observe(0, 1, 1, 1.0, true);
   EXPECT_THROW(map.UsePartitions(2, &executor), std::logic_error);
-  // A cell whose tile was never reserved is refused, not allocated from a worker thread.
-  EXPECT_THROW(map.ObserveInPartition(0, 0, 5000, 5000, 1.0, true), std::logic_error);
+  // A cell of a tile that does not exist is refused (and left alone), not allocated from a
+  // worker thread; one of an existing tile is observed.
+  const std::size_t entries = map.EntryCount();
+  EXPECT_FALSE(map.ObserveInPartition(0, 0, 5000, 5000, 1.0, true));
+  EXPECT_EQ(map.EntryCount(), entries);
+  EXPECT_EQ(map.View(0, 5000, 5000), nullptr);
+  EXPECT_TRUE(map.ObserveInPartition(0, 0, 2, 1, 1.0, true));
+  EXPECT_EQ(*map.View(0, 2, 1), (CellStats{5.0, 1.0}));
 }
 
 TEST(AncestryMapTest, GrowthPastTheMemoryBudgetIsRefusedNotAttempted) {

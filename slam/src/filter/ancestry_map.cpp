@@ -3,7 +3,6 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -441,25 +440,12 @@ void AncestryMap::Observe(std::size_t particle, int cx, int cy, double chord_cel
   ObserveCell(cell, PartitionOf(cx), particle, cx, cy, chord_cells, hit);
 }
 
-void AncestryMap::ObserveInPartition(std::size_t partition, std::size_t particle, int cx, int cy,
+bool AncestryMap::ObserveInPartition(std::size_t partition, std::size_t particle, int cx, int cy,
                                      double chord_cells, bool hit) {
   const Cell* existing = FindCell(cx, cy);
-  if (existing == nullptr) {
-    throw std::logic_error("AncestryMap::ObserveInPartition: the cell's tile is not reserved");
-  }
+  if (existing == nullptr) return false;
   ObserveCell(*const_cast<Cell*>(existing), partition, particle, cx, cy, chord_cells, hit);
-}
-
-void AncestryMap::ReserveTrace(double x0, double y0, double x1, double y1) {
-  const int cx0 = static_cast<int>(std::floor(std::min(x0, x1))) - 1;
-  const int cx1 = static_cast<int>(std::floor(std::max(x0, x1))) + 1;
-  const int cy0 = static_cast<int>(std::floor(std::min(y0, y1))) - 1;
-  const int cy1 = static_cast<int>(std::floor(std::max(y0, y1))) + 1;
-  for (int ty = cy0 >> kTileShift; ty <= cy1 >> kTileShift; ++ty) {
-    for (int tx = cx0 >> kTileShift; tx <= cx1 >> kTileShift; ++tx) {
-      if (FindTile(tx, ty) == nullptr) CellAt(tx * kTileSize, ty * kTileSize);
-    }
-  }
+  return true;
 }
 
 void AncestryMap::ObserveCell(Cell& cell, std::size_t partition, std::size_t particle, int cx,

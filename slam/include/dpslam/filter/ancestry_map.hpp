@@ -129,14 +129,13 @@ class AncestryMap {
   // Adds one trace (chord in cells, hit or not) to particle p's own entry for the cell, creating
   // it from the visible statistics (or the prior) if the particle's node has none.
   void Observe(std::size_t particle, int cx, int cy, double chord_cells, bool hit);
-  // Allocates the tiles of every cell within one cell of the box spanned by (x0, y0) and
-  // (x1, y1) (cell coordinates, a trace's ends), so that ObserveInPartition finds its cells.
-  // Single-threaded; MemoryBudgetError past the budget.
-  void ReserveTrace(double x0, double y0, double x1, double y1);
-  // Observe for a cell of partition `partition` (PartitionOf(cx)) whose tile exists
-  // (ReserveTrace; std::logic_error otherwise). Calls for different partitions may run
-  // concurrently; calls for one partition must come in the order Observe would take them.
-  void ObserveInPartition(std::size_t partition, std::size_t particle, int cx, int cy,
+  // Observe for a cell of partition `partition` (PartitionOf(cx)), if the cell's tile exists;
+  // returns false, doing nothing, if it does not (tiles are only allocated by Observe). Calls
+  // for different partitions may run concurrently; calls for one partition must come in the
+  // order Observe would take them. A tile that is missing stays missing until the next Observe,
+  // so every refused call of a cell can be replayed afterwards with Observe, in order, with the
+  // same result.
+  bool ObserveInPartition(std::size_t partition, std::size_t particle, int cx, int cy,
                           double chord_cells, bool hit);
 
   // --- Inspection (tests, output) -------------------------------------------------------------

@@ -233,6 +233,14 @@ class FilterEngine {
     std::size_t particle = 0;
   };
   std::vector<Trace> update_traces_;
+  // AddToMapInPartitions: by partition, the observations of cells whose tile did not exist.
+  struct DeferredObservation {
+    std::size_t particle = 0;
+    int cx = 0, cy = 0;
+    double chord = 0.0;
+    bool hit = false;
+  };
+  std::vector<std::vector<DeferredObservation>> deferred_;
 };
 
 // The robot's pose at `scan` for a step that ends at `end`: exactly `end` for the scan level.
@@ -459,10 +467,12 @@ void FilterEngine<Backend>::AddToMap(const StepObservation& observation) {
   }
 }
 
-// AddToMap on a map whose grid is dealt to partitions (AncestryMap::UsePartitions): the traces'
-// tiles are allocated first, then every partition walks all the traces, in AddToMap's order,
-// and observes the cells it owns, the partitions in parallel. A cell belongs to one partition,
-// so it gets the same observations in the same order as from AddToMap.
+// AddToMap on a map whose grid is dealt to partitions (AncestryMap::UsePartitions): every
+// partition walks all the step's traces, in AddToMap's order, and observes the cells it owns,
+// the partitions in parallel. A cell belongs to one partition, so it gets the same observations
+// in the same order as from AddToMap. A cell whose tile does not exist yet (the robot sees new
+// ground) is refused as a whole until the tile is allocated, so its observations are kept, in
+// order, and replayed with Observe after the parallel pass.
 template <MapBackend Backend>
 void FilterEngine<Backend>::AddToMapInPartitions(const StepObservation& observation) {
   const double cpm = model_.cells_per_m;
@@ -473,30 +483,37 @@ void FilterEngine<Backend>::AddToMapInPartitions(const StepObservation& observat
       update_lasers_.push_back(LaserPose(RobotPoseAtScan(poses_[p], scan), scan.robot_T_laser));
     }
     for (const Beam& beam : scan.beams) {
-      const double length = std::min(beam.range_cells, model_.max_range_cells);
       for (std::size_t p = 0; p < particles_.size(); ++p) {
         const Pose2& laser = update_lasers_[p];
         const double angle = laser.theta + beam.angle_rad;
-        const Trace trace{laser.x * cpm, laser.y * cpm, std::cos(angle), std::sin(angle), &beam, p};
-        backend_.ReserveTrace(trace.x, trace.y, trace.x + trace.c * length,
-                              trace.y + trace.s * length);
-        update_traces_.push_back(trace);
+        update_traces_.push_back(
+            {laser.x * cpm, laser.y * cpm, std::cos(angle), std::sin(angle), &beam, p});
       }
     }
   }
+  const std::size_t partitions = backend_.Partitions();
+  deferred_.resize(partitions);
   executor_.For(
-      backend_.Partitions(),
+      partitions,
       [&](std::size_t k) {
+        std::vector<DeferredObservation>& deferred = deferred_[k];
+        deferred.clear();
         for (const Trace& t : update_traces_) {
           TraceBeamUpdate(model_, t.x, t.y, t.c, t.s, *t.beam,
                           [&](int cx, int cy, double chord, bool hit) {
-                            if (backend_.PartitionOf(cx) == k) {
-                              backend_.ObserveInPartition(k, t.particle, cx, cy, chord, hit);
+                            if (backend_.PartitionOf(cx) == k &&
+                                !backend_.ObserveInPartition(k, t.particle, cx, cy, chord, hit)) {
+                              deferred.push_back({t.particle, cx, cy, chord, hit});
                             }
                           });
         }
       },
       1);
+  for (const std::vector<DeferredObservation>& deferred : deferred_) {
+    for (const DeferredObservation& d : deferred) {
+      backend_.Observe(d.particle, d.cx, d.cy, d.chord, d.hit);
+    }
+  }
 }
 
 template <MapBackend Backend>
