@@ -212,7 +212,8 @@ TEST(ReportTest, PicturesAreDrawnAndTheHtmlEmbedsThemWithTheTable) {
 // The benchmark's log-log plot: a picture for measured rows with their fit, for no rows, and for
 // rows that a log axis cannot show (zero, negative, NaN: left out, not a crash).
 TEST(ReportTest, LogLogPlotDrawsRowsAndSkipsWhatALogAxisCannotShow) {
-  const XySeries rows{"threads all", {50, 100, 200, 500}, {20.0, 41.0, 85.0, 230.0}, {31, 119, 180}};
+  const XySeries rows{
+      "threads all", {50, 100, 200, 500}, {20.0, 41.0, 85.0, 230.0}, {31, 119, 180}};
   const XySeries fit{"fit", {50, 500}, {19.0, 225.0}, {31, 119, 180}, true};
   const std::vector<std::uint8_t> png = DrawLogLogPng({rows, fit}, "P", "ms", "cost against P");
   EXPECT_TRUE(IsPng(png));

@@ -9,11 +9,12 @@
 // --particles=P1,P2,... , --threads=T1,T2,... (0 = all cores), --backend=ancestry|reference
 // (reference: per-particle map copies, tests/testing/reference_filter.hpp, single-threaded),
 // --csv=FILE (rewritten after every row), --png=FILE (ms per iteration against P on log-log
-// axes, one curve per thread count with its fit, drawn after the last row). Each row maps the scans from scratch; `ms/iter` is
-// the mean wall time of the processed scans after the first, `us/iter/P` that per particle in
-// microseconds, `cpu ms/it` the row's CPU time of all threads per iteration (steadier on a
-// shared machine), `peak MiB` the process's peak resident memory during that row (reset before
-// it). Over the rows with P >= 100 of one thread count it prints the fit ms = a P^b.
+// axes, one curve per thread count with its fit, drawn after the last row). Each row maps the
+// scans from scratch; `ms/iter` is the mean wall time of the processed scans after the first,
+// `us/iter/P` that per particle in microseconds, `cpu ms/it` the row's CPU time of all threads
+// per iteration (steadier on a shared machine), `peak MiB` the process's peak resident memory
+// during that row (reset before it). Over the rows with P >= 100 of one thread count it prints
+// the fit ms = a P^b.
 
 #include <cmath>
 #include <cstdio>

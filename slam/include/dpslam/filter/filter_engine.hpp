@@ -201,7 +201,9 @@ class FilterEngine {
                               std::vector<double>& log_weights);
   void UpdateTree(const ResampleResult& resampled);
   void AddToMap(const StepObservation& observation);
-  void AddToMapInPartitions(const StepObservation& observation);
+  // Fills update_traces_ with the step's traces in the map update's order.
+  void CollectUpdateTraces(const StepObservation& observation);
+  void AddToMapInPartitions();
   void FillCounters(IterationStats& stats) const;
 
   struct Direction {
@@ -225,8 +227,8 @@ class FilterEngine {
   std::vector<Pose2> lasers_;  // laser poses in cells
   std::vector<Direction> directions_;
   std::vector<std::size_t> beam_offsets_;
-  std::vector<Pose2> update_lasers_;  // AddToMap: particle -> laser pose at the scan
-  // AddToMapInPartitions: every trace of the step, in AddToMap's order (cells, directions).
+  std::vector<Pose2> update_lasers_;  // CollectUpdateTraces: particle -> laser pose at the scan
+  // The map update's traces of the step, in order: origin (cells), direction, beam, particle.
   struct Trace {
     double x = 0.0, y = 0.0, c = 0.0, s = 0.0;
     const Beam* beam = nullptr;
@@ -432,49 +434,33 @@ void FilterEngine<Backend>::UpdateTree(const ResampleResult& resampled) {
   backend_.BeginEpoch(particles_);
 }
 
-// DESIGN.md section 5, "Map update of one beam", for every particle, scan and beam in order.
+// DESIGN.md section 5, "Map update of one beam", for every particle, scan and beam.
 template <MapBackend Backend>
 void FilterEngine<Backend>::AddToMap(const StepObservation& observation) {
-  // Beam by beam across the particles: one beam's traces of consecutive particles (mostly of one
-  // parent, a little apart) cross nearly the same cells one after another, so each cell's entries
-  // and cache row are still in the processor's cache for the next particle (BENCHMARKS.md, "A
-  // row marks the cells seen without hits; the map update beam by beam"). A particle only writes
-  // its own lineage's entries and reads its ancestors', which no other particle writes, and each
-  // particle's traces keep their order (scan by scan, beam by beam), so every entry sums the
-  // same chords in the same order as particle by particle.
+  CollectUpdateTraces(observation);
   if constexpr (requires { backend_.ObserveInPartition(0, 0, 0, 0, 1.0, true); }) {
     if (backend_.Partitions() > 1) {
-      AddToMapInPartitions(observation);
+      AddToMapInPartitions();
       return;
     }
   }
-  const double cpm = model_.cells_per_m;
-  for (const ObservedScan& scan : observation.scans) {
-    update_lasers_.clear();
-    for (std::size_t p = 0; p < particles_.size(); ++p) {
-      update_lasers_.push_back(LaserPose(RobotPoseAtScan(poses_[p], scan), scan.robot_T_laser));
-    }
-    for (const Beam& beam : scan.beams) {
-      for (std::size_t p = 0; p < particles_.size(); ++p) {
-        const Pose2& laser = update_lasers_[p];
-        const double angle = laser.theta + beam.angle_rad;
-        TraceBeamUpdate(model_, laser.x * cpm, laser.y * cpm, std::cos(angle), std::sin(angle),
-                        beam, [&](int cx, int cy, double chord, bool hit) {
-                          backend_.Observe(p, cx, cy, chord, hit);
-                        });
-      }
-    }
+  for (const Trace& t : update_traces_) {
+    TraceBeamUpdate(model_, t.x, t.y, t.c, t.s, *t.beam,
+                    [&](int cx, int cy, double chord, bool hit) {
+                      backend_.Observe(t.particle, cx, cy, chord, hit);
+                    });
   }
 }
 
-// AddToMap on a map whose grid is dealt to partitions (AncestryMap::UsePartitions): every
-// partition walks all the step's traces, in AddToMap's order, and observes the cells it owns,
-// the partitions in parallel. A cell belongs to one partition, so it gets the same observations
-// in the same order as from AddToMap. A cell whose tile does not exist yet (the robot sees new
-// ground) is refused as a whole until the tile is allocated, so its observations are kept, in
-// order, and replayed with Observe after the parallel pass.
+// Beam by beam across the particles: one beam's traces of consecutive particles (mostly of one
+// parent, a little apart) cross nearly the same cells one after another, so each cell's entries
+// and cache row are still in the processor's cache for the next particle (BENCHMARKS.md, "A row
+// marks the cells seen without hits; the map update beam by beam"). A particle only writes its
+// own lineage's entries and reads its ancestors', which no other particle writes, and each
+// particle's traces keep their order (scan by scan, beam by beam), so every entry sums the same
+// chords in the same order as particle by particle.
 template <MapBackend Backend>
-void FilterEngine<Backend>::AddToMapInPartitions(const StepObservation& observation) {
+void FilterEngine<Backend>::CollectUpdateTraces(const StepObservation& observation) {
   const double cpm = model_.cells_per_m;
   update_traces_.clear();
   for (const ObservedScan& scan : observation.scans) {
@@ -491,6 +477,16 @@ void FilterEngine<Backend>::AddToMapInPartitions(const StepObservation& observat
       }
     }
   }
+}
+
+// The map update on a map whose grid is dealt to partitions (AncestryMap::UsePartitions): every
+// partition walks all the step's traces, in AddToMap's order, and observes the cells it owns,
+// the partitions in parallel. A cell belongs to one partition, so it gets the same observations
+// in the same order as from the serial update. A cell whose tile does not exist yet (the robot
+// sees new ground) is refused as a whole until the tile is allocated, so its observations are
+// kept, in order, and replayed with Observe after the parallel pass.
+template <MapBackend Backend>
+void FilterEngine<Backend>::AddToMapInPartitions() {
   const std::size_t partitions = backend_.Partitions();
   deferred_.resize(partitions);
   executor_.For(
