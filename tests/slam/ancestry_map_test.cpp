@@ -51,7 +51,8 @@ TEST(AncestryMapTest, MemoryCountsTheTilesEntriesAndBlocksItHolds) {
   map.Observe(0, 0, 0, 1.0, true);
   map.Observe(0, 1, 0, 1.0, true);
   const AncestryMap::MemoryUse one_tile = map.Memory();
-  EXPECT_EQ(one_tile.tiles, 64u * 64u * 16u);  // one tile of 16-byte cells
+  // One tile: 16-byte cells and a 64-bit word of free-cell marks per 8 x 8 block.
+  EXPECT_EQ(one_tile.tiles, 64u * 64u * 16u + 64u * 8u);
   EXPECT_GT(one_tile.live_entries, 0u);
   EXPECT_GE(one_tile.entry_blocks, one_tile.live_entries);
   EXPECT_GT(one_tile.nodes, 0u);
@@ -170,10 +171,11 @@ TEST(AncestryMapTest, RandomLineagesMatchMapCopiesAndLeaveNoLeaks) {
       EXPECT_EQ(stats, copies[0].at({cx, cy}));
     });
     EXPECT_EQ(cells, copies[0].size());
-    // And the last lineage dying empties the map.
+    // And the last lineage dying empties the map, free marks included.
     map.DeleteLineage(leaves[0]);
     EXPECT_EQ(map.NodeCount(), 0u);
     EXPECT_EQ(map.EntryCount(), 0u);
+    EXPECT_EQ(map.CheckInvariants({}), "");
   }
 }
 
@@ -268,6 +270,57 @@ TEST(AncestryMapTest, TheStopViewsMarkOfACellSeenWithoutHitsFollowsObserve) {
   EXPECT_EQ(*map.StopViewOf(0)(1, 1), (CellStats{6.0, 1.0}));
   EXPECT_EQ(*map.StopViewOf(1)(2, 1), (CellStats{6.0, 1.0}));
   EXPECT_EQ(map.StopViewOf(1)(1, 1), &AncestryMap::kSeenWithoutHits);
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+}
+
+// The free-cell marks (ParticleLookup::StopsNothingInBlock): a block is free only while every
+// cell of it holds an entry of the root and no entry with hits; a hit anywhere in it clears
+// that, and the root taking a lineage's entries in a merge sets it again.
+TEST(AncestryMapTest, ABlockStopsNothingOnlyWhileTheRootSeesEveryCellFreeAndNoEntryHasHits) {
+  constexpr int kSide = kFreeBlockSize;
+  AncestryMap map(2, 4.0);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  for (int cx = 0; cx < kSide; ++cx) {
+    for (int cy = 0; cy < kSide - 1; ++cy) map.Observe(0, cx, cy, 1.0, false);
+  }
+  EXPECT_FALSE(map.StopViewOf(0).StopsNothingInBlock(0, 0));  // one row of the block unseen
+  for (int cx = 0; cx < kSide; ++cx) map.Observe(0, cx, kSide - 1, 1.0, false);
+  EXPECT_TRUE(map.StopViewOf(0).StopsNothingInBlock(0, 0));
+  EXPECT_TRUE(map.StopViewOf(0).StopsNothingInBlock(kSide - 1, kSide - 1));  // the same block
+  EXPECT_FALSE(map.StopViewOf(0).StopsNothingInBlock(kSide, 0));  // the next block: unseen
+  EXPECT_FALSE(map.StopViewOf(0).StopsNothingInBlock(-1, 0));     // no tile there
+
+  std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root)};
+  map.BeginEpoch(leaves);
+  map.Observe(1, 5, 5, 1.0, false);  // free observations keep the block free
+  map.Observe(0, 2, 3, 1.0, false);
+  for (std::size_t p = 0; p < 2; ++p) EXPECT_TRUE(map.StopViewOf(p).StopsNothingInBlock(4, 4));
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+  map.Observe(0, 2, 3, 1.0, true);  // particle 0 sees a wall there: no particle may skip it
+  for (std::size_t p = 0; p < 2; ++p) EXPECT_FALSE(map.StopViewOf(p).StopsNothingInBlock(4, 4));
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+
+  // Particle 0 dies; particle 1, whose entry of (2, 3) is free, merges into the root: its
+  // entries become the root's and the block is free again.
+  map.Observe(1, 2, 3, 1.0, false);
+  map.DeleteLineage(leaves[0]);
+  leaves.erase(leaves.begin());
+  map.MergeOnlyChildren(leaves);
+  EXPECT_EQ(leaves[0], root);
+  map.BeginEpoch(leaves);
+  EXPECT_TRUE(map.StopViewOf(0).StopsNothingInBlock(0, 0));
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+
+  // The hit of a lineage that later merges into the root keeps the block from being skipped.
+  leaves = {map.AddChild(root), map.AddChild(root)};
+  map.BeginEpoch(leaves);
+  map.Observe(1, 7, 0, 1.0, true);
+  map.DeleteLineage(leaves[0]);
+  leaves.erase(leaves.begin());
+  map.MergeOnlyChildren(leaves);
+  map.BeginEpoch(leaves);
+  EXPECT_FALSE(map.StopViewOf(0).StopsNothingInBlock(0, 0));
   EXPECT_EQ(map.CheckInvariants(leaves), "");
 }
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -103,6 +104,130 @@ TEST(WalkRayTest, MatchesANaiveStepperOnRandomRays) {
     for (const auto& [cell, chord] : naive) {
       ASSERT_TRUE(exact.count(cell)) << "naive stepper visited a cell the walk skipped";
       EXPECT_NEAR(exact[cell], chord, 2e-3);
+    }
+  }
+}
+
+// Blocks are "free" by a hash of their coordinates, about one in `one_in`.
+bool HashedFreeBlock(int cx, int cy, unsigned one_in) {
+  const unsigned bx = static_cast<unsigned>(cx >> kFreeBlockShift);
+  const unsigned by = static_cast<unsigned>(cy >> kFreeBlockShift);
+  return ((bx * 2654435761u) ^ (by * 40503u + 977u)) % one_in != 0;
+}
+
+// Rays {x0, y0, dir_x, dir_y, length} that start anywhere, on grid lines and block corners,
+// along the axes and the diagonals (whose exact direction (h, h) meets grid corners, where the
+// walk's tie rule decides).
+std::vector<std::array<double, 5>> AwkwardRays(int random_count) {
+  std::vector<std::array<double, 5>> rays;
+  std::mt19937 prng(7);
+  std::uniform_real_distribution<double> pos(-40.0, 40.0);
+  std::uniform_real_distribution<double> ang(-M_PI, M_PI);
+  std::uniform_real_distribution<double> len(0.0, 60.0);
+  for (int i = 0; i < random_count; ++i) {
+    const double a = ang(prng);
+    rays.push_back({pos(prng), pos(prng), std::cos(a), std::sin(a), len(prng)});
+  }
+  const double h = std::sqrt(0.5);
+  const double directions[8][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {h, h}, {-h, h}, {h, -h}, {-h, -h}};
+  const double starts[5][2] = {{8.0, -16.0}, {3.5, 7.0}, {-0.25, 0.5}, {0.5, 0.5}, {-7.5, 4.5}};
+  for (const auto& [dx, dy] : directions) {
+    for (const auto& [x0, y0] : starts) rays.push_back({x0, y0, dx, dy, 50.0});
+  }
+  return rays;
+}
+
+TEST(WalkRayTest, SkippingFreeBlocksLeavesOutExactlyTheirCells) {
+  for (unsigned one_in : {2u, 3u, 10u}) {
+    for (const auto& [x0, y0, c, s, length] : AwkwardRays(400)) {
+      std::vector<Visit> expected;
+      WalkRay(x0, y0, c, s, length, [&](int cx, int cy, double t0, double t1) {
+        if (expected.empty() || !HashedFreeBlock(cx, cy, one_in)) expected.push_back({cx, cy, t0, t1});
+        return true;
+      });
+      std::vector<Visit> skipped;
+      int asked = 0;
+      WalkRay(
+          x0, y0, c, s, length,
+          [&](int cx, int cy, double t0, double t1) {
+            skipped.push_back({cx, cy, t0, t1});
+            return true;
+          },
+          [&](int cx, int cy) {
+            ++asked;
+            return HashedFreeBlock(cx, cy, one_in);
+          });
+      ASSERT_EQ(skipped.size(), expected.size()) << x0 << " " << y0 << " " << c << " " << s;
+      for (std::size_t i = 0; i < expected.size(); ++i) {
+        // The same cells with the very same t: no tolerance.
+        EXPECT_EQ(skipped[i].cx, expected[i].cx) << i;
+        EXPECT_EQ(skipped[i].cy, expected[i].cy) << i;
+        EXPECT_EQ(skipped[i].t0, expected[i].t0) << i;
+        EXPECT_EQ(skipped[i].t1, expected[i].t1) << i;
+      }
+      // Asked once per block entered after the first cell, not once per cell.
+      EXPECT_LE(asked, static_cast<int>(2 * length / kFreeBlockSize) + 4);
+    }
+  }
+}
+
+// MapLookup whose free blocks are every block with no stopping cell, as the map's marks say.
+struct BlockAwareLookup {
+  const MapLookup& map;
+  std::map<std::pair<int, int>, bool> free_blocks;
+  const CellStats* operator()(int cx, int cy) const { return map(cx, cy); }
+  bool StopsNothingInBlock(int cx, int cy) const {
+    const auto it = free_blocks.find({cx >> kFreeBlockShift, cy >> kFreeBlockShift});
+    return it != free_blocks.end() && it->second;
+  }
+};
+
+TEST(PenetrationModelTest, SkippingBlocksThatStopNothingGivesTheSameLikelihoodsBitForBit) {
+  static_assert(KnowsFreeBlocks<BlockAwareLookup> && !KnowsFreeBlocks<MapLookup>);
+  const BeamModel m = DefaultModel();
+  std::mt19937 prng(3);
+  MapLookup map;
+  std::uniform_int_distribution<int> kind(0, 9);
+  for (int cx = -80; cx < 80; ++cx) {
+    for (int cy = -80; cy < 80; ++cy) {
+      const int k = kind(prng);
+      if (k == 0) map.cells[{cx, cy}] = CellStats{3.0, 2.0};  // a wall
+      if (k >= 3) map.cells[{cx, cy}] = CellStats{6.0, 0.0};  // seen free; the rest unseen
+    }
+  }
+  // Make whole blocks free (seen, no hits) so that some blocks can be skipped.
+  for (int bx = -10; bx < 10; ++bx) {
+    for (int by = -10; by < 10; ++by) {
+      if ((bx + by) % 3 != 0) continue;
+      for (int x = 0; x < kFreeBlockSize; ++x) {
+        for (int y = 0; y < kFreeBlockSize; ++y) {
+          map.cells[{bx * kFreeBlockSize + x, by * kFreeBlockSize + y}] = CellStats{6.0, 0.0};
+        }
+      }
+    }
+  }
+  BlockAwareLookup aware{map, {}};
+  int free_count = 0;
+  for (int bx = -12; bx < 12; ++bx) {
+    for (int by = -12; by < 12; ++by) {
+      bool free = true;
+      for (int x = 0; x < kFreeBlockSize; ++x) {
+        for (int y = 0; y < kFreeBlockSize; ++y) {
+          free = free && StopProbability(map(bx * kFreeBlockSize + x, by * kFreeBlockSize + y),
+                                         1.0, m.prior_rate_per_cell) == 0.0;
+        }
+      }
+      aware.free_blocks[{bx, by}] = free;
+      free_count += free ? 1 : 0;
+    }
+  }
+  ASSERT_GT(free_count, 100);
+  for (const auto& [x0, y0, c, s, length] : AwkwardRays(300)) {
+    for (const Beam beam : {Beam{0.0, length, false}, Beam{0.0, m.max_range_cells, true}}) {
+      EXPECT_EQ(FullBeamLikelihood(aware, m, x0, y0, c, s, beam),
+                FullBeamLikelihood(map, m, x0, y0, c, s, beam));
+      EXPECT_EQ(CheapBeamScore(aware, m, x0, y0, c, s, beam),
+                CheapBeamScore(map, m, x0, y0, c, s, beam));
     }
   }
 }

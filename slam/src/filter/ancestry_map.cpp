@@ -197,7 +197,8 @@ void AncestryMap::FreeNode(NodeId id) {
 
 AncestryMap::NodeId AncestryMap::CreateRoot() {
   if (live_nodes_ != 0) throw std::logic_error("AncestryMap::CreateRoot: tree is not empty");
-  return NewNode(kNoNode);
+  root_ = NewNode(kNoNode);
+  return root_;
 }
 
 AncestryMap::NodeId AncestryMap::AddChild(NodeId parent) {
@@ -248,10 +249,12 @@ void AncestryMap::RemoveEntry(Cell& cell, std::int32_t index) {
 // and fixing that entry's back-pointer) and empties the node's list; the node's own list needs
 // no swaps since all of it goes: one cell access per entry.
 void AncestryMap::DropAllEntries(NodeId id) {
-  ForEachPartition([this, id](std::size_t k) {
+  const bool root = id == root_;  // its cells lose the entry every particle saw
+  ForEachPartition([this, id, root](std::size_t k) {
     std::vector<EntryRef>& refs = nodes_[id].refs[k].list;
     for (const EntryRef& ref : refs) {
       Cell& cell = ExistingCell(ref.cx, ref.cy);
+      if (root) ClearFreeMark(ref.cx, ref.cy);
       Entry* entries = Entries(cell);
       const auto last = static_cast<std::int32_t>(cell.size) - 1;
       if (ref.index != last) {
@@ -291,7 +294,8 @@ void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
     const auto parent_id = static_cast<NodeId>(id);
     while (nodes_[parent_id].alive && nodes_[parent_id].children.size() == 1) {
       const NodeId child_id = nodes_[parent_id].children.front();
-      ForEachPartition([this, parent_id, child_id](std::size_t k) {
+      const bool into_root = parent_id == root_;
+      ForEachPartition([this, parent_id, child_id, into_root](std::size_t k) {
         std::vector<EntryRef>& child_refs = nodes_[child_id].refs[k].list;
         std::vector<EntryRef>& parent_refs = nodes_[parent_id].refs[k].list;
         while (!child_refs.empty()) {
@@ -315,6 +319,9 @@ void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
             parent_refs.push_back(ref);
             child_refs.pop_back();
           }
+          // The root now holds an entry here. (Other merges move or copy existing statistics,
+          // so a cell whose entries had no hits still has none.)
+          if (into_root) MarkFreeUnlessHits(cell, ref.cx, ref.cy);
         }
       });
       Node& child = nodes_[child_id];
@@ -457,6 +464,7 @@ void AncestryMap::ObserveCell(Cell& cell, std::size_t partition, std::size_t par
   if (index >= 0 && entries[index].node == node) {
     AddObservation(entries[index].stats, chord_cells, hit);
     row[particle] = RowValue(index, entries[index].stats);
+    if (entries[index].stats.hits > 0.0) ClearFreeMark(cx, cy);
     return;
   }
   CellStats stats =
@@ -468,6 +476,19 @@ void AncestryMap::ObserveCell(Cell& cell, std::size_t partition, std::size_t par
   refs.push_back(EntryRef{cx, cy, new_index});
   row[particle] = RowValue(new_index, stats);
   ++live_entries_[partition].entries;
+  if (stats.hits > 0.0) {
+    ClearFreeMark(cx, cy);
+  } else if (node == root_) {
+    MarkFreeUnlessHits(cell, cx, cy);
+  }
+}
+
+void AncestryMap::MarkFreeUnlessHits(const Cell& cell, int cx, int cy) {
+  const Entry* entries = Entries(cell);
+  for (std::uint32_t j = 0; j < cell.size; ++j) {
+    if (entries[j].stats.hits > 0.0) return ClearFreeMark(cx, cy);
+  }
+  FreeBlockWord(cx, cy) |= BitInBlock(cx, cy);
 }
 
 // --- Inspection ----------------------------------------------------------------------------
@@ -578,6 +599,26 @@ std::string AncestryMap::CheckInvariants(const std::vector<NodeId>& leaves) cons
     }
   }
   if (entries_total != EntryCount()) return "cells do not add up to the entry count";
+  for (std::size_t t = 0; t < tiles_.size(); ++t) {
+    if (!tiles_[t]) continue;
+    const int tx = tile_x0_ + static_cast<int>(t % tiles_w_);
+    const int ty = tile_y0_ + static_cast<int>(t / tiles_w_);
+    for (int y = 0; y < kTileSize; ++y) {
+      for (int x = 0; x < kTileSize; ++x) {
+        const int cx = tx * kTileSize + x;
+        const int cy = ty * kTileSize + y;
+        if ((tiles_[t]->free_cells[BlockInTile(cx, cy)] & BitInBlock(cx, cy)) == 0) continue;
+        const Cell& cell = tiles_[t]->cells[CellInTile(cx, cy)];
+        const Entry* entries = Entries(cell);
+        bool root_seen = false;
+        for (std::uint32_t j = 0; j < cell.size; ++j) {
+          if (entries[j].stats.hits > 0.0) return "a cell marked free holds an entry with hits";
+          root_seen = root_seen || entries[j].node == root_;
+        }
+        if (!root_seen) return "a cell marked free holds no entry of the root";
+      }
+    }
+  }
   return error.str();
 }
 

@@ -157,7 +157,7 @@ class AncestryMap {
   struct MemoryUse {
     std::size_t entry_blocks = 0;  // the entry pool's chunks, used and free blocks alike
     std::size_t live_entries = 0;  // of which the entries in cells
-    std::size_t tiles = 0;         // grid tiles (16 bytes a cell)
+    std::size_t tiles = 0;         // grid tiles (16 bytes a cell, 8 a block of free marks)
     std::size_t nodes = 0;         // the nodes' entry lists, children and poses (capacity)
     std::size_t cache_rows = 0;    // row chunks held
   };
@@ -183,8 +183,34 @@ class AncestryMap {
   };
   static_assert(sizeof(Cell) == 16);
   static int BlockClass(std::uint32_t size) { return BlockPool<Entry>::ClassFor(size); }
+  // The free-cell marks: a cell's bit is set only while the cell holds an entry of the root and
+  // no entry with hits, so that every current particle sees it free (every particle descends
+  // from the root). A set bit is cleared by any hit written to the cell; bits are set when the
+  // root takes entries in MergeOnlyChildren. A block whose 64 bits are all set stops no trace,
+  // which lets the likelihood's ray walk skip it (ParticleLookup::StopsNothingInBlock).
+  static_assert(kFreeBlockSize * kFreeBlockSize == 64, "one 64-bit word of marks a block");
+  static constexpr int kBlocksPerRow = kTileSize / kFreeBlockSize;
+  static constexpr int kBlocksPerTile = kBlocksPerRow * kBlocksPerRow;
+  static std::size_t BlockInTile(int cx, int cy) {
+    return static_cast<std::size_t>(((cy & (kTileSize - 1)) >> kFreeBlockShift) * kBlocksPerRow +
+                                    ((cx & (kTileSize - 1)) >> kFreeBlockShift));
+  }
+  static std::uint64_t BitInBlock(int cx, int cy) {
+    return std::uint64_t{1} << (((cy & (kFreeBlockSize - 1)) << kFreeBlockShift) |
+                                (cx & (kFreeBlockSize - 1)));
+  }
+  std::uint64_t& FreeBlockWord(int cx, int cy) {
+    return const_cast<Tile*>(FindTile(cx >> kTileShift, cy >> kTileShift))
+        ->free_cells[BlockInTile(cx, cy)];
+  }
+  void ClearFreeMark(int cx, int cy) { FreeBlockWord(cx, cy) &= ~BitInBlock(cx, cy); }
+  // For a cell where the root holds an entry: sets its mark if no entry has hits, else clears
+  // it.
+  void MarkFreeUnlessHits(const Cell& cell, int cx, int cy);
+  // A tile also marks the cells that stop no trace of any current particle (FreeBlockWord).
   struct Tile {
     Cell cells[kTileSize * kTileSize];
+    std::uint64_t free_cells[kBlocksPerTile] = {};  // by block: bit (cy & 7) * 8 + (cx & 7)
   };
   struct EntryRef {
     int cx = 0;
@@ -290,6 +316,7 @@ class AncestryMap {
   int tile_x0_ = 0, tile_y0_ = 0, tiles_w_ = 0, tiles_h_ = 0;
 
   std::vector<Node> nodes_;
+  NodeId root_ = kNoNode;  // CreateRoot's node: an ancestor of every particle while it lives
   std::vector<NodeId> free_nodes_;
   std::size_t live_nodes_ = 0;
   // Entries in cells, by partition (each on its own cache line).
@@ -360,6 +387,18 @@ class AncestryMap::ParticleLookup {
     if (value < 0) return nullptr;
     if (!kExactStats && (value & kNoHitsBit) != 0) return &kSeenWithoutHits;
     return &map_.Entries(cell)[value & ~kNoHitsBit].stats;
+  }
+  // True when no cell of the block (kFreeBlockSize square) of cell (cx, cy) stops a trace of any
+  // current particle (KnowsFreeBlocks: the likelihood's walk skips the block).
+  bool StopsNothingInBlock(int cx, int cy) const {
+    const int tx = cx >> kTileShift;
+    const int ty = cy >> kTileShift;
+    if (tx != tile_x_ || ty != tile_y_) {
+      tile_ = map_.FindTile(tx, ty);
+      tile_x_ = tx;
+      tile_y_ = ty;
+    }
+    return tile_ != nullptr && tile_->free_cells[BlockInTile(cx, cy)] == ~std::uint64_t{0};
   }
 
  private:

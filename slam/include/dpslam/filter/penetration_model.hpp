@@ -11,9 +11,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "dpslam/pose.hpp"
@@ -126,27 +128,86 @@ inline CellStats StartingStats(const CellStats* visible, double prior_distance_c
   return visible != nullptr ? *visible : CellStats{prior_distance_cells, 0.0};
 }
 
-// Exact grid crossing (Amanatides & Woo): visits every cell the segment from (x0, y0) along the
+// A lookup may say that a whole aligned block of kFreeBlockSize x kFreeBlockSize cells stops no
+// trace (every cell in it has stop probability 0 for the lookup's particle) by having a member
+// `bool StopsNothingInBlock(int cx, int cy) const` for the block of cell (cx, cy).
+inline constexpr int kFreeBlockShift = 3;
+inline constexpr int kFreeBlockSize = 1 << kFreeBlockShift;
+template <class Lookup>
+concept KnowsFreeBlocks = requires(const Lookup& lookup, int cx, int cy) {
+  { lookup.StopsNothingInBlock(cx, cy) } -> std::same_as<bool>;
+};
+
+// WalkRay's predicate for a walk that visits every cell.
+struct NoFreeBlocks {
+  bool operator()(int, int) const { return false; }
+};
+
+// Exact grid crossing (Amanatides & Woo): visits the cells the segment from (x0, y0) along the
 // unit direction (dir_x, dir_y) of length `length` cells passes, in order, as
 // visit(cx, cy, t_enter, t_exit) with t along the ray in cells (t_exit <= length). The first
 // visited cell is the start point's own cell (t_enter = 0). Stops early if visit returns false.
-template <class Visit>
-void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Visit&& visit) {
+//
+// Every cell is visited, except that when `skip_block(cx, cy)` is true for a cell after the
+// first, the walk leaves out the cells of that cell's block (kFreeBlockSize cells square,
+// aligned) and goes on from the first cell past it. The cells it does visit, and their t, are
+// exactly those of the walk without skipping: the walk's state is (cx, cy) alone, since the
+// distance to the next grid line is computed from the line itself each step (no accumulated
+// error), and where the ray leaves the block is decided by the same comparisons.
+template <class Visit, class SkipBlock = NoFreeBlocks>
+void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Visit&& visit,
+             SkipBlock&& skip_block = {}) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr bool kSkips = !std::is_same_v<std::decay_t<SkipBlock>, NoFreeBlocks>;
   int cx = static_cast<int>(std::floor(x0));
   int cy = static_cast<int>(std::floor(y0));
   const int step_x = dir_x > 0.0 ? 1 : (dir_x < 0.0 ? -1 : 0);
   const int step_y = dir_y > 0.0 ? 1 : (dir_y < 0.0 ? -1 : 0);
   const double inv_x = step_x != 0 ? 1.0 / dir_x : 0.0;
   const double inv_y = step_y != 0 ? 1.0 / dir_y : 0.0;
-  // Distance along the ray to the next vertical / horizontal grid line, computed from the line
-  // itself each step (no accumulated error).
-  auto next_x = [&] { return step_x == 0 ? kInf : ((cx + (step_x > 0 ? 1 : 0)) - x0) * inv_x; };
-  auto next_y = [&] { return step_y == 0 ? kInf : ((cy + (step_y > 0 ? 1 : 0)) - y0) * inv_y; };
+  // Distance along the ray to the vertical / horizontal grid line a cell of column x / row y
+  // is left by.
+  auto line_x = [&](int x) { return step_x == 0 ? kInf : ((x + (step_x > 0 ? 1 : 0)) - x0) * inv_x; };
+  auto line_y = [&](int y) { return step_y == 0 ? kInf : ((y + (step_y > 0 ? 1 : 0)) - y0) * inv_y; };
   double t = 0.0;
-  double t_max_x = next_x();
-  double t_max_y = next_y();
+  double t_max_x = line_x(cx);
+  double t_max_y = line_y(cy);
+  [[maybe_unused]] int asked_bx = std::numeric_limits<int>::min();  // the block last asked
+  [[maybe_unused]] int asked_by = 0;
+  [[maybe_unused]] bool first = true;
   while (true) {
+    if constexpr (kSkips) {
+      const int bx = cx >> kFreeBlockShift;
+      const int by = cy >> kFreeBlockShift;
+      if (!first && (bx != asked_bx || by != asked_by)) {
+        asked_bx = bx;
+        asked_by = by;
+        if (skip_block(cx, cy)) {
+          // The block's last column and row along the ray, and when the ray leaves them.
+          const int last_x = step_x > 0 ? ((bx + 1) << kFreeBlockShift) - 1 : bx << kFreeBlockShift;
+          const int last_y = step_y > 0 ? ((by + 1) << kFreeBlockShift) - 1 : by << kFreeBlockShift;
+          const double out_x = line_x(last_x);
+          const double out_y = line_y(last_y);
+          if (std::min(out_x, out_y) >= length) return;
+          // The walk steps in x when the next x line comes no later than the next y line (ties
+          // go to x), and both lines' distances grow along the ray: so it leaves through the x
+          // side exactly when out_x <= out_y, after the y lines closer than out_x.
+          if (out_x <= out_y) {
+            while (t_max_y < out_x) t_max_y = line_y(cy += step_y);
+            t = out_x;
+            cx = last_x + step_x;
+            t_max_x = line_x(cx);
+          } else {
+            while (t_max_x <= out_y) t_max_x = line_x(cx += step_x);
+            t = out_y;
+            cy = last_y + step_y;
+            t_max_y = line_y(cy);
+          }
+          continue;
+        }
+      }
+      first = false;
+    }
     const double t_next = std::min(t_max_x, t_max_y);
     const double t_exit = std::min(t_next, length);
     if (!visit(cx, cy, t, t_exit)) return;
@@ -154,10 +215,10 @@ void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Vi
     t = t_next;
     if (t_max_x <= t_max_y) {
       cx += step_x;
-      t_max_x = next_x();
+      t_max_x = line_x(cx);
     } else {
       cy += step_y;
-      t_max_y = next_y();
+      t_max_y = line_y(cy);
     }
   }
 }
@@ -175,7 +236,7 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
   double through = 1.0;  // T: probability the trace got this far
   bool first = true;
   const double two_var = 2.0 * model.variance_cells2;
-  WalkRay(x0, y0, c, s, length, [&](int cx, int cy, double t_enter, double t_exit) {
+  auto visit = [&](int cx, int cy, double t_enter, double t_exit) {
     if (first) {
       first = false;
       return true;
@@ -189,7 +250,14 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
       through -= p;
     }
     return true;
-  });
+  };
+  // A cell that stops nothing adds nothing (p = 0 above), so its block may be skipped.
+  if constexpr (KnowsFreeBlocks<Lookup>) {
+    WalkRay(x0, y0, c, s, length, visit,
+            [&lookup](int cx, int cy) { return lookup.StopsNothingInBlock(cx, cy); });
+  } else {
+    WalkRay(x0, y0, c, s, length, visit);
+  }
   if (no_return) return eval + through;
   if (through == 1.0) return 0.0;
   return eval / (1.0 - through);
