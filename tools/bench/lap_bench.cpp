@@ -1,6 +1,7 @@
 // The constant-time claim lap by lap (issue 12; paper section 3.6: the cost of an iteration does
 // not grow with the time spent mapping): maps a lapped scenario with its slam: block (the flat
-// filter) and prints, for every lap, the mean wall and CPU milliseconds per iteration, the grid's
+// filter) and prints, for every lap, the mean wall and CPU milliseconds per iteration, the mean
+// proposals scored in full per iteration (those left after the cheap passes), the grid's
 // entries, the ancestry nodes, the process's resident and peak memory at the lap's end and where
 // the map's memory is (AncestryMap::Memory: the entry pool, of it the live entries, the tiles,
 // the nodes' lists, the cache rows), then the ratios the issue's goals name (lap N against lap 2
@@ -68,6 +69,7 @@ struct LapRow {
   double end_s = 0.0;
   std::size_t iterations = 0;
   double wall_ms = 0.0;  // sum over the lap's iterations
+  double scored_in_full = 0.0;  // proposals left after the cheap passes, summed likewise
   double cpu_s = 0.0;    // process CPU during the lap
   std::size_t entries = 0;
   std::size_t nodes = 0;
@@ -77,6 +79,7 @@ struct LapRow {
   double ms_per_iteration() const { return iterations ? wall_ms / Count() : 0.0; }
   double cpu_ms_per_iteration() const { return iterations ? 1000.0 * cpu_s / Count() : 0.0; }
   double Count() const { return static_cast<double>(iterations); }
+  double full_per_iteration() const { return iterations ? scored_in_full / Count() : 0.0; }
 };
 
 void PrintRatio(const char* what, const std::vector<LapRow>& rows, std::size_t lap,
@@ -112,9 +115,9 @@ int main(int argc, char** argv) {
   std::printf("input %s, %zu scans, %zu laps, flat, P = %zu, S = %zu, threads %zu\n",
               input.name.c_str(), input.scans.size(), ends.size(), options.filter.particles,
               options.filter.Samples(), threads);
-  std::printf("%4s %8s %6s %9s %10s %12s %7s %8s %9s | map MiB: %6s %6s %6s %6s %6s\n", "lap",
-              "end s", "iters", "ms/iter", "cpu ms/it", "entries", "nodes", "RSS MiB", "peak MiB",
-              "pool", "live", "tiles", "nodes", "rows");
+  std::printf("%4s %8s %6s %9s %10s %7s %12s %7s %8s %9s | map MiB: %6s %6s %6s %6s %6s\n",
+              "lap", "end s", "iters", "ms/iter", "cpu ms/it", "full/it", "entries", "nodes",
+              "RSS MiB", "peak MiB", "pool", "live", "tiles", "nodes", "rows");
 
   auto filter = std::make_unique<dpslam::FlatFilter>(options);
   std::vector<LapRow> rows;
@@ -131,10 +134,10 @@ int main(int argc, char** argv) {
     row.map = filter->Map().Memory();
     // VmHWM is refreshed lazily by the kernel and can read below an earlier value: keep the most.
     row.peak_mib = std::max(dpslam::bench::PeakResidentMiB(), rows.empty() ? 0.0 : rows.back().peak_mib);
-    std::printf("%4zu %8.1f %6zu %9.2f %10.2f %12zu %7zu %8.1f %9.1f |          %6.1f %6.1f %6.1f "
-                "%6.1f %6.1f\n",
+    std::printf("%4zu %8.1f %6zu %9.2f %10.2f %7.1f %12zu %7zu %8.1f %9.1f |          %6.1f "
+                "%6.1f %6.1f %6.1f %6.1f\n",
                 row.lap, row.end_s, row.iterations, row.ms_per_iteration(),
-                row.cpu_ms_per_iteration(), row.entries, row.nodes, row.rss_mib, row.peak_mib,
+                row.cpu_ms_per_iteration(), row.full_per_iteration(), row.entries, row.nodes, row.rss_mib, row.peak_mib,
                 Mib(row.map.entry_blocks), Mib(row.map.live_entries), Mib(row.map.tiles),
                 Mib(row.map.nodes), Mib(row.map.cache_rows));
     std::fflush(stdout);
@@ -151,6 +154,7 @@ int main(int argc, char** argv) {
     if (stats && stats->iteration > 0) {
       ++row.iterations;
       row.wall_ms += stats->ms;
+      row.scored_in_full += static_cast<double>(stats->after_cheap);
     }
   }
   close_lap(lap);
@@ -164,13 +168,13 @@ int main(int argc, char** argv) {
   PrintRatio("peak memory", rows, rows.size(), 5, [](const LapRow& r) { return r.peak_mib; });
 
   dpslam::bench::CsvTable csv({"input", "lap", "end_s", "iterations", "ms_per_iteration",
-                               "cpu_ms_per_iteration", "grid_entries", "ancestry_nodes",
+                               "cpu_ms_per_iteration", "scored_in_full_per_iteration", "grid_entries", "ancestry_nodes",
                                "rss_mib", "peak_mib", "map_entry_pool_mib", "map_live_entries_mib",
                                "map_tiles_mib", "map_nodes_mib", "map_cache_rows_mib"});
   for (const LapRow& r : rows) {
     csv.AddRow({input.name, std::to_string(r.lap), Num(r.end_s, 6), std::to_string(r.iterations),
                 Num(r.ms_per_iteration(), 6), Num(r.cpu_ms_per_iteration(), 6),
-                std::to_string(r.entries), std::to_string(r.nodes), Num(r.rss_mib, 6),
+                Num(r.full_per_iteration(), 6), std::to_string(r.entries), std::to_string(r.nodes), Num(r.rss_mib, 6),
                 Num(r.peak_mib, 6), Num(Mib(r.map.entry_blocks), 6), Num(Mib(r.map.live_entries), 6),
                 Num(Mib(r.map.tiles), 6), Num(Mib(r.map.nodes), 6),
                 Num(Mib(r.map.cache_rows), 6)});
