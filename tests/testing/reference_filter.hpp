@@ -42,7 +42,7 @@ class CopyMapBackend {
 
   NodeId CreateRoot() { return Add(Lineage{}); }
   NodeId AddChild(NodeId parent) { return Add(lineages_.at(parent)); }
-  void DeleteLineage(NodeId) {}
+  void DeleteLineages(const std::vector<NodeId>&) {}
   void MergeOnlyChildren(std::vector<NodeId>&) {}
   void AppendPose(NodeId node, const Pose2& pose) { lineages_.at(node).path.push_back(pose); }
   void BeginEpoch(const std::vector<NodeId>& particles) {

@@ -245,97 +245,119 @@ void AncestryMap::RemoveEntry(Cell& cell, std::int32_t index) {
   --live_entries_[k].entries;
 }
 
-// Removes every entry of node `id` from its cell (moving the cell's last entry into the hole
-// and fixing that entry's back-pointer) and empties the node's list; the node's own list needs
-// no swaps since all of it goes: one cell access per entry.
-void AncestryMap::DropAllEntries(NodeId id) {
+// Removes every entry of node `id` in partition `k` from its cell (moving the cell's last
+// entry into the hole and fixing that entry's back-pointer) and empties the node's list there;
+// the node's own list needs no swaps since all of it goes: one cell access per entry.
+void AncestryMap::DropEntries(NodeId id, std::size_t k) {
   const bool root = id == root_;  // its cells lose the entry every particle saw
-  ForEachPartition([this, id, root](std::size_t k) {
-    std::vector<EntryRef>& refs = nodes_[id].refs[k].list;
-    for (const EntryRef& ref : refs) {
-      Cell& cell = ExistingCell(ref.cx, ref.cy);
-      if (root) ClearFreeMark(ref.cx, ref.cy);
-      Entry* entries = Entries(cell);
-      const auto last = static_cast<std::int32_t>(cell.size) - 1;
-      if (ref.index != last) {
-        entries[ref.index] = entries[last];
-        const Entry& moved = entries[ref.index];  // another node's (one entry per node)
-        nodes_[moved.node].refs[k].list[moved.slot].index = ref.index;
-      }
-      PopEntry(cell);
+  std::vector<EntryRef>& refs = nodes_[id].refs[k].list;
+  for (const EntryRef& ref : refs) {
+    Cell& cell = ExistingCell(ref.cx, ref.cy);
+    if (root) ClearFreeMark(ref.cx, ref.cy);
+    Entry* entries = Entries(cell);
+    const auto last = static_cast<std::int32_t>(cell.size) - 1;
+    if (ref.index != last) {
+      entries[ref.index] = entries[last];
+      const Entry& moved = entries[ref.index];  // another node's (one entry per node)
+      nodes_[moved.node].refs[k].list[moved.slot].index = ref.index;
     }
-    live_entries_[k].entries -= refs.size();
-    refs.clear();
-  });
+    PopEntry(cell);
+  }
+  live_entries_[k].entries -= refs.size();
+  refs.clear();
 }
 
+void AncestryMap::DeleteLineage(NodeId leaf) { DeleteLineages({leaf}); }
+
 // Paper section 3.5, first case: a node without surviving descendants is removed with its
-// entries, and so is every ancestor that this leaves childless.
-void AncestryMap::DeleteLineage(NodeId leaf) {
-  NodeId n = leaf;
-  while (n != kNoNode && IsAlive(n) && nodes_[n].children.empty()) {
-    DropAllEntries(n);
-    const NodeId parent = nodes_[n].parent;
-    if (parent != kNoNode) {
-      auto& siblings = nodes_[parent].children;
-      siblings.erase(std::find(siblings.begin(), siblings.end(), n));
+// entries, and so is every ancestor that this leaves childless. The tree is cut first, leaf by
+// leaf, which fixes the nodes that go and their order; then every partition drops those nodes'
+// entries in that order (the same entries in the same order as one lineage at a time), all
+// partitions in one parallel pass.
+void AncestryMap::DeleteLineages(const std::vector<NodeId>& leaves) {
+  std::vector<NodeId> going;
+  for (NodeId leaf : leaves) {
+    NodeId n = leaf;
+    while (n != kNoNode && IsAlive(n) && nodes_[n].children.empty()) {
+      going.push_back(n);
+      nodes_[n].alive = false;  // its entries and lists stay until FreeNode below
+      const NodeId parent = nodes_[n].parent;
+      if (parent != kNoNode) {
+        auto& siblings = nodes_[parent].children;
+        siblings.erase(std::find(siblings.begin(), siblings.end(), n));
+      }
+      n = parent;
     }
-    FreeNode(n);
-    n = parent;
   }
+  if (going.empty()) return;
+  ForEachPartition([this, &going](std::size_t k) {
+    for (NodeId id : going) DropEntries(id, k);
+  });
+  for (NodeId id : going) FreeNode(id);
 }
 
 // Paper section 3.5, second case: for each entry of the only child, the parent's entry in that
 // cell (if any) takes the child's statistics and the child's entry is removed; otherwise the
-// child's entry becomes the parent's. O(entries of the child x entries per cell).
+// child's entry becomes the parent's. O(entries of the child x entries per cell). The tree is
+// merged first, which fixes the (parent, child) pairs and their order; then every partition
+// merges the pairs' entries in that order, all partitions in one parallel pass.
 void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
   std::vector<NodeId> merged_into(nodes_.size(), kNoNode);
+  std::vector<std::pair<NodeId, NodeId>> merges;  // (parent, child), in merge order
   for (std::size_t id = 0; id < nodes_.size(); ++id) {
     const auto parent_id = static_cast<NodeId>(id);
     while (nodes_[parent_id].alive && nodes_[parent_id].children.size() == 1) {
       const NodeId child_id = nodes_[parent_id].children.front();
-      const bool into_root = parent_id == root_;
-      ForEachPartition([this, parent_id, child_id, into_root](std::size_t k) {
-        std::vector<EntryRef>& child_refs = nodes_[child_id].refs[k].list;
-        std::vector<EntryRef>& parent_refs = nodes_[parent_id].refs[k].list;
-        while (!child_refs.empty()) {
-          const EntryRef ref = child_refs.back();
-          Cell& cell = ExistingCell(ref.cx, ref.cy);
-          Entry* entries = Entries(cell);
-          std::int32_t parent_entry = -1;
-          for (std::uint32_t j = 0; j < cell.size; ++j) {
-            if (entries[j].node == parent_id) {
-              parent_entry = static_cast<std::int32_t>(j);
-              break;
-            }
-          }
-          if (parent_entry >= 0) {
-            entries[parent_entry].stats = entries[ref.index].stats;
-            RemoveEntry(cell, ref.index);
-          } else {
-            Entry& entry = entries[ref.index];
-            entry.node = parent_id;
-            entry.slot = static_cast<std::int32_t>(parent_refs.size());
-            parent_refs.push_back(ref);
-            child_refs.pop_back();
-          }
-          // The root now holds an entry here. (Other merges move or copy existing statistics,
-          // so a cell whose entries had no hits still has none.)
-          if (into_root) MarkFreeUnlessHits(cell, ref.cx, ref.cy);
-        }
-      });
+      merges.emplace_back(parent_id, child_id);
       Node& child = nodes_[child_id];
       Node& parent = nodes_[parent_id];
       parent.poses.insert(parent.poses.end(), child.poses.begin(), child.poses.end());
       parent.children = child.children;
       for (NodeId grandchild : parent.children) nodes_[grandchild].parent = parent_id;
       child.children.clear();
+      child.alive = false;  // its entries and lists stay until FreeNode below
       merged_into[child_id] = parent_id;
-      FreeNode(child_id);
     }
   }
+  if (!merges.empty()) {
+    ForEachPartition([this, &merges](std::size_t k) {
+      for (const auto& [parent, child] : merges) MergeEntries(parent, child, k);
+    });
+  }
+  for (const auto& merge : merges) FreeNode(merge.second);
   for (NodeId& leaf : leaves) {
     while (leaf != kNoNode && merged_into[leaf] != kNoNode) leaf = merged_into[leaf];
+  }
+}
+
+void AncestryMap::MergeEntries(NodeId parent_id, NodeId child_id, std::size_t k) {
+  const bool into_root = parent_id == root_;
+  std::vector<EntryRef>& child_refs = nodes_[child_id].refs[k].list;
+  std::vector<EntryRef>& parent_refs = nodes_[parent_id].refs[k].list;
+  while (!child_refs.empty()) {
+    const EntryRef ref = child_refs.back();
+    Cell& cell = ExistingCell(ref.cx, ref.cy);
+    Entry* entries = Entries(cell);
+    std::int32_t parent_entry = -1;
+    for (std::uint32_t j = 0; j < cell.size; ++j) {
+      if (entries[j].node == parent_id) {
+        parent_entry = static_cast<std::int32_t>(j);
+        break;
+      }
+    }
+    if (parent_entry >= 0) {
+      entries[parent_entry].stats = entries[ref.index].stats;
+      RemoveEntry(cell, ref.index);
+    } else {
+      Entry& entry = entries[ref.index];
+      entry.node = parent_id;
+      entry.slot = static_cast<std::int32_t>(parent_refs.size());
+      parent_refs.push_back(ref);
+      child_refs.pop_back();
+    }
+    // The root now holds an entry here. (Other merges move or copy existing statistics, so a
+    // cell whose entries had no hits still has none.)
+    if (into_root) MarkFreeUnlessHits(cell, ref.cx, ref.cy);
   }
 }
 

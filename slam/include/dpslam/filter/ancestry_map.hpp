@@ -86,6 +86,9 @@ class AncestryMap {
   void AppendPose(NodeId node, const Pose2& pose);
   // Deletes leaf `leaf` with its entries, then every ancestor left without children.
   void DeleteLineage(NodeId leaf);
+  // DeleteLineage of every leaf of `leaves`, in order, with one parallel pass over the
+  // partitions for all of them.
+  void DeleteLineages(const std::vector<NodeId>& leaves);
   // Merges every only child into its parent (the child's entries replace the parent's in those
   // cells, its path is appended, its children adopted), until no node has exactly one child.
   // Entries of `leaves` that name a merged child are replaced by the node it merged into.
@@ -290,7 +293,9 @@ class AncestryMap {
   std::int32_t* RowPointer(std::uint32_t row, std::uint32_t& slot) const;
   void RemoveEntry(Cell& cell, std::int32_t index);
   void ReleaseUnusedRowChunks();
-  void DropAllEntries(NodeId node);
+  void DropEntries(NodeId node, std::size_t partition);
+  // MergeOnlyChildren's entry part for one (parent, only child) pair in one partition.
+  void MergeEntries(NodeId parent, NodeId child, std::size_t partition);
   // Observe's body for an existing cell of `partition`.
   void ObserveCell(Cell& cell, std::size_t partition, std::size_t particle, int cx, int cy,
                    double chord_cells, bool hit);

@@ -106,7 +106,7 @@ struct EngineOptions {
 // Where the particles' maps live. Particles are lineages named by NodeId handles; within an
 // epoch (BeginEpoch) the current particles are also numbered 0..n-1 for View and Observe.
 //   CreateRoot(): the first lineage (empty map).  AddChild(h): a new lineage inheriting h's map.
-//   DeleteLineage(h): h has no survivor (it and its childless ancestors go).
+//   DeleteLineages(hs): no lineage of hs has a survivor (they and their childless ancestors go).
 //   MergeOnlyChildren(hs): compacts the tree; may rename handles in hs.
 //   AppendPose(h, pose), Path(h): one pose per step of the lineage, root first.
 //   View(p, cx, cy): what current particle p sees in a cell (nullptr: unseen); concurrent calls
@@ -118,7 +118,7 @@ concept MapBackend = requires(B b, const B cb, typename B::NodeId h,
   { B::kConcurrentViews } -> std::convertible_to<bool>;
   { b.CreateRoot() } -> std::same_as<typename B::NodeId>;
   { b.AddChild(h) } -> std::same_as<typename B::NodeId>;
-  b.DeleteLineage(h);
+  b.DeleteLineages(hs);
   b.MergeOnlyChildren(hs);
   b.AppendPose(h, pose);
   b.BeginEpoch(hs);
@@ -410,9 +410,11 @@ template <MapBackend Backend>
 void FilterEngine<Backend>::UpdateTree(const ResampleResult& resampled) {
   std::vector<std::size_t> survivors(particles_.size(), 0);
   for (std::size_t k : resampled.kept) ++survivors[detail_.proposal_parents[k]];
+  std::vector<NodeId> dead;
   for (std::size_t q = 0; q < particles_.size(); ++q) {
-    if (survivors[q] == 0) backend_.DeleteLineage(particles_[q]);
+    if (survivors[q] == 0) dead.push_back(particles_[q]);
   }
+  backend_.DeleteLineages(dead);
   backend_.MergeOnlyChildren(particles_);
   std::vector<NodeId> next_particles;
   std::vector<Pose2> next_poses;
