@@ -326,8 +326,8 @@ TEST(AncestryMapTest, ABlockStopsNothingOnlyWhileTheRootSeesEveryCellFreeAndNoEn
 
 // A map whose tile columns are dealt to partitions (UsePartitions) against one without: the
 // same random trees, traces observed per partition on two threads (each partition's calls in
-// the single map's order, as FilterEngine::AddToMapInPartitions does), lineages deleted and
-// merged by partition in parallel. Every cell's view, the counts and the invariants must agree
+// the single map's order, as FilterEngine::AddToMapInPartitions does), lineages deleted (all of
+// an iteration's at once) and merged by partition in parallel. Every cell's view, the counts and the invariants must agree
 // after every iteration.
 TEST(AncestryMapTest, APartitionedMapSeesWhatTheSingleOneSees) {
   std::mt19937 prng(7);
@@ -401,12 +401,16 @@ TEST(AncestryMapTest, APartitionedMapSeesWhatTheSingleOneSees) {
         for (auto& k : kids) k = k > 0 ? k - 1 : 0;
         if (std::accumulate(kids.begin(), kids.end(), std::size_t{0}) == 0) kids[0] = 1;
       }
+      // The single map deletes one lineage at a time, the partitioned one all of them at once
+      // (DeleteLineages, as the engine does).
+      std::vector<NodeId> parted_dead;
       for (std::size_t q = 0; q < leaves.size(); ++q) {
         if (kids[q] == 0) {
           single.DeleteLineage(leaves[q]);
-          parted.DeleteLineage(parted_leaves[q]);
+          parted_dead.push_back(parted_leaves[q]);
         }
       }
+      parted.DeleteLineages(parted_dead);
       single.MergeOnlyChildren(leaves);
       parted.MergeOnlyChildren(parted_leaves);
       std::vector<NodeId> next, parted_next;
