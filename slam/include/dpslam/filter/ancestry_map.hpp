@@ -378,15 +378,9 @@ class AncestryMap::ParticleLookup {
  public:
   ParticleLookup(const AncestryMap& map, std::size_t particle) : map_(map), particle_(particle) {}
   const CellStats* operator()(int cx, int cy) const {
-    const int tx = cx >> kTileShift;
-    const int ty = cy >> kTileShift;
-    if (tx != tile_x_ || ty != tile_y_) {
-      tile_ = map_.FindTile(tx, ty);
-      tile_x_ = tx;
-      tile_y_ = ty;
-    }
-    if (tile_ == nullptr) return nullptr;
-    const Cell& cell = tile_->cells[CellInTile(cx, cy)];
+    const Tile* tile = TileOf(cx, cy);
+    if (tile == nullptr) return nullptr;
+    const Cell& cell = tile->cells[CellInTile(cx, cy)];
     if (cell.size == 0) return nullptr;
     const std::int32_t value = map_.Row(cell)[particle_];
     if (value < 0) return nullptr;
@@ -396,6 +390,13 @@ class AncestryMap::ParticleLookup {
   // True when no cell of the block (kFreeBlockSize square) of cell (cx, cy) stops a trace of any
   // current particle (KnowsFreeBlocks: the likelihood's walk skips the block).
   bool StopsNothingInBlock(int cx, int cy) const {
+    const Tile* tile = TileOf(cx, cy);
+    return tile != nullptr && tile->free_cells[BlockInTile(cx, cy)] == ~std::uint64_t{0};
+  }
+
+ private:
+  // The tile of cell (cx, cy), nullptr if none; kept for the next call.
+  const Tile* TileOf(int cx, int cy) const {
     const int tx = cx >> kTileShift;
     const int ty = cy >> kTileShift;
     if (tx != tile_x_ || ty != tile_y_) {
@@ -403,10 +404,8 @@ class AncestryMap::ParticleLookup {
       tile_x_ = tx;
       tile_y_ = ty;
     }
-    return tile_ != nullptr && tile_->free_cells[BlockInTile(cx, cy)] == ~std::uint64_t{0};
+    return tile_;
   }
-
- private:
   const AncestryMap& map_;
   std::size_t particle_;
   // No tile yet: INT_MIN is no cell's tile coordinate (cx >> kTileShift > INT_MIN).
