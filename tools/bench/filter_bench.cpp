@@ -1,5 +1,5 @@
-// ms per iteration and peak memory of the flat DP-SLAM filter against P (S = 10 P) on a fixed
-// log (issue 12; DESIGN.md section 7). One command per table of BENCHMARKS.md, e.g.
+// ms per iteration and peak memory of DP-SLAM against P (S = 10 P) on a fixed log, flat or
+// hierarchical (issue 12; DESIGN.md section 7). One command per table of BENCHMARKS.md, e.g.
 //   build/release/bin/dpslam_filter_bench --scans=60
 //   build/release/bin/dpslam_filter_bench --input=scenarios/loop_1lap.yaml --scans=120
 //       --particles=50,100,200,500,1000,2000,5000,10000 --csv=p_sweep.csv
@@ -8,6 +8,9 @@
 // simulated with its seed and mapped with its slam: block), --scans=N (first N scans fed),
 // --particles=P1,P2,... , --threads=T1,T2,... (0 = all cores), --backend=ancestry|reference
 // (reference: per-particle map copies, tests/testing/reference_filter.hpp, single-threaded),
+// --mode=flat|hierarchical (hierarchical: P and S = 10 P at every level, the input's other
+// hierarchy options; `ms/iter` is then the time of every level's steps per scan-level step, and
+// the grid and cache columns are left empty; ancestry backend only),
 // --csv=FILE (rewritten after every row), --png=FILE (ms per iteration against P on log-log
 // axes, one curve per thread count with its fit, drawn after the last row). Each row maps the
 // scans from scratch; `ms/iter` is the mean wall time of the processed scans after the first,
@@ -17,6 +20,7 @@
 // the fit ms = a P^b.
 
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -24,6 +28,7 @@
 
 #include "bench/bench_support.hpp"
 #include "dpslam/filter/flat_filter.hpp"
+#include "dpslam/filter/slam_filter.hpp"
 #include "report/plots.hpp"
 #include "testing/reference_filter.hpp"
 
@@ -48,6 +53,7 @@ struct RowResult {
   std::size_t nodes = 0;
   double cache_rows = 0.0;
   double after_cheap = 0.0;
+  bool has_map_counts = true;  // entries, nodes and cache rows (the flat filter's)
 };
 
 template <class Filter>
@@ -81,6 +87,40 @@ RowResult RunRow(const dpslam::bench::BenchInput& input, const dpslam::SlamOptio
   return row;
 }
 
+// The hierarchical filter through the tools' interface: the time of all levels' steps, counted
+// per step of the scan level (the work the filter does for each processed scan).
+RowResult RunHierarchicalRow(const dpslam::bench::BenchInput& input,
+                             const dpslam::SlamOptions& options) {
+  dpslam::bench::ResetPeakResident();
+  RowResult row;
+  row.has_map_counts = false;
+  const double cpu_start = dpslam::bench::ProcessCpuSeconds();
+  {
+    const std::unique_ptr<dpslam::SlamFilter> filter = dpslam::MakeSlamFilter(options);
+    for (const auto& scan : input.scans) filter->ProcessScan(scan);
+    filter->Finish();
+    double total_ms = 0.0;
+    double cheap = 0.0;
+    for (std::size_t level = 0; level < filter->LevelCount(); ++level) {
+      for (const auto& s : filter->Statistics(level)) {
+        if (level == 0 && s.iteration == 0) continue;
+        total_ms += s.ms;
+        if (level == 0) {
+          cheap += static_cast<double>(s.after_cheap);
+          ++row.iterations;
+        }
+      }
+    }
+    const auto n = static_cast<double>(row.iterations);
+    row.ms_per_iteration = total_ms / n;
+    row.after_cheap = cheap / n;
+    row.peak_mib = dpslam::bench::PeakResidentMiB();
+  }
+  const double cpu_s = dpslam::bench::ProcessCpuSeconds() - cpu_start;
+  row.cpu_ms_per_iteration = 1000.0 * cpu_s / static_cast<double>(row.iterations);
+  return row;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,20 +130,30 @@ int main(int argc, char** argv) {
   const auto particles = ParseList(FlagValue(argc, argv, "particles", "10,30,50,100,200"));
   const auto threads = ParseList(FlagValue(argc, argv, "threads", "0,1"));
   const std::string backend = FlagValue(argc, argv, "backend", "ancestry");
+  const std::string mode = FlagValue(argc, argv, "mode", "flat");
   const std::string csv_path = FlagValue(argc, argv, "csv", "");
   const std::string png_path = FlagValue(argc, argv, "png", "");
   if (backend != "ancestry" && backend != "reference") {
     std::fprintf(stderr, "--backend must be ancestry or reference\n");
     return 2;
   }
+  if (mode != "flat" && mode != "hierarchical") {
+    std::fprintf(stderr, "--mode must be flat or hierarchical\n");
+    return 2;
+  }
+  const bool hierarchical = mode == "hierarchical";
+  if (hierarchical && backend != "ancestry") {
+    std::fprintf(stderr, "--mode=hierarchical runs the ancestry backend only\n");
+    return 2;
+  }
 
   const dpslam::bench::BenchInput input = dpslam::bench::LoadBenchInput(source, scans);
-  std::printf("input %s, %zu scans fed, backend %s\n", input.name.c_str(), input.scans.size(),
-              backend.c_str());
+  std::printf("input %s, %zu scans fed, backend %s, %s\n", input.name.c_str(),
+              input.scans.size(), backend.c_str(), mode.c_str());
   std::printf("%8s %8s %7s %6s %10s %10s %14s %9s %11s %7s %11s %10s\n", "P", "S", "threads",
               "iters", "ms/iter", "cpu ms/it", "us/iter/P", "peak MiB", "entries", "nodes",
               "cache rows", "after cheap");
-  dpslam::bench::CsvTable csv({"input", "backend", "P", "S", "threads", "iterations",
+  dpslam::bench::CsvTable csv({"input", "backend", "mode", "P", "S", "threads", "iterations",
                                "ms_per_iteration", "cpu_ms_per_iteration", "peak_mib",
                                "grid_entries", "ancestry_nodes", "cache_rows_mean",
                                "after_cheap_mean"});
@@ -116,26 +166,38 @@ int main(int argc, char** argv) {
   for (const std::size_t t : threads) {
     std::vector<double> fit_p, fit_ms;
     const dpslam::report::Rgb colour = colours[curves.size() / 2 % colours.size()];
-    XySeries measured{backend + ", threads " + (t == 0 ? std::string("all") : std::to_string(t)),
+    XySeries measured{backend + ", " + mode + ", threads " +
+                          (t == 0 ? std::string("all") : std::to_string(t)),
                       {}, {}, colour};
     for (const std::size_t p : particles) {
       dpslam::SlamOptions options = input.options;
       options.filter.particles = p;
       options.filter.samples = 10 * p;
       options.filter.threads = backend == "reference" ? 1 : t;
-      const RowResult row = backend == "reference"
+      options.filter.mode = hierarchical ? dpslam::FilterMode::kHierarchical
+                                         : dpslam::FilterMode::kFlat;
+      options.hierarchy.particles = p;
+      options.hierarchy.samples = 10 * p;
+      const RowResult row = hierarchical ? RunHierarchicalRow(input, options)
+                            : backend == "reference"
                                 ? RunRow<dpslam::testing::ReferenceFilter>(input, options)
                                 : RunRow<dpslam::FlatFilter>(input, options);
-      std::printf("%8zu %8zu %7zu %6zu %10.2f %10.2f %14.2f %9.1f %11zu %7zu %11.0f %10.1f\n", p,
+      // The grid's columns, empty in the CSV and "-" in the table when the row has none.
+      const std::string entries = row.has_map_counts ? std::to_string(row.entries) : "";
+      const std::string nodes = row.has_map_counts ? std::to_string(row.nodes) : "";
+      const std::string rows = row.has_map_counts ? Num(row.cache_rows, 6) : "";
+      char rows_shown[32] = "-";
+      if (row.has_map_counts) std::snprintf(rows_shown, sizeof rows_shown, "%.0f", row.cache_rows);
+      std::printf("%8zu %8zu %7zu %6zu %10.2f %10.2f %14.2f %9.1f %11s %7s %11s %10.1f\n", p,
                   10 * p, options.filter.threads, row.iterations, row.ms_per_iteration,
                   row.cpu_ms_per_iteration, 1000.0 * row.ms_per_iteration / static_cast<double>(p),
-                  row.peak_mib, row.entries, row.nodes, row.cache_rows, row.after_cheap);
+                  row.peak_mib, row.has_map_counts ? entries.c_str() : "-",
+                  row.has_map_counts ? nodes.c_str() : "-", rows_shown, row.after_cheap);
       std::fflush(stdout);
-      csv.AddRow({input.name, backend, std::to_string(p), std::to_string(10 * p),
+      csv.AddRow({input.name, backend, mode, std::to_string(p), std::to_string(10 * p),
                   std::to_string(options.filter.threads), std::to_string(row.iterations),
                   Num(row.ms_per_iteration, 6), Num(row.cpu_ms_per_iteration, 6),
-                  Num(row.peak_mib, 6), std::to_string(row.entries), std::to_string(row.nodes),
-                  Num(row.cache_rows, 6), Num(row.after_cheap, 6)});
+                  Num(row.peak_mib, 6), entries, nodes, rows, Num(row.after_cheap, 6)});
       csv.Write(csv_path);  // after every row, so that a sweep stopped early keeps its rows
       measured.x.push_back(static_cast<double>(p));
       measured.y.push_back(row.ms_per_iteration);
