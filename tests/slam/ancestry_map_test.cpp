@@ -327,8 +327,8 @@ TEST(AncestryMapTest, ABlockStopsNothingOnlyWhileTheRootSeesEveryCellFreeAndNoEn
 // A map whose tile columns are dealt to partitions (UsePartitions) against one without: the
 // same random trees, traces observed per partition on two threads (each partition's calls in
 // the single map's order, as FilterEngine::AddToMapInPartitions does), lineages deleted (all of
-// an iteration's at once) and merged by partition in parallel. Every cell's view, the counts and the invariants must agree
-// after every iteration.
+// an iteration's at once) and merged by partition in parallel. Every cell's view, the counts and
+// the invariants must agree after every iteration.
 TEST(AncestryMapTest, APartitionedMapSeesWhatTheSingleOneSees) {
   std::mt19937 prng(7);
   const ParallelExecutor executor(2);

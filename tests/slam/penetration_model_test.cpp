@@ -129,7 +129,8 @@ std::vector<std::array<double, 5>> AwkwardRays(int random_count) {
     rays.push_back({pos(prng), pos(prng), std::cos(a), std::sin(a), len(prng)});
   }
   const double h = std::sqrt(0.5);
-  const double directions[8][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {h, h}, {-h, h}, {h, -h}, {-h, -h}};
+  const double directions[8][2] = {{1, 0}, {0, 1},  {-1, 0}, {0, -1},
+                                   {h, h}, {-h, h}, {h, -h}, {-h, -h}};
   const double starts[5][2] = {{8.0, -16.0}, {3.5, 7.0}, {-0.25, 0.5}, {0.5, 0.5}, {-7.5, 4.5}};
   for (const auto& [dx, dy] : directions) {
     for (const auto& [x0, y0] : starts) rays.push_back({x0, y0, dx, dy, 50.0});
@@ -142,7 +143,9 @@ TEST(WalkRayTest, SkippingFreeBlocksLeavesOutExactlyTheirCells) {
     for (const auto& [x0, y0, c, s, length] : AwkwardRays(400)) {
       std::vector<Visit> expected;
       WalkRay(x0, y0, c, s, length, [&](int cx, int cy, double t0, double t1) {
-        if (expected.empty() || !HashedFreeBlock(cx, cy, one_in)) expected.push_back({cx, cy, t0, t1});
+        if (expected.empty() || !HashedFreeBlock(cx, cy, one_in)) {
+          expected.push_back({cx, cy, t0, t1});
+        }
         return true;
       });
       std::vector<Visit> skipped;

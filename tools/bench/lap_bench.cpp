@@ -137,7 +137,8 @@ int main(int argc, char** argv) {
     std::printf("%4zu %8.1f %6zu %9.2f %10.2f %7.1f %12zu %7zu %8.1f %9.1f |          %6.1f "
                 "%6.1f %6.1f %6.1f %6.1f\n",
                 row.lap, row.end_s, row.iterations, row.ms_per_iteration(),
-                row.cpu_ms_per_iteration(), row.full_per_iteration(), row.entries, row.nodes, row.rss_mib, row.peak_mib,
+                row.cpu_ms_per_iteration(), row.full_per_iteration(), row.entries, row.nodes,
+                row.rss_mib, row.peak_mib,
                 Mib(row.map.entry_blocks), Mib(row.map.live_entries), Mib(row.map.tiles),
                 Mib(row.map.nodes), Mib(row.map.cache_rows));
     std::fflush(stdout);
@@ -168,14 +169,16 @@ int main(int argc, char** argv) {
   PrintRatio("peak memory", rows, rows.size(), 5, [](const LapRow& r) { return r.peak_mib; });
 
   dpslam::bench::CsvTable csv({"input", "lap", "end_s", "iterations", "ms_per_iteration",
-                               "cpu_ms_per_iteration", "scored_in_full_per_iteration", "grid_entries", "ancestry_nodes",
-                               "rss_mib", "peak_mib", "map_entry_pool_mib", "map_live_entries_mib",
-                               "map_tiles_mib", "map_nodes_mib", "map_cache_rows_mib"});
+                               "cpu_ms_per_iteration", "scored_in_full_per_iteration",
+                               "grid_entries", "ancestry_nodes", "rss_mib", "peak_mib",
+                               "map_entry_pool_mib", "map_live_entries_mib", "map_tiles_mib",
+                               "map_nodes_mib", "map_cache_rows_mib"});
   for (const LapRow& r : rows) {
     csv.AddRow({input.name, std::to_string(r.lap), Num(r.end_s, 6), std::to_string(r.iterations),
                 Num(r.ms_per_iteration(), 6), Num(r.cpu_ms_per_iteration(), 6),
-                Num(r.full_per_iteration(), 6), std::to_string(r.entries), std::to_string(r.nodes), Num(r.rss_mib, 6),
-                Num(r.peak_mib, 6), Num(Mib(r.map.entry_blocks), 6), Num(Mib(r.map.live_entries), 6),
+                Num(r.full_per_iteration(), 6), std::to_string(r.entries),
+                std::to_string(r.nodes), Num(r.rss_mib, 6), Num(r.peak_mib, 6),
+                Num(Mib(r.map.entry_blocks), 6), Num(Mib(r.map.live_entries), 6),
                 Num(Mib(r.map.tiles), 6), Num(Mib(r.map.nodes), 6),
                 Num(Mib(r.map.cache_rows), 6)});
   }

@@ -167,8 +167,12 @@ void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Vi
   const double inv_y = step_y != 0 ? 1.0 / dir_y : 0.0;
   // Distance along the ray to the vertical / horizontal grid line a cell of column x / row y
   // is left by.
-  auto line_x = [&](int x) { return step_x == 0 ? kInf : ((x + (step_x > 0 ? 1 : 0)) - x0) * inv_x; };
-  auto line_y = [&](int y) { return step_y == 0 ? kInf : ((y + (step_y > 0 ? 1 : 0)) - y0) * inv_y; };
+  auto line_x = [&](int x) {
+    return step_x == 0 ? kInf : ((x + (step_x > 0 ? 1 : 0)) - x0) * inv_x;
+  };
+  auto line_y = [&](int y) {
+    return step_y == 0 ? kInf : ((y + (step_y > 0 ? 1 : 0)) - y0) * inv_y;
+  };
   double t = 0.0;
   double t_max_x = line_x(cx);
   double t_max_y = line_y(cy);
