@@ -486,7 +486,8 @@ void AncestryMap::ObserveCell(Cell& cell, std::size_t partition, std::size_t par
   if (index >= 0 && entries[index].node == node) {
     AddObservation(entries[index].stats, chord_cells, hit);
     row[particle] = RowValue(index, entries[index].stats);
-    if (entries[index].stats.hits > 0.0) ClearFreeMark(cx, cy);
+    // A marked cell has no entry with hits, so only a new hit can end its mark.
+    if (hit) ClearFreeMark(cx, cy);
     return;
   }
   CellStats stats =
@@ -498,7 +499,8 @@ void AncestryMap::ObserveCell(Cell& cell, std::size_t partition, std::size_t par
   refs.push_back(EntryRef{cx, cy, new_index});
   row[particle] = RowValue(new_index, stats);
   ++live_entries_[partition].entries;
-  if (stats.hits > 0.0) {
+  // Hits copied from the visible entry mean the cell was not marked; a new hit ends a mark.
+  if (hit) {
     ClearFreeMark(cx, cy);
   } else if (node == root_) {
     MarkFreeUnlessHits(cell, cx, cy);

@@ -189,7 +189,7 @@ class AncestryMap {
   // The free-cell marks: a cell's bit is set only while the cell holds an entry of the root and
   // no entry with hits, so that every current particle sees it free (every particle descends
   // from the root). A set bit is cleared by any hit written to the cell; bits are set when the
-  // root takes entries in MergeOnlyChildren. A block whose 64 bits are all set stops no trace,
+  // root takes entries in MergeOnlyChildren (or observes a cell itself). A block whose 64 bits are all set stops no trace,
   // which lets the likelihood's ray walk skip it (ParticleLookup::StopsNothingInBlock).
   static_assert(kFreeBlockSize * kFreeBlockSize == 64, "one 64-bit word of marks a block");
   static constexpr int kBlocksPerRow = kTileSize / kFreeBlockSize;
