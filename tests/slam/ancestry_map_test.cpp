@@ -94,6 +94,55 @@ TEST(AncestryMapTest, ChildEntriesShadowTheParentsAndMergeReplacesThem) {
   EXPECT_EQ(map.CheckInvariants(leaves), "");
 }
 
+// A merge finds the parent's entry in each of the child's cells by a scan of the cell or by a
+// table of the parent's entries, depending on how many entries each has (MergeEntries): both
+// ways must leave the lineage's map as the child saw it. Some of the child's cells are the
+// parent's and some new; the root keeps a second child so that it is not merged away.
+TEST(AncestryMapTest, MergeKeepsTheLineagesMapWhetherTheParentHoldsMoreOrFewerEntries) {
+  for (const auto& [parent_cells, child_cells] : {std::pair{400, 3}, std::pair{3, 400}}) {
+    SCOPED_TRACE(testing::Message() << parent_cells << " parent cells, " << child_cells
+                                    << " child cells");
+    AncestryMap map(2, 4.0);
+    const NodeId root = map.CreateRoot();
+    map.BeginEpoch({root});
+    map.Observe(0, -5, -5, 1.0, true);
+    std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root)};
+    map.BeginEpoch(leaves);
+    CellMap lineage;
+    Apply(lineage, -5, -5, 1.0, true);
+    // The parent (leaf 0) observes its cells; leaf 1 only keeps the root alive.
+    for (int i = 0; i < parent_cells; ++i) {
+      map.Observe(0, i % 37, i / 37, 0.5, i % 3 == 0);
+      Apply(lineage, i % 37, i / 37, 0.5, i % 3 == 0);
+    }
+    map.Observe(1, -5, -5, 1.0, false);
+    // Leaf 0 gets one child, which observes cells of which about half its parent holds.
+    std::vector<NodeId> next = {map.AddChild(leaves[0]), leaves[1]};
+    map.BeginEpoch(next);
+    for (int i = 0; i < child_cells; ++i) {
+      const int cx = 2 * i % 53;
+      const int cy = 2 * i / 53;
+      map.Observe(0, cx, cy, 0.25, i % 2 == 0);
+      Apply(lineage, cx, cy, 0.25, i % 2 == 0);
+    }
+    map.MergeOnlyChildren(next);
+    EXPECT_EQ(next[0], leaves[0]);  // the child merged into its parent
+    ASSERT_EQ(map.CheckInvariants(next), "");
+    map.BeginEpoch(next);
+    std::size_t cells = 0;
+    map.ForEachCellOfLineage(next[0], [&](int cx, int cy, const CellStats& stats) {
+      ++cells;
+      EXPECT_EQ(stats, lineage.at({cx, cy})) << cx << ", " << cy;
+    });
+    EXPECT_EQ(cells, lineage.size());
+    for (const auto& [cell, stats] : lineage) {
+      const CellStats* view = map.View(0, cell.first, cell.second);
+      ASSERT_NE(view, nullptr);
+      EXPECT_EQ(*view, stats);
+    }
+  }
+}
+
 // Random trees against per-lineage map copies: views, invariants, and the leak baseline.
 TEST(AncestryMapTest, RandomLineagesMatchMapCopiesAndLeaveNoLeaks) {
   std::mt19937 prng(42);

@@ -3,6 +3,8 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -15,9 +17,64 @@ constexpr std::int32_t kUnset = -2;
 
 }  // namespace
 
-// Per-thread scratch for building cache rows (one value per ancestry node).
+// Where one node's entries are, by cell: an open-addressing table from a cell to the index of
+// the node's entry in that cell (MergeEntries' search for the parent's entry). Filled afresh for
+// each use; a slot is taken when its stamp equals the current fill's.
+class CellIndexTable {
+ public:
+  // Empties the table and sizes it for `count` insertions.
+  void Reset(std::size_t count) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * count) capacity *= 2;
+    if (capacity > keys_.size()) {
+      keys_.assign(capacity, 0);
+      indices_.assign(capacity, 0);
+      stamps_.assign(capacity, 0);
+      stamp_ = 0;
+    }
+    if (++stamp_ == 0) {  // the stamps wrapped: no slot may look taken
+      std::fill(stamps_.begin(), stamps_.end(), 0);
+      stamp_ = 1;
+    }
+    mask_ = keys_.size() - 1;
+  }
+  // Records `index` for cell (cx, cy), which must not be in the table yet.
+  void Insert(int cx, int cy, std::int32_t index) {
+    const std::uint64_t key = Key(cx, cy);
+    std::size_t slot = Hash(key);
+    while (stamps_[slot] == stamp_) slot = (slot + 1) & mask_;
+    keys_[slot] = key;
+    indices_[slot] = index;
+    stamps_[slot] = stamp_;
+  }
+  // The index recorded for cell (cx, cy), or -1.
+  std::int32_t Find(int cx, int cy) const {
+    const std::uint64_t key = Key(cx, cy);
+    for (std::size_t slot = Hash(key); stamps_[slot] == stamp_; slot = (slot + 1) & mask_) {
+      if (keys_[slot] == key) return indices_[slot];
+    }
+    return -1;
+  }
+
+ private:
+  static std::uint64_t Key(int cx, int cy) {
+    return (std::uint64_t{static_cast<std::uint32_t>(cx)} << 32) | static_cast<std::uint32_t>(cy);
+  }
+  std::size_t Hash(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & mask_;
+  }
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::int32_t> indices_;
+  std::vector<std::uint32_t> stamps_;
+  std::uint32_t stamp_ = 0;
+  std::size_t mask_ = 0;
+};
+
+// Per-thread scratch for building cache rows (one value per ancestry node), and per partition
+// the table of a merge's parent entries.
 struct AncestryMap::Scratch {
   tbb::enumerable_thread_specific<std::vector<std::int32_t>> per_thread;
+  std::array<CellIndexTable, kMaxPartitions> parent_entries;
 };
 
 AncestryMap::AncestryMap(std::size_t max_particles, double prior_distance_cells,
@@ -330,19 +387,35 @@ void AncestryMap::MergeOnlyChildren(std::vector<NodeId>& leaves) {
   }
 }
 
+// Finding the parent's entry in each of the child's cells: by a scan of the cell's entries
+// (as many as live nodes that have seen the cell, so it grows with P), or, when the parent has
+// at most kTableRatio entries per entry of the child, by a table of the parent's entries built
+// first. Each child entry is in its own cell, so the table's indices stay right while the
+// merge changes cells it has already passed.
 void AncestryMap::MergeEntries(NodeId parent_id, NodeId child_id, std::size_t k) {
+  constexpr std::size_t kTableRatio = 16;
   const bool into_root = parent_id == root_;
   std::vector<EntryRef>& child_refs = nodes_[child_id].refs[k].list;
   std::vector<EntryRef>& parent_refs = nodes_[parent_id].refs[k].list;
+  CellIndexTable& table = scratch_->parent_entries[k];
+  const bool use_table = parent_refs.size() <= kTableRatio * child_refs.size();
+  if (use_table) {
+    table.Reset(parent_refs.size());
+    for (const EntryRef& ref : parent_refs) table.Insert(ref.cx, ref.cy, ref.index);
+  }
   while (!child_refs.empty()) {
     const EntryRef ref = child_refs.back();
     Cell& cell = ExistingCell(ref.cx, ref.cy);
     Entry* entries = Entries(cell);
     std::int32_t parent_entry = -1;
-    for (std::uint32_t j = 0; j < cell.size; ++j) {
-      if (entries[j].node == parent_id) {
-        parent_entry = static_cast<std::int32_t>(j);
-        break;
+    if (use_table) {
+      parent_entry = table.Find(ref.cx, ref.cy);
+    } else {
+      for (std::uint32_t j = 0; j < cell.size; ++j) {
+        if (entries[j].node == parent_id) {
+          parent_entry = static_cast<std::int32_t>(j);
+          break;
+        }
       }
     }
     if (parent_entry >= 0) {
