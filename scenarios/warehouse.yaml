@@ -13,7 +13,7 @@ laser: {beams: 181, fov_deg: 180, max_range_m: 8.0, rate_hz: 5, range_sigma_m: 0
 route:
   waypoints: [[2, 2], [38, 2], [38, 5.75], [2, 5.75], [2, 9.25], [38, 9.25], [38, 12.75],
               [2, 12.75], [2, 16.25], [26, 16.25]]
-  laps: 1
+  closed: false  # ends in the last aisle: the leg back to the start would cross the racks
   speed_mps: 0.5
 # slam.motion: `dpslam fit-motion` on `dpslam simulate scenarios/loop_5laps.yaml --seed 1001`
 # with --inflate 2 (the same robot); laser_x_m: the robot's laser_offset_m; sigma_m 0.05 m:
