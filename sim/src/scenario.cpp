@@ -653,6 +653,146 @@ Scenario ParseScenario(const std::string& yaml_text, const std::filesystem::path
   return ReadScenario(ParseYaml(yaml_text, path.string()), path, options);
 }
 
+namespace {
+
+// The first point of the leg a -> b (as its parameter t in [0, 1]) inside an obstacle of the
+// world, and the obstacle's kind; t < 0 when the leg is clear.
+struct LegHit {
+  double t = -1.0;
+  const char* what = "";
+  void Take(double candidate, const char* kind) {
+    if (candidate >= 0.0 && candidate <= 1.0 && (t < 0.0 || candidate < t)) {
+      t = candidate;
+      what = kind;
+    }
+  }
+};
+
+LegHit FirstObstacleOnLeg(const World& world, const std::vector<Segment>& walls, Point2 a,
+                          Point2 b) {
+  LegHit hit;
+  const double dx = b.x - a.x;
+  const double dy = b.y - a.y;
+  for (const Segment& seg : walls) {
+    const double ex = seg.b.x - seg.a.x;
+    const double ey = seg.b.y - seg.a.y;
+    const double denom = dx * ey - dy * ex;
+    if (denom == 0.0) continue;  // parallel: a wall along the leg does not block it
+    const double t = ((seg.a.x - a.x) * ey - (seg.a.y - a.y) * ex) / denom;
+    const double u = ((seg.a.x - a.x) * dy - (seg.a.y - a.y) * dx) / denom;
+    if (u >= 0.0 && u <= 1.0) hit.Take(t, "a wall");
+  }
+  for (const BoxObstacle& box : world.boxes) {
+    // The leg in the box's frame, clipped to the box (Liang-Barsky).
+    const Pose2 inverse = Pose2{box.center.x, box.center.y, box.angle_rad}.Inverse();
+    const Pose2 la = inverse * Pose2{a.x, a.y, 0.0};
+    const Pose2 lb = inverse * Pose2{b.x, b.y, 0.0};
+    const double d[2] = {lb.x - la.x, lb.y - la.y};
+    const double p0[2] = {la.x, la.y};
+    const double half[2] = {box.width_m / 2.0, box.height_m / 2.0};
+    double t_in = 0.0;
+    double t_out = 1.0;
+    bool misses = false;
+    for (int axis = 0; axis < 2 && !misses; ++axis) {
+      if (d[axis] == 0.0) {
+        misses = std::abs(p0[axis]) > half[axis];
+        continue;
+      }
+      double t0 = (-half[axis] - p0[axis]) / d[axis];
+      double t1 = (half[axis] - p0[axis]) / d[axis];
+      if (t0 > t1) std::swap(t0, t1);
+      t_in = std::max(t_in, t0);
+      t_out = std::min(t_out, t1);
+      misses = t_in > t_out;
+    }
+    if (!misses) hit.Take(t_in, "a box");
+  }
+  for (const CircleObstacle& circle : world.circles) {
+    // |a + t (b - a) - c| = r: the smaller root, or 0 when a lies inside.
+    const double fx = a.x - circle.center.x;
+    const double fy = a.y - circle.center.y;
+    const double qa = dx * dx + dy * dy;
+    const double qb = 2.0 * (fx * dx + fy * dy);
+    const double qc = fx * fx + fy * fy - circle.radius_m * circle.radius_m;
+    if (qc <= 0.0) {
+      hit.Take(0.0, "a circle");
+    } else if (qa > 0.0 && qb * qb - 4.0 * qa * qc >= 0.0) {
+      hit.Take((-qb - std::sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa), "a circle");
+    }
+  }
+  if (world.image) {
+    // Steps of half a pixel; up to the first hit found so far, the rest cannot come earlier.
+    const double length = std::hypot(dx, dy);
+    const double limit = hit.t >= 0.0 ? hit.t : 1.0;
+    const double steps = std::ceil(length / (0.5 * world.image->resolution_m));
+    for (double i = 0.0; i <= steps && i / std::max(steps, 1.0) <= limit; i += 1.0) {
+      const double t = i / std::max(steps, 1.0);
+      if (world.image->Occupied(Point2{a.x + t * dx, a.y + t * dy})) {
+        hit.Take(t, "an occupied pixel of the image");
+        break;
+      }
+    }
+  }
+  return hit;
+}
+
+// "(x, y)" to the centimetre.
+std::string FormatPoint(Point2 p) {
+  auto number = [](double v) { return internal::FormatNumber(std::round(v * 100.0) / 100.0); };
+  return "(" + number(p.x) + ", " + number(p.y) + ")";
+}
+
+}  // namespace
+
+std::vector<std::string> RouteObstructions(const Scenario& s) {
+  std::vector<std::string> found;
+  if (!s.route || s.route->waypoints.empty()) return found;
+  const auto& w = s.route->waypoints;
+  const Pose2 start_pose = StartPose(s);
+  const Point2 start{start_pose.x, start_pose.y};
+  // (from, to, label) of every leg, waypoints numbered from 1 as in the file.
+  struct Leg {
+    Point2 from, to;
+    std::string label;
+  };
+  std::vector<Leg> legs;
+  if (std::hypot(w[0].x - start.x, w[0].y - start.y) > s.route->tolerance_m) {
+    legs.push_back({start, w[0], "from the start to waypoint 1"});
+  }
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    legs.push_back({w[i], w[i + 1], std::to_string(i + 1) + " -> " + std::to_string(i + 2)});
+  }
+  if (s.route->closed && w.size() >= 2) {
+    legs.push_back({w.back(), w[0], std::to_string(w.size()) + " -> 1 (the lap's closing leg)"});
+  }
+  // Every leg against every obstacle: bounded, so that a hostile file (10,000 waypoints in an
+  // image world of many outlines) cannot make the check take long.
+  const std::vector<Segment> walls = WallSegments(s.world);
+  double work = static_cast<double>(legs.size()) *
+                static_cast<double>(walls.size() + s.world.boxes.size() + s.world.circles.size());
+  if (s.world.image) {
+    for (const Leg& leg : legs) {
+      work += std::hypot(leg.to.x - leg.from.x, leg.to.y - leg.from.y) /
+              (0.5 * s.world.image->resolution_m);
+    }
+  }
+  constexpr double kMaxWork = 5e7;
+  if (work > kMaxWork) {
+    found.push_back("the route's " + std::to_string(legs.size()) +
+                    " legs were not checked against the world (too many legs and obstacles)");
+    return found;
+  }
+  for (const Leg& leg : legs) {
+    const LegHit hit = FirstObstacleOnLeg(s.world, walls, leg.from, leg.to);
+    if (hit.t < 0.0) continue;
+    const Point2 at{leg.from.x + hit.t * (leg.to.x - leg.from.x),
+                    leg.from.y + hit.t * (leg.to.y - leg.from.y)};
+    found.push_back("route leg " + leg.label + ", from " + FormatPoint(leg.from) + " to " +
+                    FormatPoint(leg.to) + ", enters " + hit.what + " at " + FormatPoint(at));
+  }
+  return found;
+}
+
 Pose2 StartPose(const Scenario& s) {
   if (s.start) return *s.start;
   if (s.route && s.route->waypoints.size() >= 2) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -94,6 +95,112 @@ TEST(ScenarioFiles, EveryShippedScenarioLoads) {
     ++scenarios;
   }
   EXPECT_GE(scenarios, 4u);
+}
+
+// The warehouse's route once closed with a leg straight across the racks, and the robot scraped
+// along them for a minute (scenarios/README.md). No shipped route passes through its world but
+// stress_clutter's, which was planned without its clutter on purpose.
+TEST(ScenarioFiles, ShippedRoutesStayClearOfTheirWorldsButTheClutteredOne) {
+  std::size_t routes = 0;
+  for (const auto& file : Fixtures(kSource / "scenarios")) {
+    const Scenario scenario = LoadScenario(file);
+    if (!scenario.route) continue;
+    ++routes;
+    const std::vector<std::string> obstructions = RouteObstructions(scenario);
+    if (file.stem() == "stress_clutter") {
+      EXPECT_FALSE(obstructions.empty());
+    } else {
+      EXPECT_TRUE(obstructions.empty()) << file << ": " << obstructions.front();
+    }
+  }
+  EXPECT_GE(routes, 10u);
+}
+
+Scenario RouteThrough(World world, std::vector<dpslam::Point2> waypoints, bool closed) {
+  Scenario scenario;
+  scenario.world = std::move(world);
+  Route route;
+  route.waypoints = std::move(waypoints);
+  route.closed = closed;
+  scenario.route = route;
+  return scenario;
+}
+
+World WithBox(dpslam::Point2 center, double width, double height, double angle) {
+  World world;
+  world.boxes.push_back({center, width, height, angle});
+  return world;
+}
+
+TEST(Routes, ALegThroughAnObstacleNamesTheLegTheObstacleAndWhereItEnters) {
+  const std::vector<dpslam::Point2> straight = {{0, 0}, {10, 0}};
+  World wall;
+  wall.walls.push_back({{{5, -1}, {5, 1}}, false});
+  EXPECT_EQ(RouteObstructions(RouteThrough(wall, straight, false)),
+            std::vector<std::string>{
+                "route leg 1 -> 2, from (0, 0) to (10, 0), enters a wall at (5, 0)"});
+  // A box turned a quarter turn: 2 m along y, 1 m along x.
+  EXPECT_EQ(RouteObstructions(RouteThrough(WithBox({5, 0}, 2, 1, std::acos(0.0)), straight, false)),
+            std::vector<std::string>{
+                "route leg 1 -> 2, from (0, 0) to (10, 0), enters a box at (4.5, 0)"});
+  World circle;
+  circle.circles.push_back({{5, 0.3}, 0.5});  // entered 0.4 m before x = 5
+  EXPECT_EQ(RouteObstructions(RouteThrough(circle, straight, false)),
+            std::vector<std::string>{
+                "route leg 1 -> 2, from (0, 0) to (10, 0), enters a circle at (4.6, 0)"});
+  // The first obstacle along the leg is the one named, whatever the order of the world's lists.
+  World both = wall;
+  both.circles.push_back({{3, 0}, 0.5});
+  EXPECT_EQ(RouteObstructions(RouteThrough(both, straight, false)),
+            std::vector<std::string>{
+                "route leg 1 -> 2, from (0, 0) to (10, 0), enters a circle at (2.5, 0)"});
+  // An image pixel at x in [8, 8.5), y in [0, 0.5).
+  World image;
+  image.image.emplace();
+  image.image->resolution_m = 0.5;
+  image.image->origin = {0, -5};
+  image.image->width = 20;
+  image.image->height = 20;
+  image.image->occupied.assign(400, 0);
+  image.image->occupied[9 * 20 + 16] = 1;
+  const std::vector<std::string> pixel = RouteObstructions(RouteThrough(image, straight, false));
+  ASSERT_EQ(pixel.size(), 1u);
+  EXPECT_NE(pixel[0].find("enters an occupied pixel of the image at (8"), std::string::npos)
+      << pixel[0];
+}
+
+TEST(Routes, GrazingIsNotReportedAndTheClosingLegOnlyOnAClosedRoute) {
+  World beside;
+  beside.circles.push_back({{5, 1}, 0.5});  // 0.5 m from the centre line
+  EXPECT_TRUE(RouteObstructions(RouteThrough(beside, {{0, 0}, {10, 0}}, false)).empty());
+  // The box lies on the diagonal from (10, 10) back to (0, 0) only.
+  const World box = WithBox({5, 5}, 1, 1, 0.0);
+  const std::vector<dpslam::Point2> corner = {{0, 0}, {10, 0}, {10, 10}};
+  EXPECT_TRUE(RouteObstructions(RouteThrough(box, corner, false)).empty());
+  EXPECT_EQ(RouteObstructions(RouteThrough(box, corner, true)),
+            std::vector<std::string>{"route leg 3 -> 1 (the lap's closing leg), from (10, 10) to "
+                                     "(0, 0), enters a box at (5.5, 5.5)"});
+  // A start away from the first waypoint adds the leg to it.
+  Scenario away = RouteThrough(WithBox({-2, 0}, 1, 1, 0.0), {{0, 0}, {10, 0}}, false);
+  away.start = dpslam::Pose2{-4, 0, 0};
+  EXPECT_EQ(RouteObstructions(away),
+            std::vector<std::string>{"route leg from the start to waypoint 1, from (-4, 0) to "
+                                     "(0, 0), enters a box at (-2.5, 0)"});
+}
+
+// Every leg against every obstacle is bounded work: past the bound the check says it was not
+// made (a hostile file must not make `dpslam simulate` take long before it starts).
+TEST(Routes, TooManyLegsTimesObstaclesAreNotCheckedAndSaySo) {
+  World zigzag;
+  WallChain chain;
+  for (int i = 0; i <= 6000; ++i) chain.points.push_back({0.01 * i, 50.0 + (i % 2)});
+  zigzag.walls.push_back(chain);
+  std::vector<dpslam::Point2> waypoints;
+  for (int i = 0; i < 10000; ++i) waypoints.push_back({0.001 * i, i % 2 == 0 ? 0.0 : 1.0});
+  const std::vector<std::string> result =
+      RouteObstructions(RouteThrough(zigzag, waypoints, false));
+  EXPECT_EQ(result, std::vector<std::string>{"the route's 9999 legs were not checked against the "
+                                             "world (too many legs and obstacles)"});
 }
 
 TEST(WorldFiles, LoopCorridorShape) {

@@ -1,6 +1,9 @@
 #include "cli/simulate_job.hpp"
 
+#include <fmt/core.h>
+
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "cli/eval_job.hpp"
@@ -14,6 +17,14 @@ dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
   options.known_metrics = MetricNames();
   options.max_memory_bytes = max_memory_bytes;
   return dpsim::LoadScenario(path, options);
+}
+
+void WarnAboutRouteObstructions(const dpsim::Scenario& scenario,
+                                const std::filesystem::path& path) {
+  for (const std::string& obstruction : dpsim::RouteObstructions(scenario)) {
+    fmt::print(stderr, "warning: {}: {}: the robot will push against it there\n", path.string(),
+               obstruction);
+  }
 }
 
 SimulateResult RunSimulateJob(const SimulateJob& job) {

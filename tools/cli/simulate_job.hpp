@@ -24,6 +24,11 @@ struct SimulateJob {
 dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
                                      std::uint64_t max_memory_bytes);
 
+// Prints a warning to stderr for every leg of the scenario's route that passes through its world
+// (dpsim::RouteObstructions): the robot will push against the obstacle there, not go round it.
+void WarnAboutRouteObstructions(const dpsim::Scenario& scenario,
+                                const std::filesystem::path& path);
+
 struct SimulateResult {
   dpsim::Scenario scenario;
   std::uint64_t seed = 0;

@@ -107,6 +107,7 @@ VerbMain AddRunVerb(CLI::App& app) {
     RequireComplete(args->scenario);
     const std::uint64_t budget = args->memory.Bytes();
     dpsim::Scenario scenario = LoadScenarioForTools(args->scenario, budget);
+    WarnAboutRouteObstructions(scenario, args->scenario);
     const std::filesystem::path dir = args->output;
     MapJobOptions map;
     map.log_path = dir / "log.clf";

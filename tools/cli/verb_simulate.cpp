@@ -33,6 +33,7 @@ VerbMain AddSimulateVerb(CLI::App& app) {
     RequireComplete(job->scenario_path);
     job->max_memory_bytes = memory->Bytes();
     dpsim::Scenario scenario = LoadScenarioForTools(job->scenario_path, job->max_memory_bytes);
+    WarnAboutRouteObstructions(scenario, job->scenario_path);
     OutputFolder folder(job->out_dir, "simulate", OutputStage::kSimulation,
                         OutputStage::kSimulation);
     const SimulateResult result = RunSimulateJob(*job, std::move(scenario));

@@ -236,6 +236,18 @@ double ExpectedDuration(const Scenario& scenario);
 // run forever).
 double TimeLimit(const Scenario& scenario);
 
+// Where the straight legs of the scenario's route pass through the world: one message for each
+// leg that does, naming the leg, the first obstacle it enters (a wall, a closed door, a box, a
+// circle or an occupied pixel of the image) and the point, for example "route leg 10 -> 1 (the
+// lap's closing leg), from (26, 16.25) to (2, 2), enters a box at (24.91, 15.39)". The legs are
+// the ones the controller drives: to the first waypoint when the start is elsewhere, waypoint to
+// waypoint, and back to the first when the route is closed. The robot's radius is not counted:
+// grazing is not reported, only a centre line through an obstacle. Empty without a route. When
+// checking every leg against every obstacle would take too long (a bound on their product), one
+// message says that the route was not checked.
+// (A warning, not an error: a scenario may mean the robot to run into what it did not plan for.)
+std::vector<std::string> RouteObstructions(const Scenario& scenario);
+
 const char* EventKindName(EventKind kind);
 
 }  // namespace dpsim
