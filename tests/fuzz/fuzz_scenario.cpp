@@ -1,5 +1,6 @@
-// libFuzzer harness: the scenario loader with the repository's worlds at ../worlds (as the
-// shipped scenarios name them), its expect: names checked against eval's metric names.
+// libFuzzer harness: the scenario loader and the route check, with the repository's worlds at
+// ../worlds (as the shipped scenarios name them), its expect: names checked against eval's
+// metric names.
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto path = dpslam::fuzz::WriteInput(data, size, "scenarios/scenario.yaml");
     const dpsim::Scenario scenario = dpsim::LoadScenario(path, options);
     dpsim::ScenarioToYaml(scenario, scenario.seed);
+    dpsim::RouteObstructions(scenario);  // what `dpslam simulate` warns about
   } catch (const dpslam::InputError&) {
   }
   return 0;
