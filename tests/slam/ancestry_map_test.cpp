@@ -95,33 +95,47 @@ TEST(AncestryMapTest, ChildEntriesShadowTheParentsAndMergeReplacesThem) {
 }
 
 // A merge finds the parent's entry in each of the child's cells by a scan of the cell or by a
-// table of the parent's entries, depending on how many entries each has (MergeEntries): both
-// ways must leave the lineage's map as the child saw it. Some of the child's cells are the
-// parent's and some new; the root keeps a second child so that it is not merged away.
+// table of the parent's entries, depending on how many entries the parent and the child hold
+// (MergeEntries): both ways must leave the lineage's map as the child saw it, in cells of few
+// entries and of many. Some of the child's cells are the parent's and some new. `crowd` more
+// leaves observe the child's cells first, so that those cells hold many entries; they and leaf
+// 1 keep the root from being merged away.
 TEST(AncestryMapTest, MergeKeepsTheLineagesMapWhetherTheParentHoldsMoreOrFewerEntries) {
-  for (const auto& [parent_cells, child_cells] : {std::pair{400, 3}, std::pair{3, 400}}) {
-    SCOPED_TRACE(testing::Message() << parent_cells << " parent cells, " << child_cells
-                                    << " child cells");
-    AncestryMap map(2, 4.0);
+  struct Case {
+    int parent_cells, child_cells, crowd;
+  };
+  // By scan (the parent is large) and by table, each in small and in crowded cells.
+  for (const Case& c : {Case{400, 3, 0}, Case{3, 400, 0}, Case{3, 400, 40}, Case{400, 3, 40}}) {
+    SCOPED_TRACE(testing::Message() << c.parent_cells << " parent cells, " << c.child_cells
+                                    << " child cells, " << c.crowd << " more leaves");
+    const std::size_t particles = 2 + static_cast<std::size_t>(c.crowd);
+    AncestryMap map(particles, 4.0);
     const NodeId root = map.CreateRoot();
     map.BeginEpoch({root});
     map.Observe(0, -5, -5, 1.0, true);
-    std::vector<NodeId> leaves = {map.AddChild(root), map.AddChild(root)};
+    std::vector<NodeId> leaves;
+    for (std::size_t p = 0; p < particles; ++p) leaves.push_back(map.AddChild(root));
     map.BeginEpoch(leaves);
     CellMap lineage;
     Apply(lineage, -5, -5, 1.0, true);
-    // The parent (leaf 0) observes its cells; leaf 1 only keeps the root alive.
-    for (int i = 0; i < parent_cells; ++i) {
+    auto child_cell = [](int i) { return std::pair{2 * i % 53, 2 * i / 53}; };
+    // The parent (leaf 0) observes its cells; the crowd observes the child's cells.
+    for (int i = 0; i < c.parent_cells; ++i) {
       map.Observe(0, i % 37, i / 37, 0.5, i % 3 == 0);
       Apply(lineage, i % 37, i / 37, 0.5, i % 3 == 0);
     }
     map.Observe(1, -5, -5, 1.0, false);
+    for (std::size_t p = 2; p < particles; ++p) {
+      for (int i = 0; i < c.child_cells; ++i) {
+        map.Observe(p, child_cell(i).first, child_cell(i).second, 0.125, false);
+      }
+    }
     // Leaf 0 gets one child, which observes cells of which about half its parent holds.
-    std::vector<NodeId> next = {map.AddChild(leaves[0]), leaves[1]};
+    std::vector<NodeId> next = leaves;
+    next[0] = map.AddChild(leaves[0]);
     map.BeginEpoch(next);
-    for (int i = 0; i < child_cells; ++i) {
-      const int cx = 2 * i % 53;
-      const int cy = 2 * i / 53;
+    for (int i = 0; i < c.child_cells; ++i) {
+      const auto [cx, cy] = child_cell(i);
       map.Observe(0, cx, cy, 0.25, i % 2 == 0);
       Apply(lineage, cx, cy, 0.25, i % 2 == 0);
     }
