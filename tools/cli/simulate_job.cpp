@@ -22,8 +22,7 @@ dpsim::Scenario LoadScenarioForTools(const std::filesystem::path& path,
 void WarnAboutRouteObstructions(const dpsim::Scenario& scenario,
                                 const std::filesystem::path& path) {
   for (const std::string& obstruction : dpsim::RouteObstructions(scenario)) {
-    fmt::print(stderr, "warning: {}: {}: the robot will push against it there\n", path.string(),
-               obstruction);
+    fmt::print(stderr, "warning: {}: {}\n", path.string(), obstruction);
   }
 }
 
