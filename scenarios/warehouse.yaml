@@ -1,6 +1,6 @@
-# Four and a half passes along the aisles of the 40 m x 30 m rack warehouse (about 185 m at
-# 0.5 m/s, about 2,300 scans): the memory and speed case of issue 12 (a 2,000-scan run in rack
-# aisles took 1.76 GB and 237 ms a scan at P = 30). Long: label slow.
+# Four and a half passes along the aisles of the 40 m x 30 m rack warehouse (about 180 m at
+# 0.5 m/s, about 1,840 scans), ending in the last aisle: the memory and speed case of issue 12 (a
+# 2,000-scan run in rack aisles took 1.76 GB and 237 ms a scan at P = 30). Long: label slow.
 name: warehouse
 world: ../worlds/warehouse.yaml
 seed: 12
