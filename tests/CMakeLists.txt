@@ -96,7 +96,7 @@ dpslam_add_test(slam_ancestry_map_test
   LIBS dpslam::slam)
 dpslam_add_test(slam_filter_test
   SOURCES slam/filter_equivalence_test.cpp slam/filter_determinism_test.cpp
-          slam/filter_recovery_test.cpp slam/hierarchical_filter_test.cpp
+          slam/filter_memory_test.cpp slam/filter_recovery_test.cpp slam/hierarchical_filter_test.cpp
           slam/motion_learner_test.cpp slam/scan_matcher_test.cpp
   LIBS dpslam_reference_filter)
 dpslam_add_test(slam_filter_loop5_test

@@ -247,6 +247,15 @@ def carmen_logs():
          "info {d}/links/dangling.clf -q")
     case("map_max_memory_tiny", "carmen", 1, "above the memory budget of 1.0 MiB",
          "map {r}/../shared/data/dpslam/loop5.log -o {o} -q --max-scans 3 --max-memory 1M")
+    # The filter's own memory grows with the particles: the step's proposals and traces are
+    # refused before they are allocated, the map's entries as the pool grows.
+    case("map_particles_past_memory", "carmen", 1,
+         "scan 2: the step's proposals and traces would need",
+         "map {r}/../shared/data/dpslam/loop5.log -o {o} -q --max-scans 3 --particles 100000"
+         " --max-memory 256M")
+    case("map_entries_past_memory", "carmen", 1, "above the memory budget of 256 MiB",
+         "map {r}/../shared/data/dpslam/loop5.log -o {o} -q --max-scans 20 --particles 2000"
+         " --max-memory 256M")
     case("map_max_memory_garbage", "usage", 2, "--max-memory",
          "map {t}/eval/crisp.log -o {o} -q --max-memory lots")
 

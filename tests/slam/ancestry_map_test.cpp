@@ -539,6 +539,107 @@ TEST(AncestryMapTest, GrowthPastTheMemoryBudgetIsRefusedNotAttempted) {
   EXPECT_EQ(map.CheckInvariants({root}), "");
 }
 
+// What a map holds that grows with its particles, each lineage's own entries: `leaves` leaves
+// under one root, each observing every cell of columns [0, columns) and rows [0, 64). Stops at
+// the first exception, which it rethrows.
+void ObserveEveryCellForEachLeaf(AncestryMap& map, std::size_t leaves, int columns) {
+  for (std::size_t p = 0; p < leaves; ++p) {
+    for (int cy = 0; cy < 64; ++cy) {
+      for (int cx = 0; cx < columns; ++cx) map.Observe(p, cx, cy, 1.0, (cx + cy) % 7 == 0);
+    }
+  }
+}
+
+TEST(AncestryMapTest, TheBudgetCountsEverythingTheMapReportsHolding) {
+  // Entries, the nodes' lists, tiles and rows, after updates, merges and deletions: the account
+  // holds at least what Memory() reports (the extent is charged besides, for the images).
+  auto account = std::make_shared<MemoryAccount>(std::uint64_t{256} << 20);
+  AncestryMap map(16, 4.0, account);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 0, 0, 1.0, true);
+  std::vector<NodeId> leaves;
+  for (int i = 0; i < 16; ++i) leaves.push_back(map.AddChild(root));
+  auto covered = [&] {
+    const AncestryMap::MemoryUse use = map.Memory();
+    const auto held = use.entry_blocks + use.nodes + use.tiles + use.cache_rows;
+    EXPECT_GE(account->charged_bytes(), static_cast<std::int64_t>(held))
+        << "entries " << use.entry_blocks << ", nodes " << use.nodes << ", tiles " << use.tiles
+        << ", rows " << use.cache_rows;
+  };
+  map.BeginEpoch(leaves);
+  ObserveEveryCellForEachLeaf(map, leaves.size(), 128);
+  covered();  // before BeginEpoch: the update charged its entries and lists as it went
+  map.BeginEpoch(leaves);
+  covered();
+  map.DeleteLineages({leaves.begin() + 1, leaves.end()});
+  leaves.resize(1);
+  map.MergeOnlyChildren(leaves);
+  map.BeginEpoch(leaves);
+  covered();
+  EXPECT_EQ(map.CheckInvariants(leaves), "");
+}
+
+TEST(AncestryMapTest, EntriesPastTheBudgetAreRefusedAsThePoolGrows) {
+  // 4 MiB: the extent of the first tile (81 tiles of 4,096 cells at 8 bytes, 2.5 MiB) and the
+  // tile fit, and a few thousand entries; 64 lineages of 4,096 entries each (24 bytes) do not.
+  // The refusal comes from the entry pool, before what it holds passes the budget.
+  auto account = std::make_shared<MemoryAccount>(std::uint64_t{4} << 20);
+  AncestryMap map(64, 4.0, account);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 0, 0, 1.0, true);
+  std::vector<NodeId> leaves;
+  for (int i = 0; i < 64; ++i) leaves.push_back(map.AddChild(root));
+  map.BeginEpoch(leaves);
+  try {
+    ObserveEveryCellForEachLeaf(map, leaves.size(), 64);
+    FAIL() << "64 x 4,096 entries fit in 4 MiB";
+  } catch (const MemoryBudgetError& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(what.find("the map's observation entries") != std::string::npos ||
+                what.find("the ancestry tree's entry lists") != std::string::npos)
+        << what;
+    EXPECT_NE(what.find("above the memory budget of 4.0 MiB"), std::string::npos) << what;
+  }
+  EXPECT_LE(account->charged_bytes(), std::int64_t{4} << 20);
+  const AncestryMap::MemoryUse use = map.Memory();
+  EXPECT_LE(use.entry_blocks + use.nodes + use.tiles + use.cache_rows, std::size_t{4} << 20);
+}
+
+TEST(AncestryMapTest, EntriesPastTheBudgetAreRefusedInsideThePartitionedUpdate) {
+  // The parallel map update (ObserveInPartition on worker threads, FilterEngine's
+  // AddToMapInPartitions): the refusal propagates out of the parallel loop.
+  ParallelExecutor executor(2);
+  auto account = std::make_shared<MemoryAccount>(std::uint64_t{5} << 20);
+  AncestryMap map(64, 4.0, account);
+  map.UsePartitions(2, &executor);
+  ASSERT_EQ(map.Partitions(), 2u);
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  map.Observe(0, 0, 0, 1.0, true);   // the tiles of columns 0-63 (partition 0) and 64-127 (1)
+  map.Observe(0, 64, 0, 1.0, true);
+  std::vector<NodeId> leaves;
+  for (int i = 0; i < 64; ++i) leaves.push_back(map.AddChild(root));
+  map.BeginEpoch(leaves);
+  EXPECT_THROW(executor.For(
+                   2,
+                   [&](std::size_t k) {
+                     for (std::size_t p = 0; p < leaves.size(); ++p) {
+                       for (int cy = 0; cy < 64; ++cy) {
+                         for (int cx = 0; cx < 128; ++cx) {
+                           if (map.PartitionOf(cx) == k) {
+                             ASSERT_TRUE(map.ObserveInPartition(k, p, cx, cy, 1.0, false));
+                           }
+                         }
+                       }
+                     }
+                   },
+                   1),
+               MemoryBudgetError);
+  EXPECT_LE(account->charged_bytes(), std::int64_t{5} << 20);
+}
+
 TEST(AncestryMapTest, MapsSharingAnAccountShareItsBudget) {
   // The hierarchical filter's levels: two maps on one 64 MiB account. Each can stretch its
   // extent to about 43 MiB alone; together the second is refused until the first is destroyed,

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -168,6 +169,13 @@ int main(int argc, char** argv) {
     }
   } catch (const dpslam::InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // The budget (--max-memory) refuses what grows with the input before it is allocated; an
+    // allocation refused below it means the machine or `ulimit -v` holds less than the budget.
+    fmt::print(stderr,
+               "error: out of memory: the system refused an allocation below the memory budget "
+               "(--max-memory); give a smaller --max-memory, or fewer particles\n");
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

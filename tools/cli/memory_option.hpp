@@ -1,6 +1,6 @@
 #pragma once
-// `--max-memory SIZE` (map, run, simulate): the memory budget that grids, images and worlds are
-// checked against before they are allocated (dpslam/memory_budget.hpp).
+// `--max-memory SIZE` (map, run, simulate): the memory budget that grids, images, worlds and the
+// filter's particles are checked against before they are allocated (dpslam/memory_budget.hpp).
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -57,7 +57,8 @@ struct MemoryOption {
   void AddTo(CLI::App& command) {
     command
         .add_option("--max-memory", text,
-                    WithDefault("memory budget for grids, images and worlds, e.g. 2G or 512M",
+                    WithDefault("memory budget for grids, images, worlds and the filter's "
+                                "particles, e.g. 2G or 512M",
                                 "4G, or 3/4 of ulimit -v when lower"))
         ->type_name("SIZE")
         ->check([](const std::string& value) {

@@ -1,7 +1,8 @@
 #pragma once
-// The memory budget: how many bytes a grid, an image or a world may take before the program
-// refuses it with a clear error instead of exhausting the machine (bad_alloc, the OOM killer).
-// Sizes are estimated from extents before anything is allocated.
+// The memory budget: how many bytes grids, images, worlds and what the filter holds for its
+// particles may take before the program refuses them with a clear error instead of exhausting
+// the machine (bad_alloc, the OOM killer). Sizes are estimated from extents, counts and the
+// pools' chunks before they are allocated.
 
 #include <atomic>
 #include <cstdint>
@@ -36,6 +37,8 @@ class MemoryAccount {
   // MemoryBudgetError naming `what` and charges nothing.
   void Charge(double bytes, const char* what);
   std::uint64_t max_bytes() const { return max_bytes_; }
+  // What the holders have charged and not yet credited back.
+  std::int64_t charged_bytes() const { return charged_bytes_.load(std::memory_order_relaxed); }
 
  private:
   std::uint64_t max_bytes_;

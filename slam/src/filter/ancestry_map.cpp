@@ -176,11 +176,49 @@ void AncestryMap::CellBounds(int& min_cx, int& min_cy, int& max_cx, int& max_cy)
 }
 
 std::uint32_t AncestryMap::AllocateBlock(std::size_t partition, int size_class) {
-  const std::uint32_t local = pools_[partition].Allocate(size_class);
+  BlockPool<Entry>& pool = pools_[partition];
+  const std::uint32_t local = pool.Allocate(size_class);
   if (local > kLocalBlockMask) {
+    pool.Free(size_class, local);
     throw std::length_error("AncestryMap: more than 2^30 entries of one size in a partition");
   }
+  // A new chunk is charged as soon as it is taken (the pool only grows): this is where the map's
+  // memory grows with the particles. Partitions charge concurrently; the account is atomic.
+  std::size_t& charged = entry_bytes_charged_[partition].bytes;
+  if (pool.ReservedBytes() != charged) {
+    try {
+      Charge(static_cast<double>(pool.ReservedBytes() - charged), "the map's observation entries");
+    } catch (...) {
+      pool.Free(size_class, local);
+      throw;
+    }
+    charged = pool.ReservedBytes();
+  }
   return static_cast<std::uint32_t>(partition << kPartitionShift) | local;
+}
+
+void AncestryMap::GrowEntryList(std::vector<EntryRef>& refs, std::size_t partition) {
+  const std::size_t capacity = std::max<std::size_t>(4, 2 * refs.capacity());
+  const std::size_t bytes = (capacity - refs.capacity()) * sizeof(EntryRef);
+  Charge(static_cast<double>(bytes), "the ancestry tree's entry lists");
+  list_bytes_charged_[partition].bytes += bytes;
+  refs.reserve(capacity);
+}
+
+void AncestryMap::ChargeTreeLists() {
+  std::size_t bytes = nodes_.capacity() * sizeof(Node);
+  for (const Node& node : nodes_) {
+    for (const EntryRefs& refs : node.refs) bytes += refs.list.capacity() * sizeof(EntryRef);
+    bytes += node.children.capacity() * sizeof(NodeId) + node.poses.capacity() * sizeof(Pose2);
+  }
+  double charged = static_cast<double>(tree_bytes_charged_);
+  for (ChargedBytes& grown : list_bytes_charged_) {
+    charged += static_cast<double>(grown.bytes);
+    grown.bytes = 0;
+  }
+  tree_bytes_charged_ = 0;  // what is charged is `charged`, until the line below succeeds
+  Charge(static_cast<double>(bytes) - charged, "the ancestry tree's entry lists");
+  tree_bytes_charged_ = bytes;
 }
 
 void AncestryMap::MoveBlock(Cell& cell, int from, int to, std::uint32_t count) {
@@ -441,6 +479,7 @@ void AncestryMap::BeginEpoch(const std::vector<NodeId>& leaves) {
     throw std::logic_error("AncestryMap::BeginEpoch: more particles than max_particles");
   }
   ReleaseUnusedRowChunks();
+  ChargeTreeLists();
   ++epoch_;
   leaves_ = leaves;
   row_width_ = std::max<std::size_t>(1, leaves_.size());
@@ -567,6 +606,7 @@ void AncestryMap::ObserveCell(Cell& cell, std::size_t partition, std::size_t par
       StartingStats(index >= 0 ? &entries[index].stats : nullptr, prior_distance_cells_);
   AddObservation(stats, chord_cells, hit);
   std::vector<EntryRef>& refs = nodes_[node].refs[partition].list;
+  if (refs.size() == refs.capacity()) GrowEntryList(refs, partition);
   const std::int32_t new_index =
       PushEntry(cell, partition, Entry{stats, node, static_cast<std::int32_t>(refs.size())});
   refs.push_back(EntryRef{cx, cy, new_index});

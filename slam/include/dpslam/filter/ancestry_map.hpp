@@ -51,8 +51,11 @@ class AncestryMap {
 
   // `max_particles` bounds the particles of any epoch (the width of a cache row);
   // `prior_distance_cells` is the distance a lineage's first entry for a cell starts with.
-  // Growing the grid's extent, its tiles or the cache rows past `max_bytes` throws
-  // MemoryBudgetError (the extent is charged kBytesPerExtentCell a cell for the map images).
+  // Growing the grid's extent, its tiles, the cache rows, the entry pool or the tree's lists past
+  // `max_bytes` throws MemoryBudgetError (the extent is charged kBytesPerExtentCell a cell for
+  // the map images; the tree's lists at BeginEpoch). A refused extent or tile leaves the map as
+  // it was; a refused pool chunk may leave the update or tree change it interrupted half done,
+  // and the map may then only be destroyed.
   AncestryMap(std::size_t max_particles, double prior_distance_cells,
               std::uint64_t max_bytes = kDefaultMaxMemoryBytes);
   // ... charging `account`, which other maps share (what this map holds is credited back when
@@ -165,6 +168,10 @@ class AncestryMap {
     std::size_t cache_rows = 0;    // row chunks held
   };
   MemoryUse Memory() const;
+  // Adds `bytes` (negative: frees) to what the map holds; MemoryBudgetError naming `what` past
+  // the account's budget, nothing charged. Public for the scratch that lives as long as the map
+  // and grows with its particles (FilterEngine's proposals); credited back with the map.
+  void Charge(double bytes, const char* what) const;
 
  private:
   static constexpr int kTileShift = 6;
@@ -272,8 +279,16 @@ class AncestryMap {
                           : pools_[PartitionOfBlock(cell.block)].Data(
                                 BlockClass(cell.size), cell.block & kLocalBlockMask);
   }
-  // A new block of `size_class` in `partition`'s pool, as a cell's block index.
+  // A new block of `size_class` in `partition`'s pool, as a cell's block index; a new chunk of
+  // the pool is charged to the budget (MemoryBudgetError past it, the block not taken).
   std::uint32_t AllocateBlock(std::size_t partition, int size_class);
+  // Doubles the capacity of a node's entry list in `partition` (the map update, before a push
+  // to a full list), charging it first.
+  void GrowEntryList(std::vector<EntryRef>& refs, std::size_t partition);
+  // Charges the nodes' entry lists, children and paths exactly as they are now, in place of
+  // what was charged for them so far (BeginEpoch: the map update charges its lists' growth as
+  // it goes; merges and frees move and release lists between updates).
+  void ChargeTreeLists();
   // Appends an entry to a cell of `partition` (moving the entries to a block twice as large
   // when the block is full); returns its index in the cell.
   std::int32_t PushEntry(Cell& cell, std::size_t partition, const Entry& entry);
@@ -304,9 +319,6 @@ class AncestryMap {
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
 
-  // Adds `bytes` (negative: frees) to what the map holds; MemoryBudgetError past the account's
-  // budget.
-  void Charge(double bytes, const char* what) const;
 
   std::size_t max_particles_;
   double prior_distance_cells_;
@@ -315,6 +327,14 @@ class AncestryMap {
   std::size_t partitions_ = 1;
   const ParallelExecutor* executor_ = nullptr;
   std::array<BlockPool<Entry>, kMaxPartitions> pools_;  // by partition
+  // What is charged for each pool (its ReservedBytes when last charged), each on its own cache
+  // line: partitions grow their pools at the same time.
+  struct alignas(64) ChargedBytes {
+    std::size_t bytes = 0;
+  };
+  std::array<ChargedBytes, kMaxPartitions> entry_bytes_charged_;
+  std::array<ChargedBytes, kMaxPartitions> list_bytes_charged_;  // GrowEntryList's since then
+  std::size_t tree_bytes_charged_ = 0;  // ChargeTreeLists' last count
 
   // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.
   std::vector<std::unique_ptr<Tile>> tiles_;

@@ -47,6 +47,7 @@ class BlockPool {
     if ((c.next >> shift) >= c.chunks.size()) {
       c.chunks.push_back(std::make_unique_for_overwrite<T[]>(std::size_t{1} << shift));
       c.chunk_data.push_back(c.chunks.back().get());
+      reserved_bytes_ += (std::size_t{1} << shift) * sizeof(T);
     }
     if (c.next > std::uint64_t{0xFFFFFFFFu} - capacity) {
       throw std::length_error("BlockPool: more than 2^32 elements in one size class");
@@ -69,14 +70,9 @@ class BlockPool {
     return classes_[size_class].chunk_data[block >> shift] + (block & ((1u << shift) - 1u));
   }
 
-  // Bytes held in chunks (used and free blocks alike).
-  std::size_t ReservedBytes() const {
-    std::size_t bytes = 0;
-    for (int k = 0; k < kClasses; ++k) {
-      bytes += classes_[k].chunks.size() * (std::size_t{1} << ChunkShift(k)) * sizeof(T);
-    }
-    return bytes;
-  }
+  // Bytes held in chunks (used and free blocks alike); chunks are never released, so this only
+  // grows.
+  std::size_t ReservedBytes() const { return reserved_bytes_; }
 
  private:
   static int ChunkShift(int size_class) {
@@ -89,6 +85,7 @@ class BlockPool {
     std::uint64_t next = 0;  // first element index never handed out
   };
   std::array<Class, kClasses> classes_;
+  std::size_t reserved_bytes_ = 0;
 };
 
 }  // namespace dpslam

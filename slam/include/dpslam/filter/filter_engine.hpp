@@ -205,12 +205,25 @@ class FilterEngine {
   void CollectUpdateTraces(const StepObservation& observation);
   void AddToMapInPartitions();
   void FillCounters(IterationStats& stats) const;
+  // Charges the scratch of a step with `proposals` proposals of `observation` to the backend's
+  // memory budget, when it has one (AncestryMap::Charge), as a high-water mark: the proposals'
+  // arrays, their laser poses and kept directions, and the map update's traces. Throws
+  // MemoryBudgetError before the arrays grow past the budget.
+  void ChargeStepScratch(std::size_t proposals, const StepObservation& observation);
 
   struct Direction {
     double c = 0.0;
     double s = 0.0;
     bool set = false;
   };
+  // The cheap passes keep each (proposal, beam) direction for the full passes only while there
+  // are at most this many (48 MiB); past it both compute it, with the same value. Large S would
+  // otherwise hold S x beams of them (4 GiB at a million proposals).
+  static constexpr std::size_t kMaxKeptDirections = std::size_t{1} << 21;
+  // What ChargeStepScratch counts for each proposal besides its laser poses and directions:
+  // pose, parent, importance, weights (log and relative), with room for the arrays' growth.
+  static constexpr double kScratchBytesPerProposal = 128.0;
+  double scratch_bytes_charged_ = 0.0;
 
   EngineOptions options_;
   BeamModel model_;
@@ -312,7 +325,8 @@ CullingStats FilterEngine<Backend>::ScoreProposals(std::size_t first, std::size_
     beam_offsets_.push_back(total_beams);
     total_beams += scan.beams.size();
   }
-  const bool keep_directions = plan.cheap_first;
+  const bool keep_directions =
+      plan.cheap_first && (first + count) * total_beams <= kMaxKeptDirections;
   if (keep_directions) {
     if (first == 0) directions_.clear();
     directions_.resize((first + count) * total_beams);
@@ -360,11 +374,13 @@ void FilterEngine<Backend>::Step(const StepObservation& observation, const Culli
   ++iteration_;
   detail_ = IterationDetail{};
   detail_.iteration = iteration_;
+  ChargeStepScratch(options_.samples, observation);
   const std::size_t n = AppendProposals(sampler, 1, StreamPurpose::kMotion);
   CullingStats culling = ScoreProposals(0, n, observation, plan, detail_.log_weights);
   if (collapse_.Collapsed(
           *std::max_element(detail_.log_weights.begin(), detail_.log_weights.end()))) {
     // The match collapsed (a bump?): also score wide proposals (FilterOptions::recovery_drop).
+    ChargeStepScratch(n + options_.recovery_factor * n, observation);
     detail_.recovery_proposals =
         AppendProposals(recovery_sampler, options_.recovery_factor, StreamPurpose::kRecovery);
     std::vector<double> recovery_weights;
@@ -511,6 +527,26 @@ void FilterEngine<Backend>::AddToMapInPartitions() {
     for (const DeferredObservation& d : deferred) {
       backend_.Observe(d.particle, d.cx, d.cy, d.chord, d.hit);
     }
+  }
+}
+
+template <MapBackend Backend>
+void FilterEngine<Backend>::ChargeStepScratch(std::size_t proposals,
+                                              const StepObservation& observation) {
+  if constexpr (requires { backend_.Charge(1.0, ""); }) {
+    double beams = 0.0;
+    for (const ObservedScan& scan : observation.scans) {
+      beams += static_cast<double>(scan.beams.size());
+    }
+    const double count = static_cast<double>(proposals);
+    const double bytes =
+        count * (kScratchBytesPerProposal +
+                 static_cast<double>(observation.scans.size()) * sizeof(Pose2)) +
+        std::min(count * beams, static_cast<double>(kMaxKeptDirections)) * sizeof(Direction) +
+        static_cast<double>(options_.particles) * beams * sizeof(Trace);
+    if (bytes <= scratch_bytes_charged_) return;
+    backend_.Charge(bytes - scratch_bytes_charged_, "the step's proposals and traces");
+    scratch_bytes_charged_ = bytes;
   }
 }
 

@@ -243,7 +243,8 @@ struct FilterOptions {
   double recovery_drop = 0.0;
   std::size_t recovery_window = 20;
   std::size_t recovery_factor = 4;
-  // The memory the filter's grid and cache may take (AncestryMap); past it, MemoryBudgetError.
+  // The memory the filter may take for its map (grid, cache, entries, tree: AncestryMap) and its
+  // steps' proposals and traces (FilterEngine); past it, MemoryBudgetError.
   std::uint64_t max_memory_bytes = kDefaultMaxMemoryBytes;
 
   std::size_t Samples() const { return samples == 0 ? 10 * particles : samples; }
