@@ -12,6 +12,7 @@
 #include "dpsim/simulation_output.hpp"
 #include "dpslam/io/atomic_file.hpp"
 #include "dpslam/io/log_io.hpp"
+#include "dpslam/memory_budget.hpp"
 
 namespace dpslam::bench {
 
@@ -57,6 +58,13 @@ double StatusMiB(const std::string& field) {
 
 double PeakResidentMiB() { return StatusMiB("VmHWM:"); }
 double ResidentMiB() { return StatusMiB("VmRSS:"); }
+
+std::uint64_t BenchMemoryBudget() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_bytes = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page_bytes <= 0) return kDefaultMaxMemoryBytes;
+  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page_bytes) / 8 * 7;
+}
 
 void ResetPeakResident() {
   std::ofstream clear("/proc/self/clear_refs");

@@ -4,6 +4,7 @@
 // process's peak memory (reset between measurements), power-law fits, and CSV output. Numbers
 // go to BENCHMARKS.md, never into tests (DESIGN.md section 7).
 
+#include <cstdint>
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -28,6 +29,10 @@ struct BenchInput {
 // `source` is "loop5" (../shared/data/dpslam/loop5.log, default options) or the path of a
 // scenario YAML (simulated with its seed, its slam: block as options).
 BenchInput LoadBenchInput(const std::string& source, std::size_t max_scans);
+
+// The memory budget of a benchmark's filter: 7/8 of the machine's physical memory (large P
+// measures what the default budget of the tools, 4 GiB, refuses: P = 10,000 holds about 16 GB).
+std::uint64_t BenchMemoryBudget();
 
 // Resident memory of this process now (VmRSS), in MiB.
 double ResidentMiB();

@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
       dpslam::SlamOptions options = input.options;
       options.filter.particles = p;
       options.filter.samples = 10 * p;
+      options.filter.max_memory_bytes = dpslam::bench::BenchMemoryBudget();
       options.filter.threads = backend == "reference" ? 1 : t;
       options.filter.mode = hierarchical ? dpslam::FilterMode::kHierarchical
                                          : dpslam::FilterMode::kFlat;

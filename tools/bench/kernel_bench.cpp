@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
 
   dpslam::bench::BenchInput input = dpslam::bench::LoadBenchInput("loop5", scans + 1);
   dpslam::SlamOptions options = input.options;
+  options.filter.max_memory_bytes = dpslam::bench::BenchMemoryBudget();
   options.filter.particles = particles;
   options.filter.samples = 10 * particles;
   options.filter.threads = 1;

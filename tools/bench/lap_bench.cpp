@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   dpslam::SlamOptions options = input.options;
+  options.filter.max_memory_bytes = dpslam::bench::BenchMemoryBudget();
   options.filter.threads = threads;
   if (options.filter.mode != dpslam::FilterMode::kFlat) {
     std::fprintf(stderr, "%s: the lap benchmark runs the flat filter (filter: {mode: flat})\n",
