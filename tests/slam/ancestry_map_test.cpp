@@ -562,10 +562,11 @@ TEST(AncestryMapTest, TheBudgetCountsEverythingTheMapReportsHolding) {
   for (int i = 0; i < 16; ++i) leaves.push_back(map.AddChild(root));
   auto covered = [&] {
     const AncestryMap::MemoryUse use = map.Memory();
-    const auto held = use.entry_blocks + use.nodes + use.tiles + use.cache_rows;
+    const auto held =
+        use.entry_blocks + use.nodes + use.tiles + use.cache_rows + use.merge_tables;
     EXPECT_GE(account->charged_bytes(), static_cast<std::int64_t>(held))
         << "entries " << use.entry_blocks << ", nodes " << use.nodes << ", tiles " << use.tiles
-        << ", rows " << use.cache_rows;
+        << ", rows " << use.cache_rows << ", merge tables " << use.merge_tables;
   };
   map.BeginEpoch(leaves);
   ObserveEveryCellForEachLeaf(map, leaves.size(), 128);
@@ -575,6 +576,7 @@ TEST(AncestryMapTest, TheBudgetCountsEverythingTheMapReportsHolding) {
   map.DeleteLineages({leaves.begin() + 1, leaves.end()});
   leaves.resize(1);
   map.MergeOnlyChildren(leaves);
+  EXPECT_GT(map.Memory().merge_tables, 0u);  // the survivor merged into the root by its table
   map.BeginEpoch(leaves);
   covered();
   EXPECT_EQ(map.CheckInvariants(leaves), "");

@@ -22,10 +22,14 @@ constexpr std::int32_t kUnset = -2;
 // each use; a slot is taken when its stamp equals the current fill's.
 class CellIndexTable {
  public:
+  // The bytes the table holds once sized for `count` insertions (it never shrinks).
+  std::size_t BytesFor(std::size_t count) const {
+    return std::max(keys_.size(), CapacityFor(count)) * kBytesPerSlot;
+  }
+  std::size_t Bytes() const { return keys_.size() * kBytesPerSlot; }
   // Empties the table and sizes it for `count` insertions.
   void Reset(std::size_t count) {
-    std::size_t capacity = 16;
-    while (capacity < 2 * count) capacity *= 2;
+    const std::size_t capacity = CapacityFor(count);
     if (capacity > keys_.size()) {
       keys_.assign(capacity, 0);
       indices_.assign(capacity, 0);
@@ -57,6 +61,13 @@ class CellIndexTable {
   }
 
  private:
+  static constexpr std::size_t kBytesPerSlot =
+      sizeof(std::uint64_t) + sizeof(std::int32_t) + sizeof(std::uint32_t);
+  static std::size_t CapacityFor(std::size_t count) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * count) capacity *= 2;
+    return capacity;
+  }
   static std::uint64_t Key(int cx, int cy) {
     return (std::uint64_t{static_cast<std::uint32_t>(cx)} << 32) | static_cast<std::uint32_t>(cy);
   }
@@ -438,6 +449,12 @@ void AncestryMap::MergeEntries(NodeId parent_id, NodeId child_id, std::size_t k)
   CellIndexTable& table = scratch_->parent_entries[k];
   const bool use_table = parent_refs.size() <= kTableRatio * child_refs.size();
   if (use_table) {
+    std::size_t& charged = table_bytes_charged_[k].bytes;
+    if (table.BytesFor(parent_refs.size()) > charged) {
+      const std::size_t bytes = table.BytesFor(parent_refs.size());
+      Charge(static_cast<double>(bytes - charged), "the merge's table of cells");
+      charged = bytes;
+    }
     table.Reset(parent_refs.size());
     for (const EntryRef& ref : parent_refs) table.Insert(ref.cx, ref.cy, ref.index);
   }
@@ -643,6 +660,7 @@ AncestryMap::MemoryUse AncestryMap::Memory() const {
   for (const auto& chunk : chunk_storage_) {
     use.cache_rows += chunk ? chunk_ints_ * sizeof(std::int32_t) : 0;
   }
+  for (const CellIndexTable& table : scratch_->parent_entries) use.merge_tables += table.Bytes();
   return use;
 }
 

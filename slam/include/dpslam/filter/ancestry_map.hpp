@@ -166,6 +166,7 @@ class AncestryMap {
     std::size_t tiles = 0;         // grid tiles (16 bytes a cell, 8 a block of free marks)
     std::size_t nodes = 0;         // the nodes' entry lists, children and poses (capacity)
     std::size_t cache_rows = 0;    // row chunks held
+    std::size_t merge_tables = 0;  // MergeOnlyChildren's tables of cells (scratch, kept)
   };
   MemoryUse Memory() const;
   // Adds `bytes` (negative: frees) to what the map holds; MemoryBudgetError naming `what` past
@@ -334,6 +335,7 @@ class AncestryMap {
   };
   std::array<ChargedBytes, kMaxPartitions> entry_bytes_charged_;
   std::array<ChargedBytes, kMaxPartitions> list_bytes_charged_;  // GrowEntryList's since then
+  std::array<ChargedBytes, kMaxPartitions> table_bytes_charged_;  // MergeEntries' cell tables
   std::size_t tree_bytes_charged_ = 0;  // ChargeTreeLists' last count
 
   // Grid: tiles_ covers tile columns [tile_x0_, tile_x0_ + tiles_w_) and rows likewise.
