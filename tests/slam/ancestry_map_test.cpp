@@ -542,6 +542,19 @@ TEST(AncestryMapTest, GrowthPastTheMemoryBudgetIsRefusedNotAttempted) {
 // What a map holds that grows with its particles, each lineage's own entries: `leaves` leaves
 // under one root, each observing every cell of columns [0, columns) and rows [0, 64). Stops at
 // the first exception, which it rethrows.
+// A root that has seen the cells `root_cells` (allocating their tiles) with `count` leaves
+// under it, their epoch begun.
+std::vector<NodeId> RootWithLeaves(AncestryMap& map, int count,
+                                   const std::vector<std::pair<int, int>>& root_cells) {
+  const NodeId root = map.CreateRoot();
+  map.BeginEpoch({root});
+  for (const auto& [cx, cy] : root_cells) map.Observe(0, cx, cy, 1.0, true);
+  std::vector<NodeId> leaves;
+  for (int i = 0; i < count; ++i) leaves.push_back(map.AddChild(root));
+  map.BeginEpoch(leaves);
+  return leaves;
+}
+
 void ObserveEveryCellForEachLeaf(AncestryMap& map, std::size_t leaves, int columns) {
   for (std::size_t p = 0; p < leaves; ++p) {
     for (int cy = 0; cy < 64; ++cy) {
@@ -555,11 +568,7 @@ TEST(AncestryMapTest, TheBudgetCountsEverythingTheMapReportsHolding) {
   // holds at least what Memory() reports (the extent is charged besides, for the images).
   auto account = std::make_shared<MemoryAccount>(std::uint64_t{256} << 20);
   AncestryMap map(16, 4.0, account);
-  const NodeId root = map.CreateRoot();
-  map.BeginEpoch({root});
-  map.Observe(0, 0, 0, 1.0, true);
-  std::vector<NodeId> leaves;
-  for (int i = 0; i < 16; ++i) leaves.push_back(map.AddChild(root));
+  std::vector<NodeId> leaves = RootWithLeaves(map, 16, {{0, 0}});
   auto covered = [&] {
     const AncestryMap::MemoryUse use = map.Memory();
     const auto held =
@@ -568,7 +577,6 @@ TEST(AncestryMapTest, TheBudgetCountsEverythingTheMapReportsHolding) {
         << "entries " << use.entry_blocks << ", nodes " << use.nodes << ", tiles " << use.tiles
         << ", rows " << use.cache_rows << ", merge tables " << use.merge_tables;
   };
-  map.BeginEpoch(leaves);
   ObserveEveryCellForEachLeaf(map, leaves.size(), 128);
   covered();  // before BeginEpoch: the update charged its entries and lists as it went
   map.BeginEpoch(leaves);
@@ -588,12 +596,7 @@ TEST(AncestryMapTest, EntriesPastTheBudgetAreRefusedAsThePoolGrows) {
   // The refusal comes from the entry pool, before what it holds passes the budget.
   auto account = std::make_shared<MemoryAccount>(std::uint64_t{4} << 20);
   AncestryMap map(64, 4.0, account);
-  const NodeId root = map.CreateRoot();
-  map.BeginEpoch({root});
-  map.Observe(0, 0, 0, 1.0, true);
-  std::vector<NodeId> leaves;
-  for (int i = 0; i < 64; ++i) leaves.push_back(map.AddChild(root));
-  map.BeginEpoch(leaves);
+  const std::vector<NodeId> leaves = RootWithLeaves(map, 64, {{0, 0}});
   try {
     ObserveEveryCellForEachLeaf(map, leaves.size(), 64);
     FAIL() << "64 x 4,096 entries fit in 4 MiB";
@@ -617,13 +620,8 @@ TEST(AncestryMapTest, EntriesPastTheBudgetAreRefusedInsideThePartitionedUpdate) 
   AncestryMap map(64, 4.0, account);
   map.UsePartitions(2, &executor);
   ASSERT_EQ(map.Partitions(), 2u);
-  const NodeId root = map.CreateRoot();
-  map.BeginEpoch({root});
-  map.Observe(0, 0, 0, 1.0, true);   // the tiles of columns 0-63 (partition 0) and 64-127 (1)
-  map.Observe(0, 64, 0, 1.0, true);
-  std::vector<NodeId> leaves;
-  for (int i = 0; i < 64; ++i) leaves.push_back(map.AddChild(root));
-  map.BeginEpoch(leaves);
+  // The root allocates the tiles of columns 0-63 (partition 0) and 64-127 (partition 1).
+  const std::vector<NodeId> leaves = RootWithLeaves(map, 64, {{0, 0}, {64, 0}});
   EXPECT_THROW(executor.For(
                    2,
                    [&](std::size_t k) {

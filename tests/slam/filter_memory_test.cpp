@@ -41,25 +41,27 @@ SlamOptions ManyParticles(FilterMode mode) {
   return options;
 }
 
-TEST(FilterMemoryTest, TheFlatFiltersStepIsRefusedBeforeItsProposalsAreAllocated) {
+// The refusal that five scans of the synthetic room end with for ManyParticles(mode) ("" if
+// none).
+template <class Filter>
+std::string RefusalWithManyParticles(FilterMode mode) {
   testing::SyntheticLogOptions log_options;
   log_options.scans = 5;
   const auto log = testing::MakeSyntheticLog(log_options);
-  FlatFilter filter(ManyParticles(FilterMode::kFlat));
-  const std::optional<std::string> error = BudgetErrorOf(filter, log.scans);
-  ASSERT_TRUE(error.has_value()) << "20,000 particles fit in 64 MiB";
-  EXPECT_NE(error->find("the step's proposals and traces"), std::string::npos) << *error;
-  EXPECT_NE(error->find("above the memory budget of 64 MiB"), std::string::npos) << *error;
+  Filter filter(ManyParticles(mode));
+  return BudgetErrorOf(filter, log.scans).value_or("");
+}
+
+TEST(FilterMemoryTest, TheFlatFiltersStepIsRefusedBeforeItsProposalsAreAllocated) {
+  const std::string error = RefusalWithManyParticles<FlatFilter>(FilterMode::kFlat);
+  EXPECT_NE(error.find("the step's proposals and traces"), std::string::npos) << error;
+  EXPECT_NE(error.find("above the memory budget of 64 MiB"), std::string::npos) << error;
 }
 
 TEST(FilterMemoryTest, TheHierarchicalFiltersScanLevelIsRefusedLikewise) {
-  testing::SyntheticLogOptions log_options;
-  log_options.scans = 5;
-  const auto log = testing::MakeSyntheticLog(log_options);
-  HierarchicalFilter filter(ManyParticles(FilterMode::kHierarchical));
-  const std::optional<std::string> error = BudgetErrorOf(filter, log.scans);
-  ASSERT_TRUE(error.has_value()) << "20,000 particles fit in 64 MiB";
-  EXPECT_NE(error->find("the step's proposals and traces"), std::string::npos) << *error;
+  const std::string error =
+      RefusalWithManyParticles<HierarchicalFilter>(FilterMode::kHierarchical);
+  EXPECT_NE(error.find("the step's proposals and traces"), std::string::npos) << error;
 }
 
 TEST(FilterMemoryTest, TheMapsEntriesAreRefusedAsTheyGrow) {
