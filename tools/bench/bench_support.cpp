@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -63,7 +64,10 @@ std::uint64_t BenchMemoryBudget() {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page_bytes = sysconf(_SC_PAGESIZE);
   if (pages <= 0 || page_bytes <= 0) return kDefaultMaxMemoryBytes;
-  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page_bytes) / 8 * 7;
+  // FilterOptions::Validate allows at most 1 TiB.
+  const std::uint64_t physical =
+      static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page_bytes);
+  return std::min(physical / 8 * 7, std::uint64_t{1} << 40);
 }
 
 void ResetPeakResident() {

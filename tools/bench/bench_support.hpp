@@ -4,8 +4,8 @@
 // process's peak memory (reset between measurements), power-law fits, and CSV output. Numbers
 // go to BENCHMARKS.md, never into tests (DESIGN.md section 7).
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>

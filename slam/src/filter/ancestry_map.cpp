@@ -216,12 +216,17 @@ void AncestryMap::GrowEntryList(std::vector<EntryRef>& refs, std::size_t partiti
   refs.reserve(capacity);
 }
 
-void AncestryMap::ChargeTreeLists() {
+std::size_t AncestryMap::NodeBytes() const {
   std::size_t bytes = nodes_.capacity() * sizeof(Node);
   for (const Node& node : nodes_) {
     for (const EntryRefs& refs : node.refs) bytes += refs.list.capacity() * sizeof(EntryRef);
     bytes += node.children.capacity() * sizeof(NodeId) + node.poses.capacity() * sizeof(Pose2);
   }
+  return bytes;
+}
+
+void AncestryMap::ChargeTreeLists() {
+  const std::size_t bytes = NodeBytes();
   double charged = static_cast<double>(tree_bytes_charged_);
   for (ChargedBytes& grown : list_bytes_charged_) {
     charged += static_cast<double>(grown.bytes);
@@ -652,11 +657,7 @@ AncestryMap::MemoryUse AncestryMap::Memory() const {
   for (const BlockPool<Entry>& pool : pools_) use.entry_blocks += pool.ReservedBytes();
   use.live_entries = EntryCount() * sizeof(Entry);
   for (const auto& tile : tiles_) use.tiles += tile ? sizeof(Tile) : 0;
-  use.nodes = nodes_.capacity() * sizeof(Node);
-  for (const Node& node : nodes_) {
-    for (const EntryRefs& refs : node.refs) use.nodes += refs.list.capacity() * sizeof(EntryRef);
-    use.nodes += node.children.capacity() * sizeof(NodeId) + node.poses.capacity() * sizeof(Pose2);
-  }
+  use.nodes = NodeBytes();
   for (const auto& chunk : chunk_storage_) {
     use.cache_rows += chunk ? chunk_ints_ * sizeof(std::int32_t) : 0;
   }

@@ -290,6 +290,8 @@ class AncestryMap {
   // what was charged for them so far (BeginEpoch: the map update charges its lists' growth as
   // it goes; merges and frees move and release lists between updates).
   void ChargeTreeLists();
+  // The nodes' entry lists, children and paths (capacity), and the node table itself.
+  std::size_t NodeBytes() const;
   // Appends an entry to a cell of `partition` (moving the entries to a block twice as large
   // when the block is full); returns its index in the cell.
   std::int32_t PushEntry(Cell& cell, std::size_t partition, const Entry& entry);
@@ -319,7 +321,6 @@ class AncestryMap {
   void ForEachPartition(const std::function<void(std::size_t)>& body);
   void FreeNode(NodeId node);
   NodeId NewNode(NodeId parent);
-
 
   std::size_t max_particles_;
   double prior_distance_cells_;
