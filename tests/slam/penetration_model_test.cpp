@@ -284,6 +284,63 @@ TEST(PenetrationModelTest, ReadingThroughKnownEmptySpaceIsFloored) {
   EXPECT_LE(value, 1.0);
 }
 
+BeamModel UnseenIsUnknownModel() {
+  BeamModel m = DefaultModel();
+  m.unseen_is_unknown = true;
+  return m;
+}
+
+// The levels above the scan level (BeamModel::unseen_is_unknown): unseen cells are no evidence.
+TEST(PenetrationModelTest, UnseenIsUnknownLetsNoReturnBeamsThroughUnseenCellsFreely) {
+  const BeamModel m = UnseenIsUnknownModel();
+  MapLookup lookup;
+  const Beam max_beam{0.0, m.max_range_cells, true};
+  // Nothing seen: the beam passes with probability 1, wherever it starts (with the prior it is
+  // exp(-277.75 / 280), and higher the fewer unseen cells it crosses).
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, max_beam), 1.0);
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 30.5, 0.5, 1.0, 0.0, max_beam), 1.0);
+  // Seen cells still count: a half-transparent cell (stop probability 1 - exp(-1)) on the way.
+  lookup.cells[{10, 0}] = {1.0, 1.0};
+  EXPECT_DOUBLE_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, max_beam), std::exp(-1.0));
+  EXPECT_LT(FullBeamLikelihood(lookup, DefaultModel(), 0.5, 0.5, 1.0, 0.0, max_beam),
+            std::exp(-1.0));
+}
+
+TEST(PenetrationModelTest, UnseenIsUnknownScoresAReadingInUnseenGroundOne) {
+  const BeamModel m = UnseenIsUnknownModel();
+  MapLookup lookup;
+  for (int x = 1; x <= 40; ++x) lookup.cells[{x, 0}] = {10.0, 0.0};  // seen empty to x = 40
+  // A reading at 60 cells: its ground (40 to 80) is unseen and nothing seen stops the trace.
+  const Beam far_beam{0.0, 60.0, false};
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, far_beam), 1.0);
+  EXPECT_EQ(CheapBeamScore(lookup, m, 0.5, 0.5, 1.0, 0.0, far_beam), 1.0);
+  // The same reading from 10 cells further back: still 1. With the prior it scores about one
+  // over the unseen length of its trace, so it changes (unfloored here to show it).
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, -9.5, 0.5, 1.0, 0.0, Beam{0.0, 70.0, false}), 1.0);
+  BeamModel prior = DefaultModel();
+  prior.floor = 0.0;
+  EXPECT_NE(FullBeamLikelihood(lookup, prior, 0.5, 0.5, 1.0, 0.0, far_beam),
+            FullBeamLikelihood(lookup, prior, -9.5, 0.5, 1.0, 0.0, Beam{0.0, 70.0, false}));
+  // A reading at 10 cells, in ground seen empty to 20 cells past it: it contradicts the map,
+  // floored as without the flag, although unseen ground lies further on (past the cutoff).
+  const Beam near_beam{0.0, 10.0, false};
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, near_beam), m.floor);
+  // A reading at 30 cells: unseen ground (past 40) is within 20 cells of it: no evidence.
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, Beam{0.0, 30.0, false}), 1.0);
+}
+
+TEST(PenetrationModelTest, UnseenIsUnknownScoresSeenWallsAsWithoutIt) {
+  MapLookup lookup;
+  for (int x = 1; x <= 4; ++x) lookup.cells[{x, 0}] = {10.0, 0.0};
+  lookup.cells[{5, 0}] = {1.0, 1000.0};  // opaque; the cells past it are unseen
+  for (const double range : {5.0, 3.0, 7.0}) {
+    const Beam beam{0.0, range, false};
+    EXPECT_EQ(FullBeamLikelihood(lookup, UnseenIsUnknownModel(), 0.5, 0.5, 1.0, 0.0, beam),
+              FullBeamLikelihood(lookup, DefaultModel(), 0.5, 0.5, 1.0, 0.0, beam))
+        << range;
+  }
+}
+
 // The closed form of a max-range beam through unseen cells from x = 0.5 (cells 1..278: chord
 // 1 up to 277, 0.75 for cell 278), each cell's stop compared with the reading at s_i.
 double MaxRangeClosedForm(const BeamModel& m, bool at_exit) {

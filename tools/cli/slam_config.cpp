@@ -220,6 +220,7 @@ const std::vector<Field>& Fields() {
         MakeField("hierarchy", "cull_threshold", hierarchy, &H::cull_threshold),
         MakeField("hierarchy", "drift_sigma_xy_cells", hierarchy, &H::drift_sigma_xy_cells),
         MakeField("hierarchy", "drift_sigma_theta_rad", hierarchy, &H::drift_sigma_theta_rad),
+        MakeField("hierarchy", "unseen_prior", hierarchy, &H::unseen_prior),
     };
   }();
   return kFields;

@@ -17,7 +17,9 @@ EngineOptions HierarchyEngineOptions(const SlamOptions& options, std::size_t lev
 BeamModel HierarchyBeamModel(const SlamOptions& options, std::size_t level) {
   LaserModelOptions laser = options.laser;
   if (level > 0) laser.sigma_m = options.hierarchy.sigma_m;
-  return BeamModel(laser);
+  BeamModel model(laser);
+  model.unseen_is_unknown = level > 0 && !options.hierarchy.unseen_prior;
+  return model;
 }
 
 template class BasicHierarchicalFilter<AncestryMap>;

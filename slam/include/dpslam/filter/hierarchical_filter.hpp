@@ -16,6 +16,17 @@
 // for the step that holds it composed with the path inside that step; a skipped scan, the last
 // processed pose composed with the odometry since. Call Finish() after the last scan: it hands
 // the open segments up to the top level. Random streams carry the level (EngineOptions).
+//
+// Unseen ground. A segment's scans are scored against the high-level map before any of them is
+// added (no double counting), so its later scans look at metres of ground that map has not
+// seen but the segment's own earlier scans have. The scan level's prior for unseen cells (one
+// stop per 8 m) then counts those cells once per beam that crosses them, 40 scans over: a
+// no-return beam scores T_end, higher the fewer unseen cells it crosses, and a reading in
+// unseen ground, divided by 1 - T_end, scores about one over the unseen length of its trace.
+// Both favour the poses that pull a segment back onto the previous one. With the prior the step
+// into a segment came out 2-31 % short on six of seven scenarios (BENCHMARKS.md, "The step
+// between two segments"). So above the scan level unseen cells are no evidence either way
+// (BeamModel::unseen_is_unknown; hierarchy.unseen_prior restores the prior).
 
 #include <algorithm>
 #include <chrono>
@@ -68,7 +79,8 @@ struct DriftSampler {
 
 // The options of the engine at `level` (0 = the scan level) of the hierarchy.
 EngineOptions HierarchyEngineOptions(const SlamOptions& options, std::size_t level);
-// The beam model of `level`: the high levels use hierarchy.sigma_m.
+// The beam model of `level`: the high levels use hierarchy.sigma_m and, unless
+// hierarchy.unseen_prior, treat unseen cells as unknown (BeamModel::unseen_is_unknown).
 BeamModel HierarchyBeamModel(const SlamOptions& options, std::size_t level);
 
 template <MapBackend Backend>

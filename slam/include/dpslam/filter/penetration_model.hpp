@@ -45,6 +45,9 @@ struct BeamModel {
   double cheap_before_cells = 3.5;
   double cheap_after_cells = 3.0;
   bool score_at_cell_exit = false;  // compare the reading with the exit, not the chord middle
+  // Unseen cells are no evidence either way (TraceLikelihood): the levels above the scan level
+  // (HierarchyBeamModel), where a segment's scans are all scored before any of them is added.
+  bool unseen_is_unknown = false;
 
   explicit BeamModel(const LaserModelOptions& options);
 };
@@ -233,6 +236,15 @@ void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Vi
 // divided by (1 - T_end). s_i is the middle of the chord through cell i, or where the ray
 // leaves it with model.score_at_cell_exit (the released code; LaserModelOptions says why the
 // default differs). The start point's own cell is skipped. Not floored.
+//
+// With model.unseen_is_unknown an unseen cell stops nothing (no prior), and a reading that
+// nothing seen stops but that crosses unseen ground within error_cutoff_cells of it scores 1:
+// the map knows nothing there, so the beam neither favours nor penalises the pose. A reading
+// whose ground the map has seen empty still scores 0 (it contradicts the map). Why the levels
+// above the scan level need this (hierarchical_filter.hpp, "Unseen ground"): the prior and the
+// normalisation by 1 - T_end favour the poses under which fewer of a beam's cells are unseen,
+// and a segment's 40 scans, scored before any is added, would each count the same unseen
+// cells again.
 template <class Lookup>
 double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
                        double c, double s, double measured, double length, bool no_return) {
@@ -240,12 +252,19 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
   double through = 1.0;  // T: probability the trace got this far
   bool first = true;
   const double two_var = 2.0 * model.variance_cells2;
+  bool unseen_near = false;
   auto visit = [&](int cx, int cy, double t_enter, double t_exit) {
     if (first) {
       first = false;
       return true;
     }
-    const double p = through * StopProbability(lookup(cx, cy), t_exit - t_enter,
+    const CellStats* stats = lookup(cx, cy);
+    if (stats == nullptr && model.unseen_is_unknown) {
+      const double stop_at = model.score_at_cell_exit ? t_exit : 0.5 * (t_enter + t_exit);
+      unseen_near = unseen_near || std::fabs(stop_at - measured) < model.error_cutoff_cells;
+      return true;
+    }
+    const double p = through * StopProbability(stats, t_exit - t_enter,
                                                model.prior_rate_per_cell);
     if (p > 0.0) {
       const double stop_at = model.score_at_cell_exit ? t_exit : 0.5 * (t_enter + t_exit);
@@ -263,7 +282,7 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
     WalkRay(x0, y0, c, s, length, visit);
   }
   if (no_return) return eval + through;
-  if (through == 1.0) return 0.0;
+  if (through == 1.0) return unseen_near ? 1.0 : 0.0;
   return eval / (1.0 - through);
 }
 

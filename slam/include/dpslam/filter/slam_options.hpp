@@ -50,7 +50,8 @@ class OptionError : public std::invalid_argument {
 //   max_memory_bytes [1 MiB, 1 TiB] (the hierarchical filter's levels share it).
 //   hierarchy (filter.mode hierarchical): levels [2, 4]; segment_scans and segments_per_step
 //   [2, 100000]; particles [1, 100000]; samples 0 or [particles, 1000000]; sigma_m (0, 10];
-//   cull_threshold (0, 1e6]; drift_sigma_xy_cells [0, 1e4]; drift_sigma_theta_rad [0, 2 pi].
+//   cull_threshold (0, 1e6]; drift_sigma_xy_cells [0, 1e4]; drift_sigma_theta_rad [0, 2 pi];
+//   unseen_prior true or false.
 
 // Which laser sigma a run uses (ResolveLaserSigma, at the first scan).
 enum class LaserSigmaSource {
@@ -266,6 +267,10 @@ struct HierarchyOptions {
   double cull_threshold = 12.0;          // culling after each scan of a segment
   double drift_sigma_xy_cells = 0.8;     // drift of a segment's start, x and y
   double drift_sigma_theta_rad = 0.025;  // ... and heading
+  // true: the levels above the scan level score unseen cells with the scan level's prior (one
+  // stop per laser.prior_stop_distance_m), as the released code does; false: unseen ground is
+  // no evidence there (BeamModel::unseen_is_unknown; hierarchical_filter.hpp says why).
+  bool unseen_prior = false;
 
   std::size_t Samples() const { return samples == 0 ? 10 * particles : samples; }
   void Validate() const;
