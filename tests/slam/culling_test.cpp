@@ -82,6 +82,35 @@ TEST(CullProposalsTest, TheCheapScoreFiltersButDoesNotEnterTheWeight) {
   EXPECT_EQ((score.calls[{2, false}]), 0);
 }
 
+// A score table in which NaN marks a beam with no evidence.
+struct NoEvidenceTable {
+  std::vector<std::vector<double>> log_scores;
+  double operator()(std::size_t i, BeamRef ref, bool) const {
+    const double v = log_scores[i][ref.scan * 4 + ref.beam];
+    return std::isnan(v) ? kNoEvidence : std::exp(v);
+  }
+};
+
+TEST(CullProposalsTest, ABeamWithNoEvidenceTakesTheMeanOfItsScansScoredBeams) {
+  const double kNone = std::nan("");
+  NoEvidenceTable score;
+  // Two scans of four beams (one pass each). Proposal 0: scan 0 fully scored; scan 1 has two
+  // beams without evidence. Proposal 1: scan 0 has none scored, scan 1 one scored.
+  score.log_scores = {{-1.0, -2.0, -3.0, -2.0, -1.0, kNone, -3.0, kNone},
+                      {kNone, kNone, kNone, kNone, kNone, -0.5, kNone, kNone}};
+  const CullingPlan plan = CullingPlan::PerScan({4, 4});
+  std::vector<double> w;
+  CullProposals(2, plan, 100.0, score, Serial(), w, /*impute_no_evidence=*/true);
+  EXPECT_DOUBLE_EQ(w[0], -8.0 + (-4.0 - 2.0 * 2.0));  // scan 1: mean -2 for the two missing
+  EXPECT_DOUBLE_EQ(w[1], 0.0 + (-0.5 - 3.0 * 0.5));   // scan 0 adds nothing; scan 1 mean -0.5
+  // So a proposal whose beams fall on unseen ground is neither favoured nor penalised for it:
+  // the same fit over fewer scored beams gives the same weight.
+  score.log_scores = {{-1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0},
+                      {-1.0, kNone, kNone, kNone, -1.0, -1.0, kNone, -1.0}};
+  CullProposals(2, plan, 100.0, score, Serial(), w, true);
+  EXPECT_DOUBLE_EQ(w[0], w[1]);
+}
+
 TEST(CullProposalsTest, TiesAtTheBestAllSurvive) {
   TableScore score;
   score.full_log = {{-2.0}, {-2.0}, {-2.0}};

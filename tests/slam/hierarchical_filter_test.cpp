@@ -245,6 +245,7 @@ TEST(HierarchyNoDoubleCounting, WeightsEqualScoringAgainstTheMapBeforeTheStep) {
   IterationStats stats;
   engine.Start(Pose2{}, segments[0], stats);
   std::size_t checked = 0;
+  std::size_t no_evidence = 0;
   for (std::size_t k = 1; k < segments.size(); ++k) {
     std::vector<CopyMapBackend::CellMap> before;
     for (std::size_t p = 0; p < engine.Particles().size(); ++p) {
@@ -267,10 +268,23 @@ TEST(HierarchyNoDoubleCounting, WeightsEqualScoringAgainstTheMapBeforeTheStep) {
       for (const ObservedScan& scan : segments[k].scans) {
         const Pose2 laser =
             LaserPose(RobotPoseAtScan(detail.proposal_poses[i], scan), scan.robot_T_laser);
+        // A beam with no evidence takes the mean of the scan's scored beams (CullProposals).
+        double scan_sum = 0.0;
+        std::size_t scored = 0;
         for (const Beam& beam : scan.beams) {
           const double angle = laser.theta + beam.angle_rad;
-          sum += std::log(FullBeamLikelihood(lookup, model, laser.x * cpm, laser.y * cpm,
-                                             std::cos(angle), std::sin(angle), beam));
+          const double value = FullBeamLikelihood(lookup, model, laser.x * cpm, laser.y * cpm,
+                                                  std::cos(angle), std::sin(angle), beam);
+          if (value == kNoEvidence) {
+            ++no_evidence;
+            continue;
+          }
+          scan_sum += std::log(value);
+          ++scored;
+        }
+        if (scored > 0) {
+          const double mean = scan_sum / static_cast<double>(scored);
+          sum += scan_sum + mean * static_cast<double>(scan.beams.size() - scored);
         }
       }
       ASSERT_EQ(sum, detail.log_weights[i]) << "segment " << k << " proposal " << i;
@@ -278,6 +292,7 @@ TEST(HierarchyNoDoubleCounting, WeightsEqualScoringAgainstTheMapBeforeTheStep) {
     }
   }
   EXPECT_GT(checked, 10u);
+  EXPECT_GT(no_evidence, 100u);  // the segments do look at ground the map has not seen
 }
 
 }  // namespace

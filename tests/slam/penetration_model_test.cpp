@@ -306,17 +306,18 @@ TEST(PenetrationModelTest, UnseenIsUnknownLetsNoReturnBeamsThroughUnseenCellsFre
             std::exp(-1.0));
 }
 
-TEST(PenetrationModelTest, UnseenIsUnknownScoresAReadingInUnseenGroundOne) {
+TEST(PenetrationModelTest, UnseenIsUnknownGivesAReadingInUnseenGroundNoEvidence) {
   const BeamModel m = UnseenIsUnknownModel();
   MapLookup lookup;
   for (int x = 1; x <= 40; ++x) lookup.cells[{x, 0}] = {10.0, 0.0};  // seen empty to x = 40
   // A reading at 60 cells: its ground (40 to 80) is unseen and nothing seen stops the trace.
   const Beam far_beam{0.0, 60.0, false};
-  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, far_beam), 1.0);
-  EXPECT_EQ(CheapBeamScore(lookup, m, 0.5, 0.5, 1.0, 0.0, far_beam), 1.0);
-  // The same reading from 10 cells further back: still 1. With the prior it scores about one
-  // over the unseen length of its trace, so it changes (unfloored here to show it).
-  EXPECT_EQ(FullBeamLikelihood(lookup, m, -9.5, 0.5, 1.0, 0.0, Beam{0.0, 70.0, false}), 1.0);
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, far_beam), kNoEvidence);
+  EXPECT_EQ(CheapBeamScore(lookup, m, 0.5, 0.5, 1.0, 0.0, far_beam), kNoEvidence);
+  // The same reading from 10 cells further back: no evidence either. With the prior it scores
+  // about one over the unseen length of its trace, so it changes (unfloored here to show it).
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, -9.5, 0.5, 1.0, 0.0, Beam{0.0, 70.0, false}),
+            kNoEvidence);
   BeamModel prior = DefaultModel();
   prior.floor = 0.0;
   EXPECT_NE(FullBeamLikelihood(lookup, prior, 0.5, 0.5, 1.0, 0.0, far_beam),
@@ -326,7 +327,8 @@ TEST(PenetrationModelTest, UnseenIsUnknownScoresAReadingInUnseenGroundOne) {
   const Beam near_beam{0.0, 10.0, false};
   EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, near_beam), m.floor);
   // A reading at 30 cells: unseen ground (past 40) is within 20 cells of it: no evidence.
-  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, Beam{0.0, 30.0, false}), 1.0);
+  EXPECT_EQ(FullBeamLikelihood(lookup, m, 0.5, 0.5, 1.0, 0.0, Beam{0.0, 30.0, false}),
+            kNoEvidence);
 }
 
 TEST(PenetrationModelTest, UnseenIsUnknownScoresSeenWallsAsWithoutIt) {

@@ -59,11 +59,20 @@ inline std::size_t CullBelowBest(std::vector<double>& log_weights, double thresh
 // Proposals scored together, beam by beam (CullProposals).
 inline constexpr std::size_t kProposalBlock = 8;
 
+// A beam score that carries no evidence (penetration_model.hpp, BeamModel::unseen_is_unknown).
+inline constexpr double kNoEvidence = -1.0;
+
 // Scores `num_proposals` proposals by `plan`. `score(i, BeamRef, cheap)` returns the (floored,
 // positive) likelihood of one beam for proposal i; `for_each(n, body)` runs body(b) for b in
 // [0, n), possibly in parallel (each b writes only its own slots). On return `log_weights[i]` is
 // the sum of the logs of proposal i's full scores in plan order, or -infinity for a culled
 // proposal. The result does not depend on how for_each schedules the work.
+//
+// With `impute_no_evidence`, score may also return kNoEvidence: such a beam adds the mean log
+// score of the beams of the same pass that did score, for the same proposal (nothing if none
+// did), after them. So the weight does not depend on how many of a scan's beams fall on ground
+// the map has not seen, only on how well the others fit: a constant for those beams, 0 or the
+// floor, would favour the poses that put more of them there, or fewer.
 //
 // Within a pass, a block of kProposalBlock consecutive proposals is scored one beam at a time
 // across the block (each proposal's sum still adds its beams in plan order, so the sums are the
@@ -73,7 +82,8 @@ inline constexpr std::size_t kProposalBlock = 8;
 // in the processor's cache (BENCHMARKS.md, "Scoring a block of proposals beam by beam").
 template <class Score, class ForEach>
 CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, double threshold,
-                           Score&& score, ForEach&& for_each, std::vector<double>& log_weights) {
+                           Score&& score, ForEach&& for_each, std::vector<double>& log_weights,
+                           bool impute_no_evidence = false) {
   constexpr double kCulled = -std::numeric_limits<double>::infinity();
   CullingStats stats;
   stats.proposals = num_proposals;
@@ -94,8 +104,26 @@ CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, d
           live[n] = i;
           sums[n++] = log_weights[i];
         }
-        for (const BeamRef& beam : pass) {
-          for (std::size_t k = 0; k < n; ++k) sums[k] += std::log(score(live[k], beam, cheap));
+        if (!impute_no_evidence) {
+          for (const BeamRef& beam : pass) {
+            for (std::size_t k = 0; k < n; ++k) sums[k] += std::log(score(live[k], beam, cheap));
+          }
+        } else {
+          double pass_sums[kProposalBlock] = {};
+          std::size_t scored[kProposalBlock] = {};
+          for (const BeamRef& beam : pass) {
+            for (std::size_t k = 0; k < n; ++k) {
+              const double value = score(live[k], beam, cheap);
+              if (value == kNoEvidence) continue;
+              pass_sums[k] += std::log(value);
+              ++scored[k];
+            }
+          }
+          for (std::size_t k = 0; k < n; ++k) {
+            if (scored[k] == 0) continue;
+            const double mean = pass_sums[k] / static_cast<double>(scored[k]);
+            sums[k] += pass_sums[k] + mean * static_cast<double>(pass.size() - scored[k]);
+          }
         }
         for (std::size_t k = 0; k < n; ++k) log_weights[live[k]] = sums[k];
       });

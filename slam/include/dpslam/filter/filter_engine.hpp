@@ -363,7 +363,8 @@ CullingStats FilterEngine<Backend>::ScoreProposals(std::size_t first, std::size_
       for (std::size_t i = 0; i < n; ++i) body(i);
     }
   };
-  return CullProposals(count, plan, options_.cull_threshold, score, for_each, log_weights);
+  return CullProposals(count, plan, options_.cull_threshold, score, for_each, log_weights,
+                       model_.unseen_is_unknown);
 }
 
 template <MapBackend Backend>

@@ -20,6 +20,7 @@
 
 #include "dpslam/pose.hpp"
 #include "dpslam/sensor_data.hpp"
+#include "dpslam/filter/culling.hpp"
 #include "dpslam/filter/slam_options.hpp"
 
 namespace dpslam {
@@ -238,9 +239,10 @@ void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Vi
 // default differs). The start point's own cell is skipped. Not floored.
 //
 // With model.unseen_is_unknown an unseen cell stops nothing (no prior), and a reading that
-// nothing seen stops but that crosses unseen ground within error_cutoff_cells of it scores 1:
-// the map knows nothing there, so the beam neither favours nor penalises the pose. A reading
-// whose ground the map has seen empty still scores 0 (it contradicts the map). Why the levels
+// nothing seen stops but that crosses unseen ground within error_cutoff_cells of it scores
+// kNoEvidence (culling.hpp): the map knows nothing there, and the beam takes the mean of the
+// scan's other beams. A reading whose ground the map has seen empty still scores 0 (it
+// contradicts the map). Why the levels
 // above the scan level need this (hierarchical_filter.hpp, "Unseen ground"): the prior and the
 // normalisation by 1 - T_end favour the poses under which fewer of a beam's cells are unseen,
 // and a segment's 40 scans, scored before any is added, would each count the same unseen
@@ -282,12 +284,13 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
     WalkRay(x0, y0, c, s, length, visit);
   }
   if (no_return) return eval + through;
-  if (through == 1.0) return unseen_near ? 1.0 : 0.0;
+  if (through == 1.0) return unseen_near ? kNoEvidence : 0.0;
   return eval / (1.0 - through);
 }
 
 // The full score of one beam from a laser at (x0, y0) cells with world beam direction (c, s):
-// trace to the reading plus trace_past_cells (capped at max range), floored.
+// trace to the reading plus trace_past_cells (capped at max range), floored (or kNoEvidence,
+// TraceLikelihood).
 template <class Lookup>
 double FullBeamLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
                           double c, double s, const Beam& beam) {
@@ -296,7 +299,7 @@ double FullBeamLikelihood(const Lookup& lookup, const BeamModel& model, double x
                      : std::min(beam.range_cells + model.trace_past_cells, model.max_range_cells);
   const double value =
       TraceLikelihood(lookup, model, x0, y0, c, s, beam.range_cells, length, beam.no_return);
-  return std::max(model.floor, value);
+  return value == kNoEvidence ? value : std::max(model.floor, value);
 }
 
 // The cheap culling score of one beam: only the window from cheap_before_cells before to
@@ -309,7 +312,7 @@ double CheapBeamScore(const Lookup& lookup, const BeamModel& model, double x0, d
   const double measured = beam.range_cells - offset;
   const double value = TraceLikelihood(lookup, model, x0 + c * offset, y0 + s * offset, c, s,
                                        measured, measured + model.cheap_after_cells, false);
-  return std::max(model.floor, value);
+  return value == kNoEvidence ? value : std::max(model.floor, value);
 }
 
 // The map update of one beam (DESIGN.md section 5, "Map update of one beam"): every crossed
