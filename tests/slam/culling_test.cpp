@@ -111,6 +111,17 @@ TEST(CullProposalsTest, ABeamWithNoEvidenceTakesTheMeanOfItsScansScoredBeams) {
   EXPECT_DOUBLE_EQ(w[0], w[1]);
 }
 
+TEST(CullProposalsTest, TheMeanForABeamWithNoEvidenceIsOverReadingsOnly) {
+  const double kNone = std::nan("");
+  NoEvidenceTable score;
+  // One scan; beam 3 has no reading (a no-return beam scoring about 1 through free ground).
+  score.log_scores = {{-2.0, -1.0, kNone, -0.01}};
+  const auto has_reading = [](BeamRef ref) { return ref.beam != 3; };
+  std::vector<double> w;
+  CullProposals(1, CullingPlan::PerScan({4}), 100.0, score, Serial(), w, true, has_reading);
+  EXPECT_DOUBLE_EQ(w[0], -3.01 + -1.5);  // the mean of the two readings, not of all three
+}
+
 TEST(CullProposalsTest, TiesAtTheBestAllSurvive) {
   TableScore score;
   score.full_log = {{-2.0}, {-2.0}, {-2.0}};

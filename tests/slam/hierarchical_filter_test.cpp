@@ -268,24 +268,26 @@ TEST(HierarchyNoDoubleCounting, WeightsEqualScoringAgainstTheMapBeforeTheStep) {
       for (const ObservedScan& scan : segments[k].scans) {
         const Pose2 laser =
             LaserPose(RobotPoseAtScan(detail.proposal_poses[i], scan), scan.robot_T_laser);
-        // A beam with no evidence takes the mean of the scan's scored beams (CullProposals).
-        double scan_sum = 0.0;
-        std::size_t scored = 0;
+        // A beam with no evidence takes the mean of the scan's scored readings (CullProposals).
+        double scan_sum = 0.0, reading_sum = 0.0;
+        std::size_t readings = 0, missing = 0;
         for (const Beam& beam : scan.beams) {
           const double angle = laser.theta + beam.angle_rad;
           const double value = FullBeamLikelihood(lookup, model, laser.x * cpm, laser.y * cpm,
                                                   std::cos(angle), std::sin(angle), beam);
           if (value == kNoEvidence) {
-            ++no_evidence;
+            ++missing;
             continue;
           }
           scan_sum += std::log(value);
-          ++scored;
+          if (!beam.no_return) {
+            reading_sum += std::log(value);
+            ++readings;
+          }
         }
-        if (scored > 0) {
-          const double mean = scan_sum / static_cast<double>(scored);
-          sum += scan_sum + mean * static_cast<double>(scan.beams.size() - scored);
-        }
+        no_evidence += missing;
+        const double mean = readings == 0 ? 0.0 : reading_sum / static_cast<double>(readings);
+        sum += scan_sum + mean * static_cast<double>(missing);
       }
       ASSERT_EQ(sum, detail.log_weights[i]) << "segment " << k << " proposal " << i;
       ++checked;

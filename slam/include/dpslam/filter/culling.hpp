@@ -68,11 +68,13 @@ inline constexpr double kNoEvidence = -1.0;
 // the sum of the logs of proposal i's full scores in plan order, or -infinity for a culled
 // proposal. The result does not depend on how for_each schedules the work.
 //
-// With `impute_no_evidence`, score may also return kNoEvidence: such a beam adds the mean log
-// score of the beams of the same pass that did score, for the same proposal (nothing if none
-// did), after them. So the weight does not depend on how many of a scan's beams fall on ground
-// the map has not seen, only on how well the others fit: a constant for those beams, 0 or the
-// floor, would favour the poses that put more of them there, or fewer.
+// With `impute_no_evidence`, score may also return kNoEvidence for a beam with a reading: such
+// a beam adds the mean log score of the beams with readings of the same pass that did score,
+// for the same proposal (nothing if none did), after them; `has_reading(BeamRef)` says which
+// beams have one (no-return beams, which score about 1 through free ground, would raise the
+// mean). So the weight does not depend on how many of a scan's readings fall on ground the map
+// has not seen, only on how well the others fit: a constant for those beams, 0 or the floor,
+// would favour the poses that put more of them there, or fewer.
 //
 // Within a pass, a block of kProposalBlock consecutive proposals is scored one beam at a time
 // across the block (each proposal's sum still adds its beams in plan order, so the sums are the
@@ -80,10 +82,15 @@ inline constexpr double kNoEvidence = -1.0;
 // particle's proposals one after the other) and differ by a little motion noise, so one beam's
 // rays of a block cross nearly the same cells one after another and find their rows and entries
 // in the processor's cache (BENCHMARKS.md, "Scoring a block of proposals beam by beam").
-template <class Score, class ForEach>
+// For CullProposals without imputation.
+struct EveryBeamHasAReading {
+  bool operator()(BeamRef) const { return true; }
+};
+
+template <class Score, class ForEach, class HasReading = EveryBeamHasAReading>
 CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, double threshold,
                            Score&& score, ForEach&& for_each, std::vector<double>& log_weights,
-                           bool impute_no_evidence = false) {
+                           bool impute_no_evidence = false, HasReading&& has_reading = {}) {
   constexpr double kCulled = -std::numeric_limits<double>::infinity();
   CullingStats stats;
   stats.proposals = num_proposals;
@@ -110,19 +117,29 @@ CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, d
           }
         } else {
           double pass_sums[kProposalBlock] = {};
-          std::size_t scored[kProposalBlock] = {};
+          double reading_sums[kProposalBlock] = {};
+          std::size_t readings[kProposalBlock] = {};
+          std::size_t missing[kProposalBlock] = {};
           for (const BeamRef& beam : pass) {
+            const bool reading = has_reading(beam);
             for (std::size_t k = 0; k < n; ++k) {
               const double value = score(live[k], beam, cheap);
-              if (value == kNoEvidence) continue;
-              pass_sums[k] += std::log(value);
-              ++scored[k];
+              if (value == kNoEvidence) {
+                ++missing[k];
+                continue;
+              }
+              const double log_value = std::log(value);
+              pass_sums[k] += log_value;
+              if (reading) {
+                reading_sums[k] += log_value;
+                ++readings[k];
+              }
             }
           }
           for (std::size_t k = 0; k < n; ++k) {
-            if (scored[k] == 0) continue;
-            const double mean = pass_sums[k] / static_cast<double>(scored[k]);
-            sums[k] += pass_sums[k] + mean * static_cast<double>(pass.size() - scored[k]);
+            const double mean =
+                readings[k] == 0 ? 0.0 : reading_sums[k] / static_cast<double>(readings[k]);
+            sums[k] += pass_sums[k] + mean * static_cast<double>(missing[k]);
           }
         }
         for (std::size_t k = 0; k < n; ++k) log_weights[live[k]] = sums[k];

@@ -363,8 +363,11 @@ CullingStats FilterEngine<Backend>::ScoreProposals(std::size_t first, std::size_
       for (std::size_t i = 0; i < n; ++i) body(i);
     }
   };
+  auto has_reading = [&observation](BeamRef ref) {
+    return !observation.scans[ref.scan].beams[ref.beam].no_return;
+  };
   return CullProposals(count, plan, options_.cull_threshold, score, for_each, log_weights,
-                       model_.unseen_is_unknown);
+                       model_.unseen_is_unknown, has_reading);
 }
 
 template <MapBackend Backend>
