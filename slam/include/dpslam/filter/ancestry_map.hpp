@@ -400,7 +400,10 @@ template <bool kExactStats>
 class AncestryMap::ParticleLookup {
  public:
   ParticleLookup(const AncestryMap& map, std::size_t particle) : map_(map), particle_(particle) {}
-  const CellStats* operator()(int cx, int cy) const {
+  // Always inlined: the likelihood's walk calls it once per cell, and with two walks
+  // instantiated (penetration_model.hpp, the scan level's and the levels' above) GCC no longer
+  // inlines it by itself (callgrind: 8 % more instructions on loop5).
+  [[gnu::always_inline]] const CellStats* operator()(int cx, int cy) const {
     const Tile* tile = TileOf(cx, cy);
     if (tile == nullptr) return nullptr;
     const Cell& cell = tile->cells[CellInTile(cx, cy)];
@@ -412,7 +415,7 @@ class AncestryMap::ParticleLookup {
   }
   // True when no cell of the block (kFreeBlockSize square) of cell (cx, cy) stops a trace of any
   // current particle (KnowsFreeBlocks: the likelihood's walk skips the block).
-  bool StopsNothingInBlock(int cx, int cy) const {
+  [[gnu::always_inline]] bool StopsNothingInBlock(int cx, int cy) const {
     const Tile* tile = TileOf(cx, cy);
     return tile != nullptr && tile->free_cells[BlockInTile(cx, cy)] == ~std::uint64_t{0};
   }

@@ -241,30 +241,35 @@ void WalkRay(double x0, double y0, double dir_x, double dir_y, double length, Vi
 // With model.unseen_is_unknown an unseen cell stops nothing (no prior), and a reading that
 // nothing seen stops but that crosses unseen ground within error_cutoff_cells of it scores
 // kNoEvidence (culling.hpp): the map knows nothing there, and the beam takes the mean of the
-// scan's other beams. A reading whose ground the map has seen empty still scores 0 (it
-// contradicts the map). Why the levels
-// above the scan level need this (hierarchical_filter.hpp, "Unseen ground"): the prior and the
-// normalisation by 1 - T_end favour the poses under which fewer of a beam's cells are unseen,
-// and a segment's 40 scans, scored before any is added, would each count the same unseen
-// cells again.
-template <class Lookup>
-double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
-                       double c, double s, double measured, double length, bool no_return) {
+// scan's other readings. A reading whose ground the map has seen empty still scores 0 (it
+// contradicts the map). Why the levels above the scan level need this (hierarchical_filter.hpp,
+// "Unseen ground"): the prior and the normalisation by 1 - T_end favour the poses under which
+// fewer of a beam's cells are unseen, and a segment's 40 scans, scored before any is added,
+// would each count the same unseen cells again.
+namespace detail {
+// TraceLikelihood with unseen_is_unknown fixed at compile time: the scan level's walk keeps
+// the code it had without the flag.
+template <bool kUnseenIsUnknown, class Lookup>
+double TraceLikelihoodFor(const Lookup& lookup, const BeamModel& model, double x0, double y0,
+                          double c, double s, double measured, double length, bool no_return) {
   double eval = 0.0;
   double through = 1.0;  // T: probability the trace got this far
   bool first = true;
   const double two_var = 2.0 * model.variance_cells2;
-  bool unseen_near = false;
-  auto visit = [&](int cx, int cy, double t_enter, double t_exit) {
+  [[maybe_unused]] bool unseen_near = false;
+  // Always inlined into the walk (one call per cell otherwise; see UnseenIsUnknownTrace...).
+  auto visit = [&](int cx, int cy, double t_enter, double t_exit) __attribute__((always_inline)) {
     if (first) {
       first = false;
       return true;
     }
     const CellStats* stats = lookup(cx, cy);
-    if (stats == nullptr && model.unseen_is_unknown) {
-      const double stop_at = model.score_at_cell_exit ? t_exit : 0.5 * (t_enter + t_exit);
-      unseen_near = unseen_near || std::fabs(stop_at - measured) < model.error_cutoff_cells;
-      return true;
+    if constexpr (kUnseenIsUnknown) {
+      if (stats == nullptr) {
+        const double stop_at = model.score_at_cell_exit ? t_exit : 0.5 * (t_enter + t_exit);
+        unseen_near = unseen_near || std::fabs(stop_at - measured) < model.error_cutoff_cells;
+        return true;
+      }
     }
     const double p = through * StopProbability(stats, t_exit - t_enter,
                                                model.prior_rate_per_cell);
@@ -284,8 +289,36 @@ double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, 
     WalkRay(x0, y0, c, s, length, visit);
   }
   if (no_return) return eval + through;
-  if (through == 1.0) return unseen_near ? kNoEvidence : 0.0;
+  if (through == 1.0) {
+    if constexpr (kUnseenIsUnknown) return unseen_near ? kNoEvidence : 0.0;
+    return 0.0;
+  }
   return eval / (1.0 - through);
+}
+
+// The levels above the scan level, out of line, so that the scan level's walk is inlined as
+// it was before the flag existed. With both walks inline, and without the always_inline of the
+// visitor and of ParticleLookup, callgrind counted 5-8 % more instructions on the first 15
+// scans of loop5; with them, 1.5 % more (6.10e9 against 6.00e9).
+template <class Lookup>
+[[gnu::noinline]] double UnseenIsUnknownTraceLikelihood(const Lookup& lookup,
+                                                        const BeamModel& model, double x0,
+                                                        double y0, double c, double s,
+                                                        double measured, double length,
+                                                        bool no_return) {
+  return TraceLikelihoodFor<true>(lookup, model, x0, y0, c, s, measured, length, no_return);
+}
+}  // namespace detail
+
+template <class Lookup>
+double TraceLikelihood(const Lookup& lookup, const BeamModel& model, double x0, double y0,
+                       double c, double s, double measured, double length, bool no_return) {
+  if (model.unseen_is_unknown) {
+    return detail::UnseenIsUnknownTraceLikelihood(lookup, model, x0, y0, c, s, measured, length,
+                                                  no_return);
+  }
+  return detail::TraceLikelihoodFor<false>(lookup, model, x0, y0, c, s, measured, length,
+                                           no_return);
 }
 
 // The full score of one beam from a laser at (x0, y0) cells with world beam direction (c, s):
