@@ -62,6 +62,11 @@ inline constexpr std::size_t kProposalBlock = 8;
 // A beam score that carries no evidence (penetration_model.hpp, BeamModel::unseen_is_unknown).
 inline constexpr double kNoEvidence = -1.0;
 
+// CullProposals' has_reading when nothing is imputed.
+struct EveryBeamHasAReading {
+  bool operator()(BeamRef) const { return true; }
+};
+
 // Scores `num_proposals` proposals by `plan`. `score(i, BeamRef, cheap)` returns the (floored,
 // positive) likelihood of one beam for proposal i; `for_each(n, body)` runs body(b) for b in
 // [0, n), possibly in parallel (each b writes only its own slots). On return `log_weights[i]` is
@@ -82,11 +87,6 @@ inline constexpr double kNoEvidence = -1.0;
 // particle's proposals one after the other) and differ by a little motion noise, so one beam's
 // rays of a block cross nearly the same cells one after another and find their rows and entries
 // in the processor's cache (BENCHMARKS.md, "Scoring a block of proposals beam by beam").
-// For CullProposals without imputation.
-struct EveryBeamHasAReading {
-  bool operator()(BeamRef) const { return true; }
-};
-
 template <class Score, class ForEach, class HasReading = EveryBeamHasAReading>
 CullingStats CullProposals(std::size_t num_proposals, const CullingPlan& plan, double threshold,
                            Score&& score, ForEach&& for_each, std::vector<double>& log_weights,

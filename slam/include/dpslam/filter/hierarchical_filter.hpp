@@ -25,8 +25,11 @@
 // unseen ground, divided by 1 - T_end, scores about one over the unseen length of its trace.
 // Both favour the poses that pull a segment back onto the previous one. With the prior the step
 // into a segment came out 2-31 % short on six of seven scenarios (BENCHMARKS.md, "The step
-// between two segments"). So above the scan level unseen cells are no evidence either way
-// (BeamModel::unseen_is_unknown; hierarchy.unseen_prior restores the prior).
+// between two segments"). So above the scan level unseen cells are no evidence either way: they
+// stop nothing, and a reading that falls on unseen ground takes the mean log score of its
+// scan's scored readings (BeamModel::unseen_is_unknown, CullProposals; hierarchy.unseen_prior
+// restores the prior). The step into a segment is now 0.99-1.11 of the true one (BENCHMARKS.md,
+// "Unseen ground above the scan level").
 
 #include <algorithm>
 #include <chrono>

@@ -257,7 +257,7 @@ double TraceLikelihoodFor(const Lookup& lookup, const BeamModel& model, double x
   bool first = true;
   const double two_var = 2.0 * model.variance_cells2;
   [[maybe_unused]] bool unseen_near = false;
-  // Always inlined into the walk (one call per cell otherwise; see UnseenIsUnknownTrace...).
+  // Always inlined into the walk (a call per cell otherwise; UnseenIsUnknownTraceLikelihood).
   auto visit = [&](int cx, int cy, double t_enter, double t_exit) __attribute__((always_inline)) {
     if (first) {
       first = false;
