@@ -28,7 +28,7 @@
 // between two segments"). So above the scan level unseen cells are no evidence either way: they
 // stop nothing, and a reading that falls on unseen ground takes the mean log score of its
 // scan's scored readings (BeamModel::unseen_is_unknown, CullProposals; hierarchy.unseen_prior
-// restores the prior). The step into a segment is now 0.99-1.11 of the true one (BENCHMARKS.md,
+// restores the prior). The step into a segment is now 0.98-1.11 of the true one (BENCHMARKS.md,
 // "Unseen ground above the scan level").
 
 #include <algorithm>
