@@ -115,13 +115,14 @@ dpslam_add_test(slam_config_test
 # ctest -j2 runs two at once: the second core of one run buys only about 1.35x (issue 12).
 # COST is about the run's seconds on one core, so that the longest start first.
 # Slow for their length.
-# stranger_pivot: the filter's defaults on a robot nobody fitted (issue 11).
+# stranger_pivot, stranger_offcentre: the filter's defaults on robots nobody fitted (issue 11;
+# two passes each, motion.learn.passes).
 set(DPSLAM_FAST_SCENARIOS tiny_room loop_1lap loop_5laps stress_corrupted_scan stress_people
-    stress_encoder_spike stress_wheel_slip stress_bump stranger_pivot)
-# stress_wedged loses track on purpose (the lost-track detector); stress_clutter and
-# stranger_offcentre miss their goals with the filter's defaults so far (issue 11).
+    stress_encoder_spike stress_wheel_slip stress_bump stranger_pivot stranger_offcentre)
+# stress_wedged loses track on purpose (the lost-track detector); stress_clutter misses its
+# goals with the filter's defaults so far (issue 11).
 set(DPSLAM_SLOW_SCENARIOS loop_25laps office_tour long_hall symmetric_corridors open_hall warehouse
-    cluttered_lab image_rooms stress_wedged stress_clutter stranger_offcentre)
+    cluttered_lab image_rooms stress_wedged stress_clutter)
 set(DPSLAM_SCENARIO_COST_loop_5laps 360)
 set(DPSLAM_SCENARIO_COST_stress_corrupted_scan 110)
 set(DPSLAM_SCENARIO_COST_stress_people 85)
@@ -129,7 +130,8 @@ set(DPSLAM_SCENARIO_COST_loop_1lap 75)
 set(DPSLAM_SCENARIO_COST_stress_bump 65)
 set(DPSLAM_SCENARIO_COST_stress_wheel_slip 65)
 set(DPSLAM_SCENARIO_COST_stress_encoder_spike 60)
-set(DPSLAM_SCENARIO_COST_stranger_pivot 65)
+set(DPSLAM_SCENARIO_COST_stranger_pivot 90)
+set(DPSLAM_SCENARIO_COST_stranger_offcentre 120)
 foreach(scenario IN LISTS DPSLAM_FAST_SCENARIOS DPSLAM_SLOW_SCENARIOS)
   set(label scenario)
   if(scenario IN_LIST DPSLAM_SLOW_SCENARIOS)
@@ -195,6 +197,13 @@ add_test(NAME sweep.slurm
           tests/data/sweep/tiny.yaml ${CMAKE_BINARY_DIR}/sweep_runs/slurm
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep.slurm PROPERTIES LABELS scenario PROCESSORS 2 SKIP_RETURN_CODE 77)
+
+# `dpslam map`'s passes over a log whose motion model is learned (issue 11 item 3).
+dpslam_add_test(map_passes_test
+  SOURCES tools/map_passes_test.cpp
+  LIBS dpslam::slam nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(map_passes_test PRIVATE DPSLAM_BINARY="$<TARGET_FILE:dpslam>")
+add_dependencies(map_passes_test dpslam)
 
 dpslam_add_test(cli_support_test
   SOURCES tools/cli_support_test.cpp

@@ -5,7 +5,8 @@
 name: fast
 scenarios: [../tiny_room.yaml, ../loop_1lap.yaml, ../loop_5laps.yaml,
             ../stress_corrupted_scan.yaml, ../stress_people.yaml, ../stress_encoder_spike.yaml,
-            ../stress_wheel_slip.yaml, ../stress_bump.yaml, ../stranger_pivot.yaml]
+            ../stress_wheel_slip.yaml, ../stress_bump.yaml, ../stranger_pivot.yaml,
+            ../stranger_offcentre.yaml]
 seeds: {offsets: [0, 100, 200]}
 filter_seed: 1            # the filter seed of the scenario runs (the slam default)
 threads_per_run: 1

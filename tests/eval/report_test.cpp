@@ -412,6 +412,30 @@ TEST(RunJsonTest, ReadsTheMotionModelAndSummarisesHowItMoved) {
             "unbiased, learned: 2 updates (the last at processed scan 40), travel mean 1.0000 -> "
             "0.9500, turn mean 1.0000 -> 1.0300, turn sigma per rad 0.1405 -> 0.0500");
 
+  // Two passes: the first pass's online updates, then the refit the second pass used.
+  const std::string two_passes = head + R"("motion": {"source": "unbiased", "learn": true,
+      "passes": 2, "start": {"mean_d_d": 1.0, "mean_t_t": 1.0, "sigma_t_t": 0.1405},
+      "final": {"mean_d_d": 0.98, "mean_t_t": 1.01, "sigma_t_t": 0.02},
+      "updates": [{"step": 20, "pairs": 20, "kind": "online", "model": {"mean_d_d": 0.97}},
+                  {"step": 45, "pairs": 44, "kind": "refit", "model": {"mean_d_d": 0.98}}]}})";
+  const FilterRun refitted = ParseRunJson(two_passes, "run.json");
+  EXPECT_EQ(refitted.motion->passes, 2u);
+  EXPECT_FALSE(refitted.motion->updates[0].refit);
+  EXPECT_TRUE(refitted.motion->updates[1].refit);
+  EXPECT_EQ(run.motion->passes, 1u);  // run.json before the passes
+  EXPECT_EQ(MotionModelSummary(*refitted.motion),
+            "unbiased, learned: 1 update (the last at processed scan 20), then refitted to the "
+            "whole path and mapped again (2 passes), travel mean 1.0000 -> 0.9800, turn mean "
+            "1.0000 -> 1.0100, turn sigma per rad 0.1405 -> 0.0200");
+  try {
+    ParseRunJson(head + R"("motion": {"source": "unbiased", "learn": true, "start": {},
+        "final": {}, "updates": [{"step": 20, "pairs": 20, "kind": "later", "model": {}}]}})",
+                 "run.json");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "motion.updates[0].kind");
+  }
+
   // A given model, a learner that has not updated yet, and no motion entry at all.
   const std::string given = head + R"("motion": {"source": "given", "learn": false,
       "start": {}, "final": {}, "updates": []}})";

@@ -70,7 +70,7 @@ TEST(SlamConfigTest, MotionPriorAndLearning) {
             MotionPrior::kByLogFormat);
   const SlamOptions learn = ParseSlamConfigYaml(
       "motion:\n  prior: unbiased\n  learn: {enabled: false, every: 7, window: 50, "
-      "min_sigma_share: 0.5, min_rate_share: 0.1}\n",
+      "min_sigma_share: 0.5, min_rate_share: 0.1, passes: 3}\n",
       "t.yaml");
   EXPECT_EQ(learn.motion.prior, MotionPrior::kUnbiased);
   EXPECT_EQ(learn.motion.learn.enabled, LearnMode::kOff);
@@ -78,10 +78,13 @@ TEST(SlamConfigTest, MotionPriorAndLearning) {
   EXPECT_EQ(learn.motion.learn.window, 50u);
   EXPECT_EQ(learn.motion.learn.min_sigma_share, 0.5);
   EXPECT_EQ(learn.motion.learn.min_rate_share, 0.1);
+  EXPECT_EQ(learn.motion.learn.passes, 3u);
+  EXPECT_EQ(defaults.motion.learn.passes, 2u);
   const auto json = SlamOptionsToJson(learn);
   EXPECT_EQ(json["motion"]["prior"], "unbiased");
   EXPECT_EQ(json["motion"]["learn"]["enabled"], "false");
   EXPECT_EQ(json["motion"]["learn"]["every"], 7);
+  EXPECT_EQ(json["motion"]["learn"]["passes"], 3);
 }
 
 TEST(SlamConfigTest, LaserSigmaGivenOrByLogFormat) {
@@ -115,6 +118,8 @@ TEST(SlamConfigTest, RejectsBadMotionLearning) {
               "motion.learn.min_sigma_share");
   ExpectError("motion:\n  learn:\n    min_rate_share: -0.1\n", 3, "motion.learn.min_rate_share");
   ExpectError("motion:\n  learn:\n    inflate: .inf\n", 3, "motion.learn.inflate");
+  ExpectError("motion:\n  learn:\n    passes: 0\n", 3, "motion.learn.passes");
+  ExpectError("motion:\n  learn:\n    passes: 6\n", 3, "motion.learn.passes");
   ExpectError("motion:\n  learn:\n    every: 2.5\n", 3, "motion.learn.every");
   try {
     ParseSlamConfigYaml("motion:\n  learn:\n    max_sigma_factor: 0.5\n", "bad.yaml");

@@ -346,7 +346,8 @@ report::ReportInputs MakeRunReport(const EvalResult& result, const RunReportOpti
            "From run.json's motion: how far the model's travel and turn means stand from the "
            "odometry as read (0 %: the odometry taken as it is) and its deviations, at the start "
            "and after every update of the learner, which refits them to the motion the best "
-           "lineage chose.",
+           "lineage chose; with more than one pass, the last point is the model refitted to "
+           "the whole path of the pass before, which the last pass used.",
            DrawMotionModel(motion, options.filter_run->levels.front(),
                            MakeTimeMarks(result, options, 0)),
            "motion_model.png"});

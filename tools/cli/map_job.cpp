@@ -1,5 +1,7 @@
 #include "cli/map_job.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,6 +17,8 @@
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
 #include "dpslam/error.hpp"
+#include "dpslam/filter/motion_fit.hpp"
+#include "dpslam/filter/motion_learner.hpp"
 #include "dpslam/filter/penetration_model.hpp"
 #include "dpslam/filter/slam_filter.hpp"
 #include "dpslam/io/atomic_file.hpp"
@@ -117,20 +122,44 @@ void FillScanTimes(const SlamFilter& filter, MapJobResult& result) {
   result.ms_per_scan_p95 = ms[std::min(ms.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
-// run.json's `motion`: the model the run started from, why, and every update of the learner.
-nlohmann::json MotionJson(const SlamFilter& filter) {
-  const MotionLearner* learner = filter.Motion();
-  if (learner == nullptr) return nullptr;
+// run.json's `motion`: the model the first pass started from, why, every update of its learner
+// and each refit between passes ("kind": "online" or "refit"); `final` is the model the last
+// pass used.
+nlohmann::json MotionJson(const MotionLearner& first_pass, const std::vector<MotionRefit>& refits) {
   nlohmann::json updates = nlohmann::json::array();
-  for (const MotionModelUpdate& u : learner->updates()) {
-    updates.push_back(
-        {{"step", u.step}, {"pairs", u.pairs}, {"model", MotionNumbersToJson(u.model)}});
+  for (const MotionModelUpdate& u : first_pass.updates()) {
+    updates.push_back({{"step", u.step},
+                       {"pairs", u.pairs},
+                       {"kind", "online"},
+                       {"model", MotionNumbersToJson(u.model)}});
   }
-  return {{"source", learner->start().source},
-          {"learn", learner->start().learn},
-          {"start", MotionNumbersToJson(learner->start().model)},
-          {"final", MotionNumbersToJson(learner->model())},
+  for (const MotionRefit& r : refits) {
+    updates.push_back({{"step", r.steps},
+                       {"pairs", r.pairs},
+                       {"kind", "refit"},
+                       {"model", MotionNumbersToJson(r.model)}});
+  }
+  return {{"source", first_pass.start().source},
+          {"learn", first_pass.start().learn},
+          {"passes", refits.size() + 1},
+          {"start", MotionNumbersToJson(first_pass.start().model)},
+          {"final", MotionNumbersToJson(refits.empty() ? first_pass.model() : refits.back().model)},
           {"updates", std::move(updates)}};
+}
+
+// The model fitted (FitMotionModel, the learner's inflation) to the whole of `path` (one pose per
+// scan) against the scans' odometry, between the scans the filter processed; nullopt when fewer
+// than 3 such steps have odometry.
+std::optional<MotionRefit> RefitMotion(const std::vector<LaserScan>& scans,
+                                       const std::vector<Pose2>& path, const SlamOptions& slam) {
+  const PosesWithOdometry poses = WithOdometry(scans, path);
+  const std::vector<MotionPair> pairs =
+      GatedMotionPairs(poses.odometry, poses.path, slam.filter.gate_distance_m,
+                       slam.filter.gate_angle_rad, slam.laser.cells_per_m);
+  if (pairs.size() < 3) return std::nullopt;
+  MotionFitOptions fit;
+  fit.sigma_scale = slam.motion.learn.inflate;
+  return MotionRefit{0, pairs.size(), FitMotionModel(pairs, fit).model};
 }
 
 // run.json's `beams`: for each beam count among the scans, which beams the filter uses and how
@@ -176,12 +205,12 @@ OccupancyImage UnknownMap(const LaserModelOptions& laser) {
 
 // Feeds the log's scans to the filter (then Finish) and keeps them for the outputs, within the
 // budget; a budget refusal names the log line of the scan.
-std::vector<LaserScan> FeedScans(const MapJobOptions& options, SlamFilter& filter,
-                                 MapJobResult& result) {
+std::vector<LaserScan> FeedScans(const MapJobOptions& options, const std::string& label,
+                                 SlamFilter& filter, MapJobResult& result) {
   auto reader = OpenLog(options.log_path, options.log_read);
   std::vector<LaserScan> scans;
   double kept_bytes = 0.0;
-  ProgressLine progress("map", "scans", 0, options.quiet);
+  ProgressLine progress(label, "scans", 0, options.quiet);
   progress.SetTotalFromLog(options.log_path, options.max_scans);
   while (options.max_scans == 0 || scans.size() < options.max_scans) {
     std::optional<LaserScan> scan = NextScan(*reader);
@@ -218,6 +247,47 @@ std::vector<LaserScan> FeedScans(const MapJobOptions& options, SlamFilter& filte
 
 }  // namespace
 
+PosesWithOdometry WithOdometry(const std::vector<LaserScan>& scans,
+                               const std::vector<Pose2>& path) {
+  PosesWithOdometry poses;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    if (!scans[i].has_odometry) {
+      ++poses.without_odometry;
+      continue;
+    }
+    poses.odometry.push_back(scans[i].odom_T_robot);
+    poses.path.push_back(path.at(i));
+  }
+  return poses;
+}
+
+MappedLog MapLog(const MapJobOptions& options, const SlamOptions& slam, MapJobResult& result) {
+  MappedLog mapped;
+  SlamOptions pass_slam = slam;
+  for (std::size_t pass = 1;; ++pass) {
+    mapped.filter = MakeSlamFilter(pass_slam);
+    result = MapJobResult{};
+    mapped.scans = FeedScans(options, pass == 1 ? "map" : fmt::format("map, pass {}", pass),
+                             *mapped.filter, result);
+    if (pass == 1 && mapped.filter->Motion() != nullptr) {
+      mapped.first_pass_learner = *mapped.filter->Motion();
+    }
+    const bool learning = mapped.first_pass_learner && mapped.first_pass_learner->start().learn;
+    if (!learning || pass >= slam.motion.learn.passes) break;
+    std::optional<MotionRefit> refit =
+        RefitMotion(mapped.scans, mapped.filter->EstimatedPoses(), pass_slam);
+    if (!refit) break;
+    refit->steps = mapped.filter->Statistics(0).size();
+    mapped.refits.push_back(*refit);
+    pass_slam.motion.SetNumbers(refit->model);
+    pass_slam.motion.prior = MotionPrior::kGiven;
+    pass_slam.motion.learn.enabled = LearnMode::kOff;
+    mapped.filter.reset();  // the next pass's filter and scans do not share the memory with these
+    mapped.scans.clear();
+  }
+  return mapped;
+}
+
 MapJobResult RunMapJob(const MapJobOptions& options) {
   SlamOptions slam = options.slam;
   slam.filter.max_memory_bytes = options.max_memory_bytes;
@@ -229,9 +299,10 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = ProcessCpuSeconds();
 
-  const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(slam);
   MapJobResult result;
-  const std::vector<LaserScan> scans = FeedScans(options, *filter, result);
+  const MappedLog mapped = MapLog(options, slam, result);
+  const std::unique_ptr<SlamFilter>& filter = mapped.filter;
+  const std::vector<LaserScan>& scans = mapped.scans;
   result.scans = scans.size();
   result.iterations = filter->Statistics(0).size();
 
@@ -273,7 +344,8 @@ MapJobResult RunMapJob(const MapJobOptions& options) {
   json["scans_processed"] = result.iterations;
   json["no_return_readings"] = result.no_return_readings;
   json["beams"] = BeamsJson(scans, slam.laser);
-  json["motion"] = MotionJson(*filter);
+  json["motion"] = mapped.first_pass_learner ? MotionJson(*mapped.first_pass_learner, mapped.refits)
+                                             : nlohmann::json(nullptr);
   json["map"] = {{"width", map.width},
                  {"height", map.height},
                  {"resolution_m", map.resolution_m},

@@ -196,6 +196,7 @@ const std::vector<Field>& Fields() {
         MakeLearnField("min_sigma_share", &MotionLearnOptions::min_sigma_share),
         MakeLearnField("min_rate_share", &MotionLearnOptions::min_rate_share),
         MakeLearnField("max_sigma_factor", &MotionLearnOptions::max_sigma_factor),
+        MakeLearnField("passes", &MotionLearnOptions::passes),
         MakeLearnField("min_turn_rad", &MotionLearnOptions::min_turn_rad),
         MakeLearnField("min_travel_m", &MotionLearnOptions::min_travel_m),
         MakeField("filter", "mode", filter, &F::mode),

@@ -1,8 +1,9 @@
 // `dpslam fit-motion LOG [--truth TRUTH.tum | --config SLAM.yaml ...] [--gate-m M] [--gate-rad R]
 // [--inflate K] [-o FILE]`: fits the DP-SLAM motion model (DESIGN.md section 5) to a log and the
 // robot's path and prints a YAML `motion:` block for a scenario's `slam:` block or `dpslam map
-// --config`. The path is the ground truth with --truth; without, the log is mapped first (the
-// config's filter, default options: the learning motion model) and the SLAM path is the truth.
+// --config`. The path is the ground truth with --truth; without, the log is mapped first as
+// `dpslam map` maps it (the config's filter; by default the learning motion model over two
+// passes, MotionLearnOptions::passes) and the SLAM path is the truth.
 
 #include <fmt/core.h>
 
@@ -15,6 +16,7 @@
 #include "cli/command_line.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/filter_overrides.hpp"
+#include "cli/map_job.hpp"
 #include "cli/output_folder.hpp"
 #include "cli/progress.hpp"
 #include "cli/slam_config.hpp"
@@ -70,37 +72,19 @@ PosePairs AgainstTruth(const FitMotionArgs& args) {
   return poses;
 }
 
-// Maps the log (every scan; FilterOverrides' --max-scans too) and pairs SLAM's pose of each scan
-// with its odometry.
+// Maps the log as `dpslam map` does (MapLog: every pass; FilterOverrides' --max-scans too) and
+// pairs SLAM's pose of each scan with its odometry.
 PosePairs AgainstSlam(const FitMotionArgs& args, const SlamOptions& slam) {
-  std::unique_ptr<LogReader> reader = OpenLog(args.log);
-  const std::unique_ptr<SlamFilter> filter = MakeSlamFilter(slam);
-  std::vector<LaserScan> scans;
-  const std::size_t max_scans = args.overrides.max_scans.value_or(0);
-  ProgressLine progress("fit-motion: map", "scans", 0, args.quiet);
-  progress.SetTotalFromLog(args.log, max_scans);
-  while (max_scans == 0 || scans.size() < max_scans) {
-    std::optional<LaserScan> scan = NextScan(*reader);
-    if (!scan) break;
-    filter->ProcessScan(*scan);
-    scan->ranges_m = {};  // only the odometry is needed from here on
-    scans.push_back(std::move(*scan));
-    progress.Update(scans.size());
-  }
-  progress.Finish();
-  filter->Finish();
-  const std::vector<Pose2> estimate = filter->EstimatedPoses();
-  PosePairs poses;
-  poses.scans = scans.size();
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    if (!scans[i].has_odometry) {
-      ++poses.skipped;
-      continue;
-    }
-    poses.odometry.push_back(scans[i].odom_T_robot);
-    poses.path.push_back(estimate.at(i));
-  }
-  return poses;
+  MapJobOptions job;
+  job.log_path = args.log;
+  job.slam = slam;
+  job.max_scans = args.overrides.max_scans.value_or(0);
+  job.quiet = args.quiet;
+  MapJobResult result;
+  const MappedLog mapped = MapLog(job, slam, result);
+  PosesWithOdometry poses = WithOdometry(mapped.scans, mapped.filter->EstimatedPoses());
+  return {std::move(poses.odometry), std::move(poses.path), mapped.scans.size(),
+          poses.without_odometry};
 }
 
 int RunFitMotion(const FitMotionArgs& args) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -94,14 +95,23 @@ MotionModelRun ParseMotion(const Json& j, const Fields& f) {
   const Json& learn = f.Get(j, "learn", "motion.");
   if (!learn.is_boolean()) f.Fail("motion.learn", "is not true or false");
   motion.learn = learn.get<bool>();
+  if (j.contains("passes")) motion.passes = f.Count(j, "passes", "motion.");
   motion.start = f.Numbers(j, "start", "motion.");
   motion.final = f.Numbers(j, "final", "motion.");
   const Json& updates = f.Get(j, "updates", "motion.");
   if (!updates.is_array()) f.Fail("motion.updates", "is not an array");
   for (std::size_t i = 0; i < updates.size(); ++i) {
     const std::string at = "motion.updates[" + std::to_string(i) + "].";
-    motion.updates.push_back({f.Count(updates[i], "step", at), f.Count(updates[i], "pairs", at),
-                              f.Numbers(updates[i], "model", at)});
+    MotionModelRun::Update update{f.Count(updates[i], "step", at), f.Count(updates[i], "pairs", at),
+                                  f.Numbers(updates[i], "model", at)};
+    if (updates[i].contains("kind")) {
+      const Json& kind = updates[i]["kind"];
+      if (!kind.is_string() || (kind != "online" && kind != "refit")) {
+        f.Fail(at + "kind", "is not \"online\" or \"refit\"");
+      }
+      update.refit = kind == "refit";
+    }
+    motion.updates.push_back(std::move(update));
   }
   return motion;
 }
@@ -117,9 +127,21 @@ std::string MotionModelSummary(const MotionModelRun& motion) {
     if (from == motion.start.end() || to == motion.final.end()) return std::string();
     return fmt::format(", {} {:.4f} -> {:.4f}", name, from->second, to->second);
   };
-  return fmt::format("{}, learned: {} update{} (the last at processed scan {}){}{}{}",
-                     motion.source, motion.updates.size(), motion.updates.size() == 1 ? "" : "s",
-                     motion.updates.back().step,
+  const auto online = static_cast<std::size_t>(std::count_if(
+      motion.updates.begin(), motion.updates.end(), [](const auto& u) { return !u.refit; }));
+  const std::size_t refits = motion.updates.size() - online;
+  const std::string last_online =
+      online == 0 ? std::string()
+                  : fmt::format(" (the last at processed scan {})",
+                                std::find_if(motion.updates.rbegin(), motion.updates.rend(),
+                                             [](const auto& u) { return !u.refit; })
+                                    ->step);
+  const std::string refitted =
+      refits == 0 ? std::string()
+                  : fmt::format(", then refitted to the whole path and mapped again ({} passes)",
+                                motion.passes);
+  return fmt::format("{}, learned: {} update{}{}{}{}{}{}", motion.source, online,
+                     online == 1 ? "" : "s", last_online, refitted,
                      moved("mean_d_d", "travel mean"), moved("mean_t_t", "turn mean"),
                      moved("sigma_t_t", "turn sigma per rad"));
 }

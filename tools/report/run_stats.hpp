@@ -38,9 +38,11 @@ struct MotionModelRun {
     std::size_t step = 0;   // processed scans before the update
     std::size_t pairs = 0;  // steps of the best lineage it fitted
     Numbers model;
+    bool refit = false;  // a refit to a whole pass's path ("kind": "refit"), not the online learner
   };
   std::string source;  // "unbiased", "given", "duke (DP-SLAM native log)", ...
   bool learn = false;
+  std::size_t passes = 1;  // passes over the log (MotionLearnOptions::passes; absent before it)
   Numbers start;
   Numbers final;
   std::vector<Update> updates;
@@ -55,8 +57,9 @@ struct FilterRun {
   std::string laser_sigma_source;
 };
 
-// One line for a person: the model's source, and when it learned, how many updates moved the
-// travel and turn means (mean_d_d, mean_t_t) and the turn deviation from where to where.
+// One line for a person: the model's source, and when it learned, how many updates (and refits
+// between passes) moved the travel and turn means (mean_d_d, mean_t_t) and the turn deviation
+// from where to where.
 std::string MotionModelSummary(const MotionModelRun& motion);
 
 // Parses run.json text; `source` names the file in errors. Throws InputError naming the file

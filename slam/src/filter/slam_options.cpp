@@ -98,6 +98,7 @@ void MotionLearnOptions::Validate() const {
   RequireIn(min_sigma_share, "motion.learn.min_sigma_share", 0.0, 1.0, true);
   RequireIn(min_rate_share, "motion.learn.min_rate_share", 0.0, 1.0, true);
   RequireIn(max_sigma_factor, "motion.learn.max_sigma_factor", 1.0, 1000.0);
+  RequireCount(passes, "motion.learn.passes", 1, 5);
   RequireIn(min_turn_rad, "motion.learn.min_turn_rad", 0.0, 1e6);
   RequireIn(min_travel_m, "motion.learn.min_travel_m", 0.0, 1e6);
 }

@@ -41,7 +41,7 @@ class OptionError : public std::invalid_argument {
 //   scan_match_share [0, 1]; scan_match_sigma_cells [0, 1000]; scan_match_sigma_rad [0, 2 pi];
 //   scan_match_gate_sigmas [0, 1000].
 //   motion.learn: every [1, 1e6]; window [3, 1e6]; prior_weight [0, 1e9]; inflate (0, 100];
-//   max_mean_change [0, 1000]; min_sigma_share (0, 1]; min_rate_share (0, 1];
+//   max_mean_change [0, 1000]; min_sigma_share (0, 1]; min_rate_share (0, 1]; passes [1, 5];
 //   max_sigma_factor [1, 1000];
 //   min_turn_rad [0, 1e6]; min_travel_m [0, 1e6].
 //   filter: particles [1, 100000]; samples 0 or [particles, 1000000]; culling_passes [1, 1000];
@@ -143,6 +143,11 @@ struct MotionLearnOptions {
   // steps the floors are (BENCHMARKS.md, "Large steps on semi-real ACES").
   double min_rate_share = 0.25;
   double max_sigma_factor = 4.0;  // ... and <= this x the starting model's (where it is > 0)
+  // Passes over the log when learning: 1, the online learner alone; n > 1, each further pass
+  // maps the log again with the model fitted (FitMotionModel, as `dpslam fit-motion` without
+  // --truth) to the whole path of the pass before against the odometry, given and not learned
+  // (BENCHMARKS.md, "Two passes"). The outputs are the last pass's.
+  std::size_t passes = 2;
   // Excitation: the terms in the odometry turn (mean_*_t, sigma_*_t) are fitted only when the
   // window's running sum of odometry turns spans at least min_turn_rad, the terms in the
   // travel (mean_*_d, sigma_*_d) only when its running travel spans min_travel_m; otherwise they
