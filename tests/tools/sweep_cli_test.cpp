@@ -61,7 +61,7 @@ TEST(SweepCli, ShippedSweepFilesMakeTheirPlans) {
     const char* array;
   };
   for (const Shipped& s :
-       {Shipped{"fast", "27 of 27", "0-26"}, Shipped{"fast_filter_seed2", "24 of 24", "0-23"},
+       {Shipped{"fast", "30 of 30", "0-29"}, Shipped{"fast_filter_seed2", "24 of 24", "0-23"},
         Shipped{"particles_30_vs_100", "100 of 100", "0-99"},
         Shipped{"flat_vs_hierarchical", "100 of 100", "0-99"}}) {
     const fs::path dir = FreshDir(s.file);
