@@ -147,6 +147,43 @@ TEST(MotionLearnerTest, MeansStayWithinTheirBounds) {
   EXPECT_DOUBLE_EQ(learner.model().mean_t_t, 0.8);
 }
 
+// The refit of a whole pass (tools/cli/map_job.hpp, MapLog) keeps the means' bounds and the
+// excitation rule, but takes the fit's deviations as they are: no floors, no ceiling.
+TEST(MotionLearnerTest, TheRefitOfAWholePassKeepsTheMeanBoundsButNotTheDeviationLimits) {
+  const SlamOptions options = LearningOptions();
+  const MotionModelOptions start =
+      ResolveMotionModel(options.motion, LaserMessageKind::kFlaser).model;
+  MotionModelOptions before = start;
+  before.mean_t_t = 0.97;
+  MotionModelOptions fit = start;
+  fit.mean_d_d = 1.5;  // beyond max_mean_change (0.2) of the start's 1.0
+  fit.mean_t_t = 1.1;
+  for (double MotionModelOptions::*sigma : MotionModelDeviations()) fit.*sigma = 1e-4;
+  // Turning steps (5 rad and 8.6 m in all): every term is excited.
+  const std::vector<MotionPair> turning(100, MotionPair{{3.0, 0.05}, {0.0, 3.0, 0.05}});
+  const MotionModelOptions refit = LimitedLikeTheLearner(
+      fit, fit, before, start, turning, options.motion.learn, kCellsPerM, 0.0,
+      DeviationLimits::kNone);
+  EXPECT_DOUBLE_EQ(refit.mean_d_d, 1.2);
+  EXPECT_EQ(refit.mean_t_t, 1.1);
+  for (double MotionModelOptions::*sigma : MotionModelDeviations()) {
+    EXPECT_EQ(refit.*sigma, 1e-4);  // below the learner's floors (a quarter of the start's)
+  }
+  // The learner's own limits on the same fit: the deviations floored.
+  const MotionModelOptions learned = LimitedLikeTheLearner(
+      fit, fit, before, start, turning, options.motion.learn, kCellsPerM, 0.0,
+      DeviationLimits::kFloorsAndCeiling);
+  EXPECT_EQ(learned.min_sigma_t_rad, options.motion.learn.min_sigma_share * start.min_sigma_t_rad);
+  // Straight steps: the turn terms keep the model the pass ended with.
+  const std::vector<MotionPair> straight(100, MotionPair{{3.0, 0.0}, {0.0, 3.0, 0.0}});
+  const MotionModelOptions straight_refit = LimitedLikeTheLearner(
+      fit, fit, before, start, straight, options.motion.learn, kCellsPerM, 0.0,
+      DeviationLimits::kNone);
+  EXPECT_EQ(straight_refit.mean_t_t, 0.97);
+  EXPECT_EQ(straight_refit.sigma_t_t, before.sigma_t_t);
+  EXPECT_DOUBLE_EQ(straight_refit.mean_d_d, 1.2);
+}
+
 TEST(MotionLearnerTest, StraightDrivingLeavesTheTurnTermsAtThePrior) {
   // No turns at all: the data say nothing about the turn terms; the prior keeps them.
   BiasedRobot robot;

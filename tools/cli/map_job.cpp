@@ -148,10 +148,14 @@ nlohmann::json MotionJson(const MotionLearner& first_pass, const std::vector<Mot
 }
 
 // The model fitted (FitMotionModel, the learner's inflation) to the whole of `path` (one pose per
-// scan) against the scans' odometry, between the scans the filter processed; nullopt when fewer
-// than 3 such steps have odometry.
+// scan) against the scans' odometry, between the scans the filter processed, with the
+// learner's limits on the means and on what the log did not excite (LimitedLikeTheLearner:
+// `before` the model the pass ended with, `start` the run's first); nullopt when fewer than 3
+// such steps have odometry.
 std::optional<MotionRefit> RefitMotion(const std::vector<LaserScan>& scans,
-                                       const std::vector<Pose2>& path, const SlamOptions& slam) {
+                                       const std::vector<Pose2>& path, const SlamOptions& slam,
+                                       const MotionModelOptions& before,
+                                       const MotionModelOptions& start) {
   const PosesWithOdometry poses = WithOdometry(scans, path);
   const std::vector<MotionPair> pairs =
       GatedMotionPairs(poses.odometry, poses.path, slam.filter.gate_distance_m,
@@ -159,7 +163,11 @@ std::optional<MotionRefit> RefitMotion(const std::vector<LaserScan>& scans,
   if (pairs.size() < 3) return std::nullopt;
   MotionFitOptions fit;
   fit.sigma_scale = slam.motion.learn.inflate;
-  return MotionRefit{0, pairs.size(), FitMotionModel(pairs, fit).model};
+  const MotionModelOptions fitted = FitMotionModel(pairs, fit).model;
+  return MotionRefit{0, pairs.size(),
+                     LimitedLikeTheLearner(fitted, fitted, before, start, pairs, slam.motion.learn,
+                                           slam.laser.cells_per_m, /*before_weight=*/0.0,
+                                           DeviationLimits::kNone)};
 }
 
 // run.json's `beams`: for each beam count among the scans, which beams the filter uses and how
@@ -274,8 +282,10 @@ MappedLog MapLog(const MapJobOptions& options, const SlamOptions& slam, MapJobRe
     }
     const bool learning = mapped.first_pass_learner && mapped.first_pass_learner->start().learn;
     if (!learning || pass >= slam.motion.learn.passes) break;
-    std::optional<MotionRefit> refit =
-        RefitMotion(mapped.scans, mapped.filter->EstimatedPoses(), pass_slam);
+    const MotionLearner& first = *mapped.first_pass_learner;
+    std::optional<MotionRefit> refit = RefitMotion(
+        mapped.scans, mapped.filter->EstimatedPoses(), pass_slam,
+        mapped.refits.empty() ? first.model() : mapped.refits.back().model, first.start().model);
     if (!refit) break;
     refit->steps = mapped.filter->Statistics(0).size();
     mapped.refits.push_back(*refit);

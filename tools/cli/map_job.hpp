@@ -65,7 +65,11 @@ struct MotionRefit {
 // A log mapped by `slam`'s filter over MotionLearnOptions::passes passes: while the run learns,
 // each pass after the first maps the log again with the model refitted (FitMotionModel, the
 // learner's inflation) to the whole path of the pass before against the odometry, given and not
-// learned. Stops early when a path has fewer than 3 gated steps with odometry.
+// learned. The refit keeps two of the learner's limits (LimitedLikeTheLearner): a term the log
+// hardly excited keeps the value the pass ended with, and each mean stays within
+// max_mean_change of the start's; its deviations are the fit's (FitMotionModel's own minimum
+// floors), not floored or capped. Stops early when a path has fewer than 3 gated steps with
+// odometry.
 struct MappedLog {
   std::unique_ptr<SlamFilter> filter;  // the last pass's
   std::vector<LaserScan> scans;        // kept for the outputs (within options' budget)

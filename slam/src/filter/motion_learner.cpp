@@ -49,6 +49,55 @@ MotionPair Predicted(const MotionModelOptions& model, const OdometryIncrement& o
 
 }  // namespace
 
+MotionModelOptions LimitedLikeTheLearner(const MotionModelOptions& means,
+                                         const MotionModelOptions& deviations,
+                                         const MotionModelOptions& before,
+                                         const MotionModelOptions& start,
+                                         const std::vector<MotionPair>& pairs,
+                                         const MotionLearnOptions& learn, double cells_per_m,
+                                         double before_weight, DeviationLimits limits) {
+  // Excitation (MotionLearnOptions::min_turn_rad, min_travel_m): a term whose regressor the
+  // pairs hardly moved keeps its value.
+  const double turn_span =
+      RunningSpan(pairs, [](const OdometryIncrement& o) { return o.turn_rad; });
+  const double travel_span_m =
+      RunningSpan(pairs, [](const OdometryIncrement& o) { return o.distance_cells; }) /
+      cells_per_m;
+  auto excited = [&](Regressor r) {
+    if (r == Regressor::kTurn) return turn_span >= learn.min_turn_rad;
+    if (r == Regressor::kTravel) return travel_span_m >= learn.min_travel_m;
+    return true;
+  };
+
+  MotionModelOptions next = before;
+  for (const MeanTerm& term : kMeanTerms) {
+    if (!excited(term.regressor)) continue;
+    double bound = learn.max_mean_change;
+    if (term.unit == TermUnit::kCellsPerRad) bound *= cells_per_m;
+    if (term.unit == TermUnit::kRadPerCell) bound /= cells_per_m;
+    const double centre = start.*term.member;
+    next.*term.member = std::clamp(means.*term.member, centre - bound, centre + bound);
+  }
+  for (std::size_t k = 0; k < MotionModelDeviations().size(); ++k) {
+    if (!excited(kDeviationRegressors[k])) continue;
+    double MotionModelOptions::*sigma = MotionModelDeviations()[k];
+    if (limits == DeviationLimits::kNone) {
+      next.*sigma = deviations.*sigma;
+      continue;
+    }
+    const double n = static_cast<double>(pairs.size());
+    const double blended =
+        (before_weight * (before.*sigma) + n * (deviations.*sigma)) / (before_weight + n);
+    const double share = kDeviationRegressors[k] == Regressor::kNone ? learn.min_sigma_share
+                                                                       : learn.min_rate_share;
+    const double floor = share * (start.*sigma);
+    const double ceiling = start.*sigma > 0.0 ? learn.max_sigma_factor * (start.*sigma) : blended;
+    next.*sigma = std::clamp(blended, floor, std::max(floor, ceiling));
+  }
+  return next;
+}
+
+
 const std::array<double MotionModelOptions::*, 9>& MotionModelDeviations() {
   static constexpr std::array<double MotionModelOptions::*, 9> kDeviations{
       &MotionModelOptions::sigma_c_d,         &MotionModelOptions::sigma_c_t,
@@ -146,7 +195,6 @@ void MotionLearner::Learn(const std::vector<Pose2>& best_path) {
     pairs.erase(pairs.begin(), pairs.end() - static_cast<std::ptrdiff_t>(learn_.window));
   }
   if (pairs.size() < 3) return;
-  const double n = static_cast<double>(pairs.size());
   const double w = learn_.prior_weight;
 
   // Means: the window plus the current model as pseudo-steps (a ridge toward it).
@@ -162,40 +210,8 @@ void MotionLearner::Learn(const std::vector<Pose2>& best_path) {
   // Deviations: the window's own residuals, averaged with the current model's.
   const MotionModelOptions deviations = FitMotionModel(pairs, fit_options).model;
 
-  // Excitation (MotionLearnOptions::min_turn_rad, min_travel_m): a term whose regressor the
-  // window hardly moved keeps its value.
-  const double turn_span =
-      RunningSpan(pairs, [](const OdometryIncrement& o) { return o.turn_rad; });
-  const double travel_span_m =
-      RunningSpan(pairs, [](const OdometryIncrement& o) { return o.distance_cells; }) /
-      cells_per_m_;
-  auto excited = [&](Regressor r) {
-    if (r == Regressor::kTurn) return turn_span >= learn_.min_turn_rad;
-    if (r == Regressor::kTravel) return travel_span_m >= learn_.min_travel_m;
-    return true;
-  };
-
-  MotionModelOptions next = model_;
-  for (const MeanTerm& term : kMeanTerms) {
-    if (!excited(term.regressor)) continue;
-    double bound = learn_.max_mean_change;
-    if (term.unit == TermUnit::kCellsPerRad) bound *= cells_per_m_;
-    if (term.unit == TermUnit::kRadPerCell) bound /= cells_per_m_;
-    const double centre = start_.model.*term.member;
-    next.*term.member = std::clamp(means.*term.member, centre - bound, centre + bound);
-  }
-  for (std::size_t k = 0; k < MotionModelDeviations().size(); ++k) {
-    if (!excited(kDeviationRegressors[k])) continue;
-    double MotionModelOptions::*sigma = MotionModelDeviations()[k];
-    const double blended = (w * (model_.*sigma) + n * (deviations.*sigma)) / (w + n);
-    const double start = start_.model.*sigma;
-    const double share = kDeviationRegressors[k] == Regressor::kNone ? learn_.min_sigma_share
-                                                                       : learn_.min_rate_share;
-    const double floor = share * start;
-    const double ceiling = start > 0.0 ? learn_.max_sigma_factor * start : blended;
-    next.*sigma = std::clamp(blended, floor, std::max(floor, ceiling));
-  }
-  model_ = next;
+  model_ = LimitedLikeTheLearner(means, deviations, model_, start_.model, pairs, learn_,
+                                 cells_per_m_, w, DeviationLimits::kFloorsAndCeiling);
   updates_.push_back({steps_, pairs.size(), model_});
 }
 

@@ -54,6 +54,22 @@ ResolvedMotionModel ResolveMotionModel(const MotionModelOptions& options, LaserM
 // The model's deviations and floors (the nine numbers the learner floors and caps).
 const std::array<double MotionModelOptions::*, 9>& MotionModelDeviations();
 
+// The limits of the learner's update (the header comment), on a fit to `pairs`: `means` and
+// `deviations` fitted, `before` the model they update, `start` the model the run started from.
+// A term whose regressor the pairs hardly moved keeps `before`'s value; each mean is kept within
+// learn.max_mean_change of `start`'s. With kFloorsAndCeiling each deviation is the average of
+// `before`'s (weight before_weight) and the fit's (weight: the pairs), kept between
+// learn.min_sigma_share (min_rate_share) and learn.max_sigma_factor times `start`'s (the online
+// learner); with kNone it is the fit's (the refit of a whole pass, tools/cli/map_job.hpp).
+enum class DeviationLimits { kFloorsAndCeiling, kNone };
+MotionModelOptions LimitedLikeTheLearner(const MotionModelOptions& means,
+                                         const MotionModelOptions& deviations,
+                                         const MotionModelOptions& before,
+                                         const MotionModelOptions& start,
+                                         const std::vector<MotionPair>& pairs,
+                                         const MotionLearnOptions& learn, double cells_per_m,
+                                         double before_weight, DeviationLimits limits);
+
 // One update of the learned model.
 struct MotionModelUpdate {
   std::size_t step = 0;   // processed scans (steps of the scan level) before the update
