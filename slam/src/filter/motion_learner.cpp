@@ -97,7 +97,6 @@ MotionModelOptions LimitedLikeTheLearner(const MotionModelOptions& means,
   return next;
 }
 
-
 const std::array<double MotionModelOptions::*, 9>& MotionModelDeviations() {
   static constexpr std::array<double MotionModelOptions::*, 9> kDeviations{
       &MotionModelOptions::sigma_c_d,         &MotionModelOptions::sigma_c_t,
